@@ -1,0 +1,7 @@
+file(GLOB _benchmarks ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+foreach(_source ${_benchmarks})
+  get_filename_component(_name ${_source} NAME_WE)
+  add_executable(${_name} ${_source})
+  deal_ii_setup_target(${_name})
+  target_link_libraries(${_name} perideal_lib)
+endforeach()

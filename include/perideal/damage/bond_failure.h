@@ -1,0 +1,113 @@
+#ifndef perideal_damage_bond_failure_h
+#define perideal_damage_bond_failure_h
+
+#include <perideal/damage/critical_value_distribution.h>
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/symmetric_tensor.h>
+
+#include <string>
+#include <vector>
+
+namespace perideal
+{
+  namespace PD
+  {
+    class CorrespondenceModel;
+  }
+
+  namespace Damage
+  {
+    /** Equivalent (distortional) strain sqrt(2/3 E':E'), E' = dev E
+     * (Warren et al. 2009 eq. 28). */
+    double
+    equivalent_strain(const dealii::SymmetricTensor<2, 3> &E);
+
+    /** Volumetric strain I1 + I2 + I3 of E (eq. 29), or I1 alone if
+     * @p small_strain. */
+    double
+    volumetric_strain(const dealii::SymmetricTensor<2, 3> &E,
+                      const bool                           small_strain);
+
+    /**
+     * Critical stretch of the bond-based model from the fracture energy:
+     * s_c = sqrt(5 G_c / (9 K delta)) (Silling & Askari 2005, 3D).
+     */
+    double
+    critical_stretch_from_fracture_energy(const double fracture_energy,
+                                          const double bulk_modulus,
+                                          const double horizon);
+
+    /**
+     * Bond failure (subsection "Damage"): any combination of the
+     * equivalent-strain, volumetric-strain and critical-stretch criteria,
+     * each with its own per-bond critical values. Criteria use the bond
+     * strain E_b = (E_i + E_j)/2, so both directions of a bond decide alike
+     * and a bond breaks as a whole. Breaking is irreversible.
+     */
+    class BondFailure
+    {
+    public:
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
+
+      /** Whether any criterion is switched on. */
+      bool
+      active() const
+      {
+        return use_equivalent || use_volumetric || use_stretch;
+      }
+
+      /** Draw the critical values of every bond of @p model. */
+      void
+      initialize(const PD::CorrespondenceModel &model,
+                 const double                   bulk_modulus);
+
+      /**
+       * Break every intact bond of @p model whose criterion value exceeds
+       * its critical value, then let the model recompute K (and detach
+       * nodes) where bonds broke. Returns the number of bonds (undirected)
+       * broken by this call, detachment included.
+       */
+      unsigned long
+      break_bonds(PD::CorrespondenceModel &model);
+
+      /** Broken bonds (undirected) so far. */
+      unsigned long
+      n_broken_bonds() const
+      {
+        return n_broken;
+      }
+
+      /** Critical values of a criterion, per directed bond (tests). */
+      const std::vector<double> &
+      critical_values(const std::string &criterion) const;
+
+      /** Fragments must have more nodes than this to be counted. */
+      unsigned int minimum_fragment_size = 10;
+
+      /** Names a criterion list may contain. */
+      static std::string
+      criterion_names();
+
+    private:
+      bool use_equivalent = false;
+      bool use_volumetric = false;
+      bool use_stretch    = false;
+      bool small_strain   = false;
+      double fracture_energy = 0;
+      CriticalValueDistribution equivalent, volumetric, stretch;
+      std::vector<double> equivalent_crit, volumetric_crit, stretch_crit;
+      unsigned long n_broken = 0;
+
+      // Work arrays, one entry per local node.
+      std::vector<dealii::SymmetricTensor<2, 3>> strain;
+      std::vector<double>                        node_equivalent_strain;
+      std::vector<std::uint8_t>                  lost_bond;
+    };
+  } // namespace Damage
+} // namespace perideal
+
+#endif

@@ -1,0 +1,74 @@
+#ifndef perideal_geometry_scene_h
+#define perideal_geometry_scene_h
+
+#include <deal.II/base/bounding_box.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+
+#include <deal.II/grid/tria.h>
+
+#include <string>
+#include <vector>
+
+namespace perideal
+{
+  namespace Geometry
+  {
+    /**
+     * The body: a subdivided box or a mesh file, with any number of boxes
+     * (notches) removed. One description serves the peridynamic side (one
+     * node per cell) and the finite element side (the mesh itself).
+     *
+     * Parameters live in the subsection "Geometry".
+     */
+    class Scene
+    {
+    public:
+      /** Declare the "Geometry" subsection. */
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+
+      /** Read and check the "Geometry" subsection. */
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
+
+      /**
+       * Fill @p tria (empty on entry) with the scene's mesh: the box or the
+       * mesh file, minus the cells whose centres lie in a notch, refined
+       * globally as requested.
+       */
+      template <typename TriangulationType>
+      void
+      create_triangulation(TriangulationType &tria) const;
+
+      /** Set the box directly (used by tests and benchmarks). */
+      void
+      set_box(const dealii::Point<3> &             lower,
+              const dealii::Point<3> &             upper,
+              const std::vector<unsigned int> &    subdivisions,
+              const std::vector<dealii::BoundingBox<3>> &notches = {});
+
+      /** Boxes removed from the body. */
+      const std::vector<dealii::BoundingBox<3>> &
+      get_notches() const
+      {
+        return notches;
+      }
+
+    private:
+      /** Serial coarse mesh with the notches removed, before refinement. */
+      void
+      create_coarse_mesh(dealii::Triangulation<3> &tria) const;
+
+      std::string                         mesh_source = "box";
+      std::string                         mesh_file;
+      dealii::Point<3>                    lower_corner;
+      dealii::Point<3>                    upper_corner;
+      std::vector<unsigned int>           subdivisions = {1, 1, 1};
+      std::vector<dealii::BoundingBox<3>> notches;
+      unsigned int                        n_global_refinements = 0;
+    };
+  } // namespace Geometry
+} // namespace perideal
+
+#endif

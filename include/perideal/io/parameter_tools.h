@@ -1,0 +1,58 @@
+#ifndef perideal_io_parameter_tools_h
+#define perideal_io_parameter_tools_h
+
+#include <deal.II/base/bounding_box.h>
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/point.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace perideal
+{
+  namespace IO
+  {
+    /**
+     * Split @p text at @p separator and convert every piece to a double.
+     * With @p n_expected > 0 the count must match. Errors name @p parameter.
+     */
+    std::vector<double>
+    parse_doubles(const std::string &text,
+                  const std::string &parameter,
+                  const unsigned int n_expected = 0,
+                  const char         separator  = ',');
+
+    /** Three comma-separated numbers as a point. */
+    dealii::Point<3>
+    parse_point(const std::string &text, const std::string &parameter);
+
+    /**
+     * A semicolon-separated list of boxes "x0,y0,z0,x1,y1,z1"; the corners
+     * may come in any order. An empty text gives no boxes.
+     */
+    std::vector<dealii::BoundingBox<3>>
+    parse_boxes(const std::string &text, const std::string &parameter);
+
+    /** "a=1, b=2.5" into a map of constants for function expressions. */
+    std::map<std::string, double>
+    parse_constants(const std::string &text, const std::string &parameter);
+
+    /**
+     * A vector-valued function of x, y, z (and t if @p time_dependent) from
+     * a muparser expression with components separated by ';'. The
+     * expression is evaluated once here so that a syntax error or an
+     * unknown name stops the run before the first step, naming
+     * @p parameter.
+     */
+    std::unique_ptr<dealii::FunctionParser<3>>
+    make_function(const std::string &                  expression,
+                  const std::map<std::string, double> &constants,
+                  const unsigned int                   n_components,
+                  const std::string &                  parameter,
+                  const bool                           time_dependent = true);
+  } // namespace IO
+} // namespace perideal
+
+#endif

@@ -1,0 +1,170 @@
+#ifndef perideal_pd_correspondence_model_h
+#define perideal_pd_correspondence_model_h
+
+#include <perideal/materials/material_model.h>
+#include <perideal/materials/material_parameters.h>
+#include <perideal/pd/bond_families.h>
+#include <perideal/pd/node_set.h>
+#include <perideal/pd/pd_parameters.h>
+
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/tensor.h>
+
+#include <memory>
+#include <vector>
+
+namespace perideal
+{
+  namespace PD
+  {
+    /**
+     * The non-ordinary state-based ("correspondence") peridynamic body of
+     * Warren et al. (2009): nodes, bond families, kinematics, the objective
+     * stress update and the force state. The time loop owns the order of
+     * the calls; each equation of the paper is one function here.
+     *
+     * Kinematic fields (displacement, velocity, current position) are
+     * public so that the time integrator and, later, the coupling can
+     * write them; they cover local nodes (owned and ghost).
+     */
+    class CorrespondenceModel
+    {
+    public:
+      CorrespondenceModel(NodeSet                               nodes,
+                          const PDParameters &                  pd_parameters,
+                          const Materials::MaterialParameters & material);
+
+      /**
+       * Shape tensors of all nodes (throws an InputError naming the
+       * horizon if a family does not span 3D), F from the current
+       * displacement, R and V from its polar decomposition, and the force
+       * operators of the current (initial) stress.
+       */
+      void
+      initialize();
+
+      /** Eq. 13: K_i = sum_j mu w V_j xi (x) xi, and its inverse.
+       * Returns false if K_i is singular or too ill-conditioned. */
+      bool
+      compute_shape_tensor(const unsigned int i);
+
+      /** Eq. 14: F and F' of every owned node from positions and
+       * velocities. */
+      void
+      compute_deformation_gradients();
+
+      /**
+       * Eq. 15-27 and the constitutive model: for every owned node, the
+       * velocity gradient L = F' F_mid^-1 at the step midpoint, the
+       * Flanagan-Taylor update of R and V, the unrotated stress update,
+       * the rotation back to the Cauchy stress, P = J sigma F^-T (eq. 32)
+       * and the force operator; also accumulates the stress work.
+       */
+      void
+      update_stresses(const double dt);
+
+      /**
+       * Eq. 10 with eq. 32: the force density
+       * f_i = sum_j (T_i<xi_ij> - T_j<xi_ji>) V_j with
+       * T_i<xi> = mu w [P_i K_i^-1 xi + C_s (c/delta) (Y - F_i xi)].
+       */
+      void
+      compute_force_densities();
+
+      /**
+       * After bonds broke: recompute K of the listed nodes and detach the
+       * nodes whose families no longer span 3D (their remaining bonds
+       * break, which may detach more nodes). Returns the number of newly
+       * detached nodes.
+       */
+      unsigned int
+      update_after_bond_breaking(std::vector<unsigned int> nodes_with_breaks);
+
+      /** Lagrangian strain E = (F^T F - I)/2 of node @p i. */
+      dealii::SymmetricTensor<2, 3>
+      lagrangian_strain(const unsigned int i) const;
+
+      /** Damage phi_i = 1 - sum mu w V / sum w V. */
+      double
+      damage(const unsigned int i) const;
+
+      /** Bond stiffness c = 18 K / (pi delta^4) of the stabilisation. */
+      double
+      bond_stiffness() const
+      {
+        return micromodulus;
+      }
+
+      /**
+       * Stable step bound of Silling & Askari (2005):
+       * min_i sqrt(2 rho / sum_j V_j c / |xi_ij|).
+       */
+      double
+      bond_stiffness_time_step() const;
+
+      const NodeSet &
+      get_nodes() const
+      {
+        return nodes;
+      }
+      BondFamilies &
+      get_bonds()
+      {
+        return bonds;
+      }
+      const BondFamilies &
+      get_bonds() const
+      {
+        return bonds;
+      }
+      double
+      get_horizon() const
+      {
+        return horizon;
+      }
+      double
+      get_density() const
+      {
+        return density;
+      }
+
+      // Kinematic fields, one entry per local node.
+      std::vector<dealii::Tensor<1, 3>> displacement;
+      std::vector<dealii::Tensor<1, 3>> velocity;
+      std::vector<dealii::Point<3>>     current_position;
+      /** Internal force density [N/m^3] of owned nodes. */
+      std::vector<dealii::Tensor<1, 3>> force_density;
+
+      // Per-node correspondence state (owned nodes).
+      std::vector<dealii::Tensor<2, 3>>          shape_tensor_inverse;
+      std::vector<dealii::Tensor<2, 3>>          deformation_gradient;
+      std::vector<dealii::Tensor<2, 3>>          deformation_gradient_rate;
+      std::vector<dealii::Tensor<2, 3>>          rotation;
+      std::vector<dealii::Tensor<2, 3>>          left_stretch;
+      std::vector<Materials::MaterialState>      material_state;
+      std::vector<dealii::SymmetricTensor<2, 3>> cauchy_stress;
+      /** Stress work per unit reference volume [J/m^3]. */
+      std::vector<double> strain_energy_density;
+      std::vector<std::uint8_t> detached;
+
+    private:
+      /** B_i = P_i K_i^-1 - C_s (c/delta) F_i: with it the force of a
+       * bond is mu w V_j [(B_i + B_j) xi + 2 C_s (c/delta) Y]. */
+      void
+      compute_force_operator(const unsigned int i);
+
+      NodeSet      nodes;
+      BondFamilies bonds;
+      double       horizon;
+      double       density;
+      double       micromodulus;
+      /** C_s c / delta. */
+      double stabilization_modulus;
+      double max_condition;
+      std::unique_ptr<Materials::MaterialModel> material;
+      std::vector<dealii::Tensor<2, 3>>         force_operator;
+    };
+  } // namespace PD
+} // namespace perideal
+
+#endif

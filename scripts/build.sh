@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Configures (once) and builds PeriDeal in build/ (Release). Used by run.sh and test.sh.
+set -euo pipefail
+top=$(cd "$(dirname "$0")/.." && pwd)
+bash "$top/scripts/install-dependencies.sh"
+build="$top/build"
+if [[ ! -f "$build/CMakeCache.txt" ]]; then
+  cmake -S "$top" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+fi
+cmake --build "$build" -j "$(nproc)" -- --no-print-directory "$@"

@@ -1,0 +1,265 @@
+#include <perideal/damage/bond_failure.h>
+#include <perideal/io/input_error.h>
+#include <perideal/pd/correspondence_model.h>
+
+#include <deal.II/base/parallel.h>
+#include <deal.II/base/utilities.h>
+
+#include <cmath>
+
+namespace perideal
+{
+  namespace Damage
+  {
+    using dealii::SymmetricTensor;
+
+    double
+    equivalent_strain(const SymmetricTensor<2, 3> &E)
+    {
+      const SymmetricTensor<2, 3> e = dealii::deviator(E);
+      return std::sqrt(2. / 3. * (e * e));
+    }
+
+
+
+    double
+    volumetric_strain(const SymmetricTensor<2, 3> &E, const bool small_strain)
+    {
+      const double I1 = dealii::first_invariant(E);
+      if (small_strain)
+        return I1;
+      return I1 + dealii::second_invariant(E) + dealii::third_invariant(E);
+    }
+
+
+
+    double
+    critical_stretch_from_fracture_energy(const double G_c,
+                                          const double K,
+                                          const double delta)
+    {
+      return std::sqrt(5. * G_c / (9. * K * delta));
+    }
+
+
+
+    std::string
+    BondFailure::criterion_names()
+    {
+      return "equivalent strain, volumetric strain, critical stretch";
+    }
+
+
+
+    void
+    BondFailure::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii::Patterns;
+      prm.enter_subsection("Damage");
+      prm.declare_entry("Failure criteria",
+                        "",
+                        Anything(),
+                        "Comma-separated list of bond failure criteria, any "
+                        "of: " + criterion_names() +
+                          ". A bond breaks when any of them exceeds its "
+                          "critical value. Empty: no failure.");
+      prm.declare_entry("Seed",
+                        "1",
+                        Integer(0),
+                        "Seed of the per-bond critical values.");
+      prm.declare_entry("Minimum fragment size",
+                        "10",
+                        Integer(0),
+                        "A fragment (connected set of nodes joined by intact "
+                        "bonds) is counted if it has more nodes than this.");
+      prm.enter_subsection("Equivalent strain");
+      CriticalValueDistribution::declare_parameters(prm, "0.01");
+      prm.leave_subsection();
+      prm.enter_subsection("Volumetric strain");
+      CriticalValueDistribution::declare_parameters(prm, "0.01");
+      prm.declare_entry("Small strain",
+                        "false",
+                        Bool(),
+                        "Use I1 alone instead of I1 + I2 + I3.");
+      prm.leave_subsection();
+      prm.enter_subsection("Critical stretch");
+      CriticalValueDistribution::declare_parameters(prm, "0.01");
+      prm.declare_entry("Fracture energy",
+                        "0",
+                        Double(0),
+                        "If > 0, the critical stretch (the mean or scale of "
+                        "its distribution) is sqrt(5 G_c / (9 K delta)) "
+                        "[G_c in J/m^2] instead of Critical value.");
+      prm.leave_subsection();
+      prm.leave_subsection();
+    }
+
+
+
+    void
+    BondFailure::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Damage");
+      const std::string list = prm.get("Failure criteria");
+      for (const std::string &name : dealii::Utilities::split_string_list(list))
+        {
+          if (name == "equivalent strain")
+            use_equivalent = true;
+          else if (name == "volumetric strain")
+            use_volumetric = true;
+          else if (name == "critical stretch")
+            use_stretch = true;
+          else if (!name.empty())
+            throw InputError("Damage/Failure criteria",
+                             "unknown criterion '" + name +
+                               "'; allowed: " + criterion_names());
+        }
+      const auto seed       = prm.get_integer("Seed");
+      minimum_fragment_size = prm.get_integer("Minimum fragment size");
+      prm.enter_subsection("Equivalent strain");
+      equivalent.parse_parameters(prm, "Damage/Equivalent strain");
+      prm.leave_subsection();
+      prm.enter_subsection("Volumetric strain");
+      volumetric.parse_parameters(prm, "Damage/Volumetric strain");
+      small_strain = prm.get_bool("Small strain");
+      prm.leave_subsection();
+      prm.enter_subsection("Critical stretch");
+      stretch.parse_parameters(prm, "Damage/Critical stretch");
+      fracture_energy = prm.get_double("Fracture energy");
+      prm.leave_subsection();
+      prm.leave_subsection();
+      equivalent.seed = volumetric.seed = stretch.seed = seed;
+      equivalent.stream = 1;
+      volumetric.stream = 2;
+      stretch.stream    = 3;
+    }
+
+
+
+    void
+    BondFailure::initialize(const PD::CorrespondenceModel &model,
+                            const double                   bulk_modulus)
+    {
+      if (use_stretch && fracture_energy > 0)
+        stretch.mean = critical_stretch_from_fracture_energy(
+          fracture_energy, bulk_modulus, model.get_horizon());
+      const auto &bonds = model.get_bonds();
+      const auto &gid   = model.get_nodes().global_id;
+      auto draw = [&](const CriticalValueDistribution &dist,
+                      std::vector<double> &            values) {
+        values.resize(bonds.n_bonds());
+        for (unsigned int i = 0; i < model.get_nodes().n_owned; ++i)
+          for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+            values[b] = dist.value(gid[i], gid[bonds.neighbor[b]]);
+      };
+      if (use_equivalent)
+        draw(equivalent, equivalent_crit);
+      if (use_volumetric)
+        draw(volumetric, volumetric_crit);
+      if (use_stretch)
+        draw(stretch, stretch_crit);
+    }
+
+
+
+    const std::vector<double> &
+    BondFailure::critical_values(const std::string &criterion) const
+    {
+      if (criterion == "volumetric strain")
+        return volumetric_crit;
+      if (criterion == "critical stretch")
+        return stretch_crit;
+      return equivalent_crit;
+    }
+
+
+
+    unsigned long
+    BondFailure::break_bonds(PD::CorrespondenceModel &model)
+    {
+      if (!active())
+        return 0;
+      auto &             bonds   = model.get_bonds();
+      const auto &       nodes   = model.get_nodes();
+      const unsigned int n_owned = nodes.n_owned;
+      strain.resize(nodes.n_local());
+      node_equivalent_strain.resize(nodes.n_local());
+      lost_bond.assign(n_owned, 0);
+
+      dealii::parallel::apply_to_subranges(
+        0u,
+        n_owned,
+        [&](const unsigned int begin, const unsigned int end) {
+          for (unsigned int i = begin; i < end; ++i)
+            {
+              strain[i]                 = model.lagrangian_strain(i);
+              node_equivalent_strain[i] = equivalent_strain(strain[i]);
+            }
+        },
+        256);
+
+      // The equivalent strain is a norm of the deviator, hence convex:
+      // E_eq((E_i + E_j)/2) <= (E_eq(E_i) + E_eq(E_j))/2, which lets most
+      // bonds be passed over without forming E_b.
+      const double eq_floor = use_equivalent ? equivalent.lower_bound() : 0;
+      const auto & X        = nodes.reference_position;
+      const auto & y        = model.current_position;
+      dealii::parallel::apply_to_subranges(
+        0u,
+        n_owned,
+        [&](const unsigned int begin, const unsigned int end) {
+          for (unsigned int i = begin; i < end; ++i)
+            {
+              if (model.detached[i])
+                continue;
+              for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
+                   ++b)
+                {
+                  if (!bonds.intact[b])
+                    continue;
+                  const unsigned int j      = bonds.neighbor[b];
+                  bool               breaks = false;
+                  if (use_equivalent &&
+                      0.5 * (node_equivalent_strain[i] +
+                             node_equivalent_strain[j]) > eq_floor)
+                    breaks = equivalent_strain(0.5 * (strain[i] + strain[j])) >
+                             equivalent_crit[b];
+                  if (!breaks && use_volumetric)
+                    breaks =
+                      volumetric_strain(0.5 * (strain[i] + strain[j]),
+                                        small_strain) > volumetric_crit[b];
+                  if (!breaks && use_stretch)
+                    {
+                      const double r = X[i].distance(X[j]);
+                      breaks = (y[i].distance(y[j]) - r) / r > stretch_crit[b];
+                    }
+                  if (breaks)
+                    {
+                      // Only this direction: node j decides the reverse
+                      // bond identically (the test is symmetric in i, j).
+                      bonds.intact[b] = 0;
+                      bonds.weight[b] = 0;
+                      lost_bond[i]    = 1;
+                    }
+                }
+            }
+        },
+        256);
+
+      std::vector<unsigned int> changed;
+      for (unsigned int i = 0; i < n_owned; ++i)
+        if (lost_bond[i])
+          changed.push_back(i);
+      if (changed.empty())
+        return 0;
+      model.update_after_bond_breaking(changed);
+
+      unsigned long n_broken_directed = 0;
+      for (unsigned int b = 0; b < bonds.n_bonds(); ++b)
+        n_broken_directed += (bonds.intact[b] == 0);
+      const unsigned long previous = n_broken;
+      n_broken                     = n_broken_directed / 2;
+      return n_broken - previous;
+    }
+  } // namespace Damage
+} // namespace perideal

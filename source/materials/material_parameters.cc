@@ -1,0 +1,114 @@
+#include <perideal/io/input_error.h>
+#include <perideal/materials/linear_elastic.h>
+#include <perideal/materials/material_parameters.h>
+#include <perideal/materials/von_mises_plasticity.h>
+
+#include <cmath>
+
+namespace perideal
+{
+  namespace Materials
+  {
+    void
+    MaterialParameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii::Patterns;
+      prm.enter_subsection("Material");
+      prm.declare_entry("Model",
+                        "elastic",
+                        Selection("elastic|von Mises"),
+                        "elastic: isotropic hypoelastic; von Mises: "
+                        "elastic-plastic with linear isotropic hardening.");
+      prm.declare_entry("Density", "7800", Double(), "Mass density [kg/m^3], > 0.");
+      prm.declare_entry("Young's modulus", "200e9", Double(), "[Pa], > 0.");
+      prm.declare_entry("Poisson's ratio", "0.3", Double(), "In (-1, 0.5).");
+      prm.declare_entry("Yield strength",
+                        "1e300",
+                        Double(),
+                        "Initial yield stress in uniaxial tension [Pa], > 0 "
+                        "(von Mises model only).");
+      prm.declare_entry("Hardening modulus",
+                        "0",
+                        Double(),
+                        "Plastic modulus H [Pa], >= 0: the yield stress grows "
+                        "as Yield strength + H * (equivalent plastic strain); "
+                        "the uniaxial elastic-plastic tangent is E H/(E + H). "
+                        "0 is perfect plasticity.");
+      prm.leave_subsection();
+    }
+
+
+
+    void
+    MaterialParameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Material");
+      model             = prm.get("Model");
+      density           = prm.get_double("Density");
+      youngs_modulus    = prm.get_double("Young's modulus");
+      poissons_ratio    = prm.get_double("Poisson's ratio");
+      yield_strength    = prm.get_double("Yield strength");
+      hardening_modulus = prm.get_double("Hardening modulus");
+      prm.leave_subsection();
+      require(density > 0, "Material/Density", "must be positive");
+      require(youngs_modulus > 0,
+              "Material/Young's modulus",
+              "must be positive");
+      require(poissons_ratio > -1 && poissons_ratio < 0.5,
+              "Material/Poisson's ratio",
+              "must lie in the open interval (-1, 0.5)");
+      require(yield_strength > 0,
+              "Material/Yield strength",
+              "must be positive");
+      require(hardening_modulus >= 0,
+              "Material/Hardening modulus",
+              "must not be negative");
+    }
+
+
+
+    double
+    MaterialParameters::lame_lambda() const
+    {
+      return youngs_modulus * poissons_ratio /
+             ((1 + poissons_ratio) * (1 - 2 * poissons_ratio));
+    }
+
+
+
+    double
+    MaterialParameters::shear_modulus() const
+    {
+      return youngs_modulus / (2 * (1 + poissons_ratio));
+    }
+
+
+
+    double
+    MaterialParameters::bulk_modulus() const
+    {
+      return youngs_modulus / (3 * (1 - 2 * poissons_ratio));
+    }
+
+
+
+    double
+    MaterialParameters::dilatational_wave_speed() const
+    {
+      return std::sqrt((lame_lambda() + 2 * shear_modulus()) / density);
+    }
+
+
+
+    std::unique_ptr<MaterialModel>
+    MaterialParameters::create_model() const
+    {
+      if (model == "von Mises")
+        return std::make_unique<VonMisesPlasticity>(lame_lambda(),
+                                                    shear_modulus(),
+                                                    yield_strength,
+                                                    hardening_modulus);
+      return std::make_unique<LinearElastic>(lame_lambda(), shear_modulus());
+    }
+  } // namespace Materials
+} // namespace perideal

@@ -1,0 +1,103 @@
+#include <perideal/pd/bond_families.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace perideal
+{
+  namespace PD
+  {
+    BondFamilies
+    find_bond_families(const NodeSet &          nodes,
+                       const double             horizon,
+                       const InfluenceFunction &influence)
+    {
+      const unsigned int n_local = nodes.n_local();
+      const auto &       X       = nodes.reference_position;
+
+      // Cell list: bins of one horizon, counting sort of the nodes.
+      dealii::Point<3> lo = X.empty() ? dealii::Point<3>() : X[0];
+      dealii::Point<3> hi = lo;
+      for (const auto &p : X)
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            lo[d] = std::min(lo[d], p[d]);
+            hi[d] = std::max(hi[d], p[d]);
+          }
+      std::array<long, 3> n_bins;
+      for (unsigned int d = 0; d < 3; ++d)
+        n_bins[d] =
+          std::max(1L, static_cast<long>(std::floor((hi[d] - lo[d]) / horizon)) + 1);
+      auto bin_of = [&](const dealii::Point<3> &p, const unsigned int d) {
+        return std::min(n_bins[d] - 1,
+                        static_cast<long>(std::floor((p[d] - lo[d]) / horizon)));
+      };
+      const std::size_t        total_bins = n_bins[0] * n_bins[1] * n_bins[2];
+      std::vector<unsigned int> bin_start(total_bins + 1, 0);
+      std::vector<std::size_t>  node_bin(n_local);
+      for (unsigned int i = 0; i < n_local; ++i)
+        {
+          node_bin[i] = bin_of(X[i], 0) +
+                        n_bins[0] * (bin_of(X[i], 1) + n_bins[1] * bin_of(X[i], 2));
+          ++bin_start[node_bin[i] + 1];
+        }
+      for (std::size_t b = 0; b < total_bins; ++b)
+        bin_start[b + 1] += bin_start[b];
+      std::vector<unsigned int> bin_nodes(n_local);
+      {
+        std::vector<unsigned int> fill(bin_start.begin(), bin_start.end() - 1);
+        for (unsigned int i = 0; i < n_local; ++i)
+          bin_nodes[fill[node_bin[i]]++] = i;
+      }
+
+      BondFamilies bonds;
+      bonds.offset.resize(nodes.n_owned + 1, 0);
+      const double              limit2 = std::pow(horizon * (1 + 1e-10), 2);
+      std::vector<unsigned int> family;
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        {
+          family.clear();
+          const long bx = bin_of(X[i], 0), by = bin_of(X[i], 1),
+                     bz = bin_of(X[i], 2);
+          for (long z = std::max(0L, bz - 1); z <= std::min(n_bins[2] - 1, bz + 1); ++z)
+            for (long y = std::max(0L, by - 1); y <= std::min(n_bins[1] - 1, by + 1); ++y)
+              for (long x = std::max(0L, bx - 1); x <= std::min(n_bins[0] - 1, bx + 1); ++x)
+                {
+                  const std::size_t b = x + n_bins[0] * (y + n_bins[1] * z);
+                  for (unsigned int k = bin_start[b]; k < bin_start[b + 1]; ++k)
+                    {
+                      const unsigned int j = bin_nodes[k];
+                      if (j != i && X[i].distance_square(X[j]) <= limit2)
+                        family.push_back(j);
+                    }
+                }
+          std::sort(family.begin(), family.end());
+          for (const unsigned int j : family)
+            {
+              bonds.neighbor.push_back(j);
+              const double w = influence(X[i].distance(X[j]));
+              bonds.influence_volume.push_back(w * nodes.volume[j]);
+            }
+          bonds.offset[i + 1] = bonds.neighbor.size();
+        }
+      bonds.weight = bonds.influence_volume;
+      bonds.intact.assign(bonds.n_bonds(), 1);
+
+      bonds.reverse.assign(bonds.n_bonds(), static_cast<unsigned int>(-1));
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+          {
+            const unsigned int j = bonds.neighbor[b];
+            if (j >= nodes.n_owned)
+              continue;
+            const auto first = bonds.neighbor.begin() + bonds.offset[j];
+            const auto last  = bonds.neighbor.begin() + bonds.offset[j + 1];
+            const auto it    = std::lower_bound(first, last, i);
+            bonds.reverse[b] = it - bonds.neighbor.begin();
+          }
+      return bonds;
+    }
+  } // namespace PD
+} // namespace perideal

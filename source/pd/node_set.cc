@@ -1,0 +1,107 @@
+#include <perideal/pd/node_set.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace perideal
+{
+  namespace PD
+  {
+    namespace
+    {
+      /** Interleave the low 21 bits of three integers (Morton code). */
+      std::uint64_t
+      morton_code(const std::uint64_t a, const std::uint64_t b, const std::uint64_t c)
+      {
+        auto spread = [](std::uint64_t x) {
+          x &= 0x1fffff;
+          x = (x | x << 32) & 0x1f00000000ffffULL;
+          x = (x | x << 16) & 0x1f0000ff0000ffULL;
+          x = (x | x << 8) & 0x100f00f00f00f00fULL;
+          x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+          x = (x | x << 2) & 0x1249249249249249ULL;
+          return x;
+        };
+        return spread(a) | (spread(b) << 1) | (spread(c) << 2);
+      }
+    } // namespace
+
+
+
+    NodeSet
+    create_nodes(const dealii::Triangulation<3> &tria, const bool reverse_order)
+    {
+      const unsigned int            n = tria.n_active_cells();
+      std::vector<dealii::Point<3>> centre(n);
+      std::vector<double>           measure(n);
+      dealii::Point<3>              lo(std::numeric_limits<double>::max(),
+                          std::numeric_limits<double>::max(),
+                          std::numeric_limits<double>::max());
+      double                        min_volume = std::numeric_limits<double>::max();
+      for (const auto &cell : tria.active_cell_iterators())
+        {
+          const unsigned int c = cell->active_cell_index();
+          centre[c]            = cell->center();
+          measure[c]           = cell->measure();
+          min_volume           = std::min(min_volume, measure[c]);
+          for (unsigned int d = 0; d < 3; ++d)
+            lo[d] = std::min(lo[d], centre[c][d]);
+        }
+
+      NodeSet nodes;
+      nodes.n_owned = n;
+      nodes.spacing = std::cbrt(min_volume);
+
+      std::vector<std::uint64_t> code(n);
+      for (unsigned int c = 0; c < n; ++c)
+        {
+          std::uint64_t k[3];
+          for (unsigned int d = 0; d < 3; ++d)
+            k[d] = static_cast<std::uint64_t>(
+              std::floor((centre[c][d] - lo[d]) / nodes.spacing + 0.5));
+          code[c] = morton_code(k[0], k[1], k[2]);
+        }
+      std::vector<unsigned int> order(n);
+      std::iota(order.begin(), order.end(), 0u);
+      std::stable_sort(order.begin(), order.end(), [&](unsigned a, unsigned b) {
+        return code[a] < code[b];
+      });
+      if (reverse_order)
+        std::reverse(order.begin(), order.end());
+
+      nodes.reference_position.resize(n);
+      nodes.volume.resize(n);
+      nodes.global_id.resize(n);
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          nodes.reference_position[i] = centre[order[i]];
+          nodes.volume[i]             = measure[order[i]];
+          nodes.global_id[i]          = order[i];
+        }
+      return nodes;
+    }
+
+
+
+    std::pair<unsigned int, double>
+    nearest_node(const NodeSet &nodes, const dealii::Point<3> &p)
+    {
+      unsigned int best   = 0;
+      double       best_d = std::numeric_limits<double>::max();
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        {
+          const double d = nodes.reference_position[i].distance_square(p);
+          // Ties go to the smaller global identity: independent of order.
+          if (d < best_d ||
+              (d == best_d && nodes.global_id[i] < nodes.global_id[best]))
+            {
+              best   = i;
+              best_d = d;
+            }
+        }
+      return {best, std::sqrt(best_d)};
+    }
+  } // namespace PD
+} // namespace perideal

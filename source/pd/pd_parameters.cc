@@ -1,0 +1,72 @@
+#include <perideal/io/input_error.h>
+#include <perideal/pd/influence_function.h>
+#include <perideal/pd/pd_parameters.h>
+
+namespace perideal
+{
+  namespace PD
+  {
+    void
+    PDParameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii::Patterns;
+      prm.enter_subsection("Peridynamics");
+      prm.declare_entry("Horizon",
+                        "0",
+                        Double(),
+                        "Horizon delta [m]. 0: Horizon factor times the "
+                        "lattice spacing.");
+      prm.declare_entry("Horizon factor",
+                        "3.015",
+                        Double(),
+                        "m in delta = m dx when Horizon = 0, > 0.");
+      prm.declare_entry("Influence function",
+                        "constant",
+                        Selection(InfluenceFunction::names()),
+                        "w(|xi|): constant 1 (the paper's), conical "
+                        "1 - r/delta, inverse distance delta/r, gaussian "
+                        "exp(-(2r/delta)^2).");
+      prm.declare_entry("Stabilization coefficient",
+                        "0.05",
+                        Double(),
+                        "C_s >= 0 of the zero-energy-mode control T += mu w "
+                        "C_s (c/delta) (Y - F xi) with the bond stiffness "
+                        "c = 18 K/(pi delta^4). It vanishes for affine "
+                        "motion. 0 switches it off.");
+      prm.declare_entry("Maximum shape tensor condition number",
+                        "1e4",
+                        Double(),
+                        "A node whose shape tensor K has a larger condition "
+                        "number (or is singular) is detached once bonds "
+                        "break, and rejected at start-up, > 1.");
+      prm.leave_subsection();
+    }
+
+
+
+    void
+    PDParameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Peridynamics");
+      horizon                   = prm.get_double("Horizon");
+      horizon_factor            = prm.get_double("Horizon factor");
+      influence_function        = prm.get("Influence function");
+      stabilization_coefficient = prm.get_double("Stabilization coefficient");
+      max_shape_tensor_condition =
+        prm.get_double("Maximum shape tensor condition number");
+      prm.leave_subsection();
+      require(horizon >= 0,
+              "Peridynamics/Horizon",
+              "must be positive, or 0 to use Horizon factor");
+      require(horizon_factor > 0,
+              "Peridynamics/Horizon factor",
+              "must be positive");
+      require(stabilization_coefficient >= 0,
+              "Peridynamics/Stabilization coefficient",
+              "must not be negative");
+      require(max_shape_tensor_condition > 1,
+              "Peridynamics/Maximum shape tensor condition number",
+              "must exceed 1");
+    }
+  } // namespace PD
+} // namespace perideal

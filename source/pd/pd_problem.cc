@@ -1,0 +1,477 @@
+#include <perideal/damage/fragments.h>
+#include <perideal/io/input_error.h>
+#include <perideal/pd/pd_problem.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parallel.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace perideal
+{
+  namespace PD
+  {
+    using dealii::Point;
+    using dealii::SymmetricTensor;
+    using dealii::Tensor;
+
+    namespace
+    {
+      Tensor<1, 3>
+      evaluate(const dealii::FunctionParser<3> &f,
+               const Point<3> &                 p,
+               const double                     t)
+      {
+        dealii::FunctionParser<3> &g = const_cast<dealii::FunctionParser<3> &>(f);
+        g.set_time(t);
+        Tensor<1, 3> value;
+        for (unsigned int d = 0; d < 3; ++d)
+          value[d] = g.value(p, d);
+        return value;
+      }
+
+      double
+      von_mises(const SymmetricTensor<2, 3> &sigma)
+      {
+        const SymmetricTensor<2, 3> s = dealii::deviator(sigma);
+        return std::sqrt(1.5 * (s * s));
+      }
+    } // namespace
+
+
+
+    void
+    PeridynamicProblem::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      PDParameters::declare_parameters(prm);
+      Damage::BondFailure::declare_parameters(prm);
+    }
+
+
+
+    PeridynamicProblem::PeridynamicProblem(dealii::ParameterHandler &prm,
+                                           const IO::RunParameters & run,
+                                           dealii::TimerOutput &     timer)
+      : run(run)
+      , timer(timer)
+    {
+      if (dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+        throw std::runtime_error(
+          "Simulation/Model = pd runs on one MPI process in this version of "
+          "PeriDeal (the distributed peridynamic side comes next); start it "
+          "without mpirun or with -np 1.");
+      scene.parse_parameters(prm);
+      material.parse_parameters(prm);
+      pd_parameters.parse_parameters(prm);
+      initial.parse_parameters(prm);
+      failure.parse_parameters(prm);
+      if (material.model == "von Mises")
+        require(material.yield_strength < 1e299,
+                "Material/Yield strength",
+                "must be set for the von Mises model");
+
+      dealii::Triangulation<3> tria;
+      scene.create_triangulation(tria);
+      NodeSet nodes = create_nodes(tria);
+      boundary.parse_parameters(prm, nodes.spacing);
+      model = std::make_unique<CorrespondenceModel>(std::move(nodes),
+                                                    pd_parameters,
+                                                    material);
+      const NodeSet &node_set = model->get_nodes();
+
+      // Node sets of the boundary conditions.
+      prescribed.assign(node_set.n_owned, 0);
+      for (const auto &bc : boundary.conditions)
+        {
+          std::vector<unsigned int> selected;
+          for (unsigned int i = 0; i < node_set.n_owned; ++i)
+            if (bc.region.contains(node_set.reference_position[i]))
+              {
+                selected.push_back(i);
+                for (unsigned int d = 0; d < 3; ++d)
+                  if (bc.components[d])
+                    prescribed[i] |= (1u << d);
+              }
+          require(!selected.empty(),
+                  bc.name + "/Region",
+                  "'" + bc.region.description() +
+                    "' contains no node of the body");
+          bc_nodes.push_back(std::move(selected));
+        }
+
+      for (const Point<3> &p : IO::parse_probe_points(prm))
+        {
+          const auto nearest = nearest_node(node_set, p);
+          if (nearest.second > node_set.spacing)
+            {
+              std::ostringstream msg;
+              msg << "the point (" << p << ") is " << nearest.second
+                  << " m from the nearest node, more than one spacing ("
+                  << node_set.spacing << " m): it lies outside the body";
+              throw InputError("Probes/Points", msg.str());
+            }
+          probe_nodes.push_back(nearest.first);
+        }
+
+      // Shape tensors now, so that a too-small horizon stops here.
+      model->initialize();
+    }
+
+
+
+    std::string
+    PeridynamicProblem::size_summary() const
+    {
+      const NodeSet &    nodes = model->get_nodes();
+      std::ostringstream out;
+      out << "  peridynamic nodes      " << nodes.n_owned << "\n"
+          << "  bonds (directed)       " << model->get_bonds().n_bonds() << " ("
+          << static_cast<double>(model->get_bonds().n_bonds()) /
+               std::max(1u, nodes.n_owned)
+          << " per node)\n"
+          << "  spacing, horizon       " << nodes.spacing << " m, "
+          << model->get_horizon() << " m\n"
+          << "  material               " << material.model << ", E = "
+          << material.youngs_modulus << " Pa, nu = " << material.poissons_ratio
+          << ", rho = " << material.density << " kg/m^3\n"
+          << "  bond failure           "
+          << (failure.active() ? "on" : "off") << "\n";
+      return out.str();
+    }
+
+
+
+    double
+    PeridynamicProblem::stable_time_step(dealii::ConditionalOStream &out) const
+    {
+      const double c0    = material.dilatational_wave_speed();
+      const double paper = model->get_horizon() / c0;
+      const double bond  = model->bond_stiffness_time_step();
+      out << "  stable step, delta/c0  " << paper
+          << " s (Warren et al. 2009; not conservative)\n"
+          << "  stable step, bonds     " << bond
+          << " s (Silling & Askari 2005 bound)\n";
+      return std::min(paper, bond);
+    }
+
+
+
+    void
+    PeridynamicProblem::initialize(const double dt)
+    {
+      const NodeSet &nodes = model->get_nodes();
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        {
+          model->displacement[i] =
+            evaluate(*initial.displacement, nodes.reference_position[i], 0);
+          model->velocity[i] =
+            evaluate(*initial.velocity, nodes.reference_position[i], 0);
+        }
+      for (unsigned int c = 0; c < boundary.conditions.size(); ++c)
+        {
+          const auto &bc = boundary.conditions[c];
+          for (const unsigned int i : bc_nodes[c])
+            {
+              const Tensor<1, 3> g =
+                evaluate(*bc.function, nodes.reference_position[i], 0);
+              for (unsigned int d = 0; d < 3; ++d)
+                if (bc.components[d])
+                  {
+                    if (bc.type == Geometry::BoundaryCondition::Type::displacement)
+                      model->displacement[i][d] = g[d];
+                    else
+                      model->velocity[i][d] = g[d];
+                  }
+            }
+        }
+      for (unsigned int i = 0; i < nodes.n_local(); ++i)
+        model->current_position[i] =
+          nodes.reference_position[i] + model->displacement[i];
+      model->initialize();
+      failure.initialize(*model, material.bulk_modulus());
+      model->compute_force_densities();
+      (void)dt;
+
+      if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+        {
+          probes.open(run.output_directory);
+          statistics.open(run.output_directory);
+          if (run.write_vtu || run.write_hdf5)
+            field_output = std::make_unique<IO::PointOutput>(
+              run.output_directory, "pd_fields", run.write_vtu, run.write_hdf5);
+        }
+    }
+
+
+
+    void
+    PeridynamicProblem::apply_boundary_conditions(const double t, const double dt)
+    {
+      const NodeSet &nodes = model->get_nodes();
+      const double   rho   = model->get_density();
+      for (unsigned int c = 0; c < boundary.conditions.size(); ++c)
+        {
+          const auto &bc = boundary.conditions[c];
+          const bool  is_displacement =
+            bc.type == Geometry::BoundaryCondition::Type::displacement;
+          for (const unsigned int i : bc_nodes[c])
+            {
+              const Point<3> &X = nodes.reference_position[i];
+              // A velocity condition gives the mean velocity over the step,
+              // the one the central difference uses.
+              const Tensor<1, 3> g =
+                evaluate(*bc.function, X, is_displacement ? t : t - 0.5 * dt);
+              for (unsigned int d = 0; d < 3; ++d)
+                if (bc.components[d])
+                  {
+                    const double v_free = model->velocity[i][d];
+                    const double v_new =
+                      is_displacement ?
+                        (g[d] - (model->displacement[i][d] - dt * v_free)) / dt :
+                        g[d];
+                    // Work of the reaction impulse m (v_new - v_free) over
+                    // the step's displacement dt v_new.
+                    work_external += rho * nodes.volume[i] * (v_new - v_free) * v_new;
+                    model->velocity[i][d] = v_new;
+                    model->displacement[i][d] =
+                      is_displacement ? g[d] :
+                                        model->displacement[i][d] - dt * v_free +
+                                          dt * v_new;
+                  }
+            }
+        }
+    }
+
+
+
+    void
+    PeridynamicProblem::advance(const double time, const double dt)
+    {
+      const NodeSet &nodes = model->get_nodes();
+      const double   rho   = model->get_density();
+      const bool     body_force = initial.has_body_force;
+      {
+        dealii::TimerOutput::Scope scope(timer, "pd: time integration");
+        // v^{n+1} = v^n + dt a^n, u^{n+1} = u^n + dt v^{n+1} (eq. 12).
+        dealii::parallel::apply_to_subranges(
+          0u,
+          nodes.n_owned,
+          [&](const unsigned int begin, const unsigned int end) {
+            for (unsigned int i = begin; i < end; ++i)
+              {
+                Tensor<1, 3> a = model->force_density[i] / rho;
+                if (body_force)
+                  a += evaluate(*initial.body_acceleration,
+                                nodes.reference_position[i],
+                                time);
+                model->velocity[i] += dt * a;
+                model->displacement[i] += dt * model->velocity[i];
+              }
+          },
+          1024);
+        if (body_force)
+          for (unsigned int i = 0; i < nodes.n_owned; ++i)
+            work_external +=
+              rho * nodes.volume[i] *
+              (evaluate(*initial.body_acceleration,
+                        nodes.reference_position[i],
+                        time) *
+               model->velocity[i]) *
+              dt;
+        apply_boundary_conditions(time + dt, dt);
+        double vmax = 0;
+        for (unsigned int i = 0; i < nodes.n_owned; ++i)
+          {
+            model->current_position[i] =
+              nodes.reference_position[i] + model->displacement[i];
+            const double s = model->velocity[i].norm_square();
+            vmax = (s > vmax || !std::isfinite(s)) ? s : vmax;
+          }
+        max_speed = std::sqrt(vmax);
+      }
+      compute_forces(dt);
+      ++step_count;
+    }
+
+
+
+    void
+    PeridynamicProblem::compute_forces(const double dt)
+    {
+      {
+        dealii::TimerOutput::Scope scope(timer, "pd: deformation gradients");
+        model->compute_deformation_gradients();
+      }
+      {
+        dealii::TimerOutput::Scope scope(timer, "pd: stress update");
+        model->update_stresses(dt);
+      }
+      if (failure.active())
+        {
+          dealii::TimerOutput::Scope scope(timer, "pd: bond failure");
+          failure.break_bonds(*model);
+        }
+      {
+        dealii::TimerOutput::Scope scope(timer, "pd: force state");
+        model->compute_force_densities();
+      }
+    }
+
+
+
+    TimeIntegration::StabilityReport
+    PeridynamicProblem::check_stability() const
+    {
+      TimeIntegration::StabilityReport report;
+      // No solid under impact moves at ten times its wave speed; an
+      // unstable explicit step gets there within a few dozen steps.
+      const double limit = 10. * material.dilatational_wave_speed();
+      if (std::isfinite(max_speed) && max_speed <= limit)
+        return report;
+      const NodeSet &nodes = model->get_nodes();
+      unsigned int   worst = 0;
+      double         worst_speed = -1;
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        {
+          const double s = model->velocity[i].norm();
+          if (!std::isfinite(s) || s > worst_speed)
+            {
+              worst       = i;
+              worst_speed = s;
+              if (!std::isfinite(s))
+                break;
+            }
+        }
+      std::ostringstream msg;
+      msg << "the speed of node " << nodes.global_id[worst] << " at ("
+          << nodes.reference_position[worst] << ") is " << worst_speed
+          << " m/s" << (std::isfinite(worst_speed) ? ", above ten times the wave speed (" : " (")
+          << limit << " m/s)";
+      report.stable  = false;
+      report.message = msg.str();
+      return report;
+    }
+
+
+
+    IO::ProbeSample
+    PeridynamicProblem::sample(const unsigned int i) const
+    {
+      IO::ProbeSample s;
+      s.position     = model->get_nodes().reference_position[i];
+      s.displacement = model->displacement[i];
+      s.velocity     = model->velocity[i];
+      s.stress       = model->cauchy_stress[i];
+      s.strain       = model->lagrangian_strain(i);
+      s.von_mises    = von_mises(s.stress);
+      s.damage       = model->damage(i);
+      return s;
+    }
+
+
+
+    double
+    PeridynamicProblem::kinetic_energy() const
+    {
+      const NodeSet &nodes = model->get_nodes();
+      double         e     = 0;
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        e += 0.5 * model->get_density() * nodes.volume[i] *
+             model->velocity[i].norm_square();
+      return e;
+    }
+
+
+
+    double
+    PeridynamicProblem::strain_energy() const
+    {
+      const NodeSet &nodes = model->get_nodes();
+      double         e     = 0;
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        e += nodes.volume[i] * model->strain_energy_density[i];
+      return e;
+    }
+
+
+
+    void
+    PeridynamicProblem::write_output(const unsigned int step,
+                                     const double       time,
+                                     const double       dt,
+                                     const double       wall_time)
+    {
+      dealii::TimerOutput::Scope scope(timer, "output");
+      if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
+        return;
+      for (unsigned int p = 0; p < probe_nodes.size(); ++p)
+        probes.write(time, p, sample(probe_nodes[p]));
+
+      const NodeSet &    nodes = model->get_nodes();
+      IO::StatisticsRow row;
+      row.step           = step;
+      row.time           = time;
+      row.time_step      = dt;
+      row.kinetic_energy = kinetic_energy();
+      row.strain_energy  = strain_energy();
+      row.external_work  = work_external;
+      row.max_velocity   = 0;
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        {
+          row.max_velocity = std::max(row.max_velocity, model->velocity[i].norm());
+          row.damaged_nodes += (model->damage(i) > 0);
+        }
+      row.broken_bonds = failure.n_broken_bonds();
+      row.fragments    = Damage::count_fragments(model->get_bonds(),
+                                              nodes.n_owned,
+                                              failure.minimum_fragment_size);
+      row.wall_time = wall_time;
+      statistics.write(row);
+
+      if (field_output && time >= next_field_time - 1e-9 * dt)
+        {
+          write_fields(time);
+          while (next_field_time <= time + 1e-9 * dt)
+            next_field_time += std::max(run.field_output_interval, dt);
+        }
+    }
+
+
+
+    void
+    PeridynamicProblem::write_fields(const double time)
+    {
+      const NodeSet &nodes = model->get_nodes();
+      field_output->begin_frame(
+        std::vector<Point<3>>(nodes.reference_position.begin(),
+                              nodes.reference_position.begin() + nodes.n_owned),
+        {"displacement_x", "displacement_y", "displacement_z",
+         "velocity_x",     "velocity_y",     "velocity_z",
+         "stress_xx",      "stress_yy",      "stress_zz",
+         "stress_xy",      "stress_xz",      "stress_yz",
+         "von_mises",      "strain_xx",      "strain_yy",
+         "strain_zz",      "strain_xy",      "strain_xz",
+         "strain_yz",      "plastic_strain", "damage"});
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        {
+          const IO::ProbeSample s = sample(i);
+          unsigned int          c = 0;
+          for (unsigned int d = 0; d < 3; ++d)
+            field_output->set(i, c++, s.displacement[d]);
+          for (unsigned int d = 0; d < 3; ++d)
+            field_output->set(i, c++, s.velocity[d]);
+          const unsigned int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+          for (const auto &p : pairs)
+            field_output->set(i, c++, s.stress[p[0]][p[1]]);
+          field_output->set(i, c++, s.von_mises);
+          for (const auto &p : pairs)
+            field_output->set(i, c++, s.strain[p[0]][p[1]]);
+          field_output->set(i, c++, model->material_state[i].equivalent_plastic_strain);
+          field_output->set(i, c++, s.damage);
+        }
+      field_output->write_frame(time);
+    }
+  } // namespace PD
+} // namespace perideal

@@ -1,0 +1,25 @@
+# deal.II-style tests: every NAME.cc with NAME.output (unit and application
+# tests writing through deallog) is built and its output compared with
+# numdiff; NAME.mpirun=2.output variants run on two processes.
+set(TEST_LIBRARIES perideal_lib)
+set(TEST_TARGET perideal)
+deal_ii_pickup_tests()
+
+# Bad input: the executable must stop with exit code 1 and a message naming
+# the parameter (see bad_input/README).
+file(GLOB _bad_inputs ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/*.prm)
+foreach(_prm ${_bad_inputs})
+  get_filename_component(_name ${_prm} NAME_WE)
+  add_test(NAME bad_input/${_name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/check.sh
+            $<TARGET_FILE:perideal> ${_prm}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+
+# Formatting: every source file is clang-formatted (deal.II style).
+find_program(CLANG_FORMAT_EXECUTABLE NAMES clang-format-14 clang-format)
+if(CLANG_FORMAT_EXECUTABLE)
+  add_test(NAME style/clang_format
+    COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-format.sh
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endif()

@@ -7,12 +7,17 @@
 
 #include <deal.II/base/logstream.h>
 #include <deal.II/base/multithread_info.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace perideal_tests
 {
@@ -44,6 +49,80 @@ namespace perideal_tests
       dealii::deallog << name << ": FAILED " << detail << std::endl;
     return condition;
   }
+
+  /** Parameters of every model, read from a string in prm format. */
+  inline void
+  parse_from_string(dealii::ParameterHandler &prm, const std::string &text);
+
+  /** Set "Subsection/Sub/Entry" = value. */
+  inline void
+  set_parameter(dealii::ParameterHandler &prm,
+                const std::string &       path,
+                const std::string &       value)
+  {
+    const std::vector<std::string> parts =
+      dealii::Utilities::split_string_list(path, '/');
+    for (unsigned int i = 0; i + 1 < parts.size(); ++i)
+      prm.enter_subsection(parts[i]);
+    prm.set(parts.back(), value);
+    for (unsigned int i = 0; i + 1 < parts.size(); ++i)
+      prm.leave_subsection();
+  }
+
+  /** A CSV file with a header line as one map per row. */
+  inline std::vector<std::map<std::string, double>>
+  read_csv(const std::string &filename)
+  {
+    std::ifstream                               in(filename);
+    std::string                                 line;
+    std::vector<std::map<std::string, double>> rows;
+    if (!std::getline(in, line))
+      return rows;
+    const std::vector<std::string> header =
+      dealii::Utilities::split_string_list(line, ',');
+    while (std::getline(in, line))
+      {
+        const std::vector<std::string> v =
+          dealii::Utilities::split_string_list(line, ',');
+        std::map<std::string, double> row;
+        for (unsigned int c = 0; c < header.size() && c < v.size(); ++c)
+          row[header[c]] = std::stod(v[c]);
+        rows.push_back(row);
+      }
+    return rows;
+  }
+
+  /**
+   * Series solution of the 1D bar of Warren et al. (2009) section 4.2:
+   * fixed at 0, free at l, initial velocity 100 x / l. Returns u and v.
+   */
+  inline std::pair<double, double>
+  bar_series(const double x, const double t, const double c, const double l)
+  {
+    double u = 0, v = 0;
+    for (unsigned int n = 1; n <= 400; ++n)
+      {
+        const double k = (2. * n - 1.) * M_PI;
+        const double a = 1600. * l * std::sin(k / 2.) / (c * k * k * k) *
+                         std::sin(k * x / (2. * l));
+        const double omega = c * k / (2. * l);
+        u += a * std::sin(omega * t);
+        v += a * omega * std::cos(omega * t);
+      }
+    return {u, v};
+  }
 } // namespace perideal_tests
 
 #endif
+
+#include <perideal/io/application.h>
+
+namespace perideal_tests
+{
+  inline void
+  parse_from_string(dealii::ParameterHandler &prm, const std::string &text)
+  {
+    perideal::IO::declare_all_parameters(prm);
+    prm.parse_input_from_string(text);
+  }
+} // namespace perideal_tests

@@ -9,9 +9,9 @@
 
 #include <deal.II/base/tensor.h>
 
-#include <random>
-
 #include "tests.h"
+
+#include <random>
 
 using namespace dealii;
 using namespace perideal;
@@ -43,11 +43,11 @@ main()
       U[a][b] += r(rng);
   // 90 degrees about z.
   Tensor<2, 3> Q;
-  Q[0][1] = -1;
-  Q[1][0] = 1;
-  Q[2][2] = 1;
-  const Tensor<2, 3>  H = Q * U;
-  const Tensor<1, 3>  c({0.1, -0.2, 0.3});
+  Q[0][1]              = -1;
+  Q[1][0]              = 1;
+  Q[2][2]              = 1;
+  const Tensor<2, 3> H = Q * U;
+  const Tensor<1, 3> c({0.1, -0.2, 0.3});
   const PD::NodeSet &nodes = model.get_nodes();
   for (unsigned int i = 0; i < nodes.n_owned; ++i)
     model.current_position[i] = Point<3>(H * nodes.reference_position[i] + c);

@@ -19,16 +19,17 @@ namespace
     Tensor<1, 3> n({0.3, -0.5, 0.8});
     n /= n.norm();
     Tensor<2, 3> N;
-    N[0][1] = -n[2];
-    N[0][2] = n[1];
-    N[1][0] = n[2];
-    N[1][2] = -n[0];
-    N[2][0] = -n[1];
-    N[2][1] = n[0];
+    N[0][1]                  = -n[2];
+    N[0][2]                  = n[1];
+    N[1][0]                  = n[2];
+    N[1][2]                  = -n[0];
+    N[2][0]                  = -n[1];
+    N[2][1]                  = n[0];
     const double       theta = 80. * M_PI / 180. * t;
     const Tensor<2, 3> I     = unit_symmetric_tensor<3>();
-    const Tensor<2, 3> R = I + std::sin(theta) * N + (1 - std::cos(theta)) * N * N;
-    Tensor<2, 3>       A;
+    const Tensor<2, 3> R =
+      I + std::sin(theta) * N + (1 - std::cos(theta)) * N * N;
+    Tensor<2, 3> A;
     A[0][0] = 0.20;
     A[1][1] = -0.10;
     A[2][2] = 0.05;
@@ -45,7 +46,8 @@ namespace
     Materials::polar_decomposition(prescribed_F(0), R, V);
     for (unsigned int n = 0; n < n_steps; ++n)
       {
-        const Tensor<2, 3> F0 = prescribed_F(n * dt), F1 = prescribed_F((n + 1) * dt);
+        const Tensor<2, 3> F0   = prescribed_F(n * dt),
+                           F1   = prescribed_F((n + 1) * dt);
         const Tensor<2, 3> Fdot = (F1 - F0) / dt;
         const Tensor<2, 3> L    = Fdot * invert(0.5 * (F0 + F1));
         Materials::flanagan_taylor_update(L, dt, R, V);
@@ -67,7 +69,9 @@ main()
   perideal_tests::check(e1 / e2 > 3.5 && e1 / e2 < 4.5 && e2 / e3 > 3.5 &&
                           e2 / e3 < 4.5,
                         "error ratio near 4 when dt halves (second order)",
-                        std::to_string(e1 / e2) + " " + std::to_string(e2 / e3));
-  perideal_tests::check(e3 < 1e-3, "rotation error small at 80 steps",
+                        std::to_string(e1 / e2) + " " +
+                          std::to_string(e2 / e3));
+  perideal_tests::check(e3 < 1e-3,
+                        "rotation error small at 80 steps",
                         std::to_string(e3));
 }

@@ -11,9 +11,9 @@
 
 #include <deal.II/base/mpi.h>
 
-#include <random>
-
 #include "tests.h"
+
+#include <random>
 
 using namespace dealii;
 using namespace perideal;
@@ -42,16 +42,16 @@ main(int argc, char **argv)
   )");
   IO::RunParameters run;
   run.parse_parameters(prm);
-  std::ostringstream           sink;
-  ConditionalOStream           quiet(sink, false);
-  TimerOutput                  timer(sink, TimerOutput::never, TimerOutput::wall_times);
-  PD::PeridynamicProblem       problem(prm, run, timer);
-  const double                 dt = 0.5 * problem.stable_time_step(quiet);
+  std::ostringstream sink;
+  ConditionalOStream quiet(sink, false);
+  TimerOutput        timer(sink, TimerOutput::never, TimerOutput::wall_times);
+  PD::PeridynamicProblem problem(prm, run, timer);
+  const double           dt = 0.5 * problem.stable_time_step(quiet);
   problem.initialize(dt);
 
-  PD::CorrespondenceModel &model = problem.get_model();
-  const PD::NodeSet &      nodes = model.get_nodes();
-  std::mt19937             rng(7);
+  PD::CorrespondenceModel         &model = problem.get_model();
+  const PD::NodeSet               &nodes = model.get_nodes();
+  std::mt19937                     rng(7);
   std::normal_distribution<double> r(0., 1.);
   for (unsigned int i = 0; i < nodes.n_owned; ++i)
     for (unsigned int d = 0; d < 3; ++d)
@@ -67,7 +67,8 @@ main(int argc, char **argv)
         l += m * cross_product_3d(Tensor<1, 3>(model.current_position[i]),
                                   model.velocity[i]);
         scale_p += m * model.velocity[i].norm();
-        scale_l += m * model.current_position[i].norm() * model.velocity[i].norm();
+        scale_l +=
+          m * model.current_position[i].norm() * model.velocity[i].norm();
       }
     return std::make_pair(p, l);
   };
@@ -85,8 +86,10 @@ main(int argc, char **argv)
             << ", of angular momentum " << dl << ", max |u|/dx "
             << max_u / nodes.spacing << std::endl;
   perideal_tests::check(max_u > 0.01 * nodes.spacing, "the body deforms");
-  perideal_tests::check(dp < 1e-12, "linear momentum conserved to 1e-12",
+  perideal_tests::check(dp < 1e-12,
+                        "linear momentum conserved to 1e-12",
                         std::to_string(dp));
-  perideal_tests::check(dl < 1e-9, "angular momentum conserved to 1e-9",
+  perideal_tests::check(dl < 1e-9,
+                        "angular momentum conserved to 1e-9",
                         std::to_string(dl));
 }

@@ -88,8 +88,8 @@ main()
     const double ep_err =
       std::abs(state.equivalent_plastic_strain - (expected - sy) / H) /
       ((expected - sy) / H);
-    std::cout << "hardening: sigma_xx error " << err << ", plastic strain error "
-              << ep_err << std::endl;
+    std::cout << "hardening: sigma_xx error " << err
+              << ", plastic strain error " << ep_err << std::endl;
     perideal_tests::check(err < 1e-6,
                           "linear hardening: closed-form uniaxial stress",
                           std::to_string(err));

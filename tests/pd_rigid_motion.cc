@@ -33,8 +33,8 @@ main()
   model.initialize();
   const PD::NodeSet &nodes = model.get_nodes();
 
-  const double       dt = 1e-8, n_steps = 200;
-  Tensor<1, 3>       axis({1., 2., 3.});
+  const double dt = 1e-8, n_steps = 200;
+  Tensor<1, 3> axis({1., 2., 3.});
   axis /= axis.norm();
   Tensor<2, 3> axis_cross;
   axis_cross[0][1] = -axis[2];
@@ -43,24 +43,25 @@ main()
   axis_cross[1][2] = -axis[0];
   axis_cross[2][0] = -axis[1];
   axis_cross[2][1] = axis[0];
-  auto position = [&](const Point<3> &X, const double t) {
+  auto position    = [&](const Point<3> &X, const double t) {
     const double theta = (2. * M_PI / 3.) * t / (n_steps * dt);
     // Rodrigues' rotation formula.
     const Tensor<2, 3> Q = Tensor<2, 3>(unit_symmetric_tensor<3>()) +
                            std::sin(theta) * axis_cross +
                            (1 - std::cos(theta)) * axis_cross * axis_cross;
-    return Point<3>(Q * X + Tensor<1, 3>({0.5, -0.1, 0.2}) * t / (n_steps * dt));
+    return Point<3>(Q * X +
+                    Tensor<1, 3>({0.5, -0.1, 0.2}) * t / (n_steps * dt));
   };
 
-  const double force_scale = material.youngs_modulus * 1e-3 / nodes.spacing;
+  const double force_scale  = material.youngs_modulus * 1e-3 / nodes.spacing;
   const double stress_scale = material.youngs_modulus * 1e-3;
   double       max_force = 0, max_stress = 0;
   for (unsigned int n = 1; n <= n_steps; ++n)
     {
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
-          const Point<3> y = position(nodes.reference_position[i], n * dt);
-          model.velocity[i]         = (y - model.current_position[i]) / dt;
+          const Point<3> y  = position(nodes.reference_position[i], n * dt);
+          model.velocity[i] = (y - model.current_position[i]) / dt;
           model.current_position[i] = y;
         }
       model.compute_deformation_gradients();

@@ -1,23 +1,23 @@
 #ifndef perideal_tests_h
-#define perideal_tests_h
+#  define perideal_tests_h
 
 // The project's small equivalent of deal.II's tests/tests.h (which Debian
 // does not install): deallog goes to the file "output" that the test
 // driver compares with the NAME.output file through numdiff.
 
-#include <deal.II/base/logstream.h>
-#include <deal.II/base/multithread_info.h>
-#include <deal.II/base/parameter_handler.h>
-#include <deal.II/base/utilities.h>
+#  include <deal.II/base/logstream.h>
+#  include <deal.II/base/multithread_info.h>
+#  include <deal.II/base/parameter_handler.h>
+#  include <deal.II/base/utilities.h>
 
-#include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <iomanip>
-#include <map>
-#include <sstream>
-#include <string>
-#include <vector>
+#  include <cmath>
+#  include <cstdlib>
+#  include <fstream>
+#  include <iomanip>
+#  include <map>
+#  include <sstream>
+#  include <string>
+#  include <vector>
 
 namespace perideal_tests
 {
@@ -41,7 +41,9 @@ namespace perideal_tests
   /** Log "name: OK" or "name: FAILED (detail)"; the .output file holds
    * only OK lines, so a failed check fails the comparison. */
   inline bool
-  check(const bool condition, const std::string &name, const std::string &detail = "")
+  check(const bool         condition,
+        const std::string &name,
+        const std::string &detail = "")
   {
     if (condition)
       dealii::deallog << name << ": OK" << std::endl;
@@ -54,11 +56,20 @@ namespace perideal_tests
   inline void
   parse_from_string(dealii::ParameterHandler &prm, const std::string &text);
 
+  /** A double with all its digits, for parameter values. */
+  inline std::string
+  to_string(const double value)
+  {
+    std::ostringstream out;
+    out << std::setprecision(17) << value;
+    return out.str();
+  }
+
   /** Set "Subsection/Sub/Entry" = value. */
   inline void
   set_parameter(dealii::ParameterHandler &prm,
-                const std::string &       path,
-                const std::string &       value)
+                const std::string        &path,
+                const std::string        &value)
   {
     const std::vector<std::string> parts =
       dealii::Utilities::split_string_list(path, '/');
@@ -73,8 +84,8 @@ namespace perideal_tests
   inline std::vector<std::map<std::string, double>>
   read_csv(const std::string &filename)
   {
-    std::ifstream                               in(filename);
-    std::string                                 line;
+    std::ifstream                              in(filename);
+    std::string                                line;
     std::vector<std::map<std::string, double>> rows;
     if (!std::getline(in, line))
       return rows;

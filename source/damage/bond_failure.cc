@@ -60,7 +60,8 @@ namespace perideal
                         "",
                         Anything(),
                         "Comma-separated list of bond failure criteria, any "
-                        "of: " + criterion_names() +
+                        "of: " +
+                          criterion_names() +
                           ". A bond breaks when any of them exceeds its "
                           "critical value. Empty: no failure.");
       prm.declare_entry("Seed",
@@ -129,9 +130,9 @@ namespace perideal
       prm.leave_subsection();
       prm.leave_subsection();
       equivalent.seed = volumetric.seed = stretch.seed = seed;
-      equivalent.stream = 1;
-      volumetric.stream = 2;
-      stretch.stream    = 3;
+      equivalent.stream                                = 1;
+      volumetric.stream                                = 2;
+      stretch.stream                                   = 3;
     }
 
 
@@ -141,12 +142,14 @@ namespace perideal
                             const double                   bulk_modulus)
     {
       if (use_stretch && fracture_energy > 0)
-        stretch.mean = critical_stretch_from_fracture_energy(
-          fracture_energy, bulk_modulus, model.get_horizon());
+        stretch.mean =
+          critical_stretch_from_fracture_energy(fracture_energy,
+                                                bulk_modulus,
+                                                model.get_horizon());
       const auto &bonds = model.get_bonds();
       const auto &gid   = model.get_nodes().global_id;
-      auto draw = [&](const CriticalValueDistribution &dist,
-                      std::vector<double> &            values) {
+      auto        draw  = [&](const CriticalValueDistribution &dist,
+                      std::vector<double>             &values) {
         values.resize(bonds.n_bonds());
         for (unsigned int i = 0; i < model.get_nodes().n_owned; ++i)
           for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
@@ -179,8 +182,8 @@ namespace perideal
     {
       if (!active())
         return 0;
-      auto &             bonds   = model.get_bonds();
-      const auto &       nodes   = model.get_nodes();
+      auto              &bonds   = model.get_bonds();
+      const auto        &nodes   = model.get_nodes();
       const unsigned int n_owned = nodes.n_owned;
       strain.resize(nodes.n_local());
       node_equivalent_strain.resize(nodes.n_local());
@@ -202,8 +205,8 @@ namespace perideal
       // E_eq((E_i + E_j)/2) <= (E_eq(E_i) + E_eq(E_j))/2, which lets most
       // bonds be passed over without forming E_b.
       const double eq_floor = use_equivalent ? equivalent.lower_bound() : 0;
-      const auto & X        = nodes.reference_position;
-      const auto & y        = model.current_position;
+      const auto  &X        = nodes.reference_position;
+      const auto  &y        = model.current_position;
       dealii::parallel::apply_to_subranges(
         0u,
         n_owned,
@@ -219,9 +222,9 @@ namespace perideal
                     continue;
                   const unsigned int j      = bonds.neighbor[b];
                   bool               breaks = false;
-                  if (use_equivalent &&
-                      0.5 * (node_equivalent_strain[i] +
-                             node_equivalent_strain[j]) > eq_floor)
+                  if (use_equivalent && 0.5 * (node_equivalent_strain[i] +
+                                               node_equivalent_strain[j]) >
+                                          eq_floor)
                     breaks = equivalent_strain(0.5 * (strain[i] + strain[j])) >
                              equivalent_crit[b];
                   if (!breaks && use_volumetric)

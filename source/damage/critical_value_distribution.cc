@@ -26,7 +26,7 @@ namespace perideal
     void
     CriticalValueDistribution::declare_parameters(
       dealii::ParameterHandler &prm,
-      const std::string &       default_value)
+      const std::string        &default_value)
     {
       using namespace dealii::Patterns;
       prm.declare_entry("Distribution",
@@ -60,7 +60,7 @@ namespace perideal
 
     void
     CriticalValueDistribution::parse_parameters(dealii::ParameterHandler &prm,
-                                                const std::string &path)
+                                                const std::string        &path)
     {
       kind                     = prm.get("Distribution");
       mean                     = prm.get_double("Critical value");
@@ -104,8 +104,8 @@ namespace perideal
       if (kind == "constant")
         return mean;
       if (kind == "weibull")
-        return mean * std::pow(-std::log(uniform(lo, hi, 0)),
-                               1. / weibull_modulus);
+        return mean *
+               std::pow(-std::log(uniform(lo, hi, 0)), 1. / weibull_modulus);
       // Normal by Box-Muller, drawn again below the truncation.
       for (std::uint64_t k = 0;; k += 2)
         {

@@ -64,12 +64,12 @@ namespace perideal
           if (type != "none")
             {
               BoundaryCondition bc;
-              bc.name = section;
-              bc.type = type == "velocity" ?
-                          BoundaryCondition::Type::velocity :
-                          BoundaryCondition::Type::displacement;
-              const double tol = prm.get_double("Tolerance");
-              bc.region        = Region::parse(prm.get("Region"),
+              bc.name                = section;
+              bc.type                = type == "velocity" ?
+                                         BoundaryCondition::Type::velocity :
+                                         BoundaryCondition::Type::displacement;
+              const double tol       = prm.get_double("Tolerance");
+              bc.region              = Region::parse(prm.get("Region"),
                                         tol > 0 ? tol : 0.5 * spacing,
                                         section + "/Region");
               const std::string comp = prm.get("Components");
@@ -144,12 +144,12 @@ namespace perideal
       for (const std::string &c :
            dealii::Utilities::split_string_list(prm.get("Acceleration"), ';'))
         has_body_force |= (c != "0");
-      body_acceleration = IO::make_function(
-        prm.get("Acceleration"),
-        IO::parse_constants(prm.get("Function constants"),
-                            "Body force/Function constants"),
-        3,
-        "Body force/Acceleration");
+      body_acceleration =
+        IO::make_function(prm.get("Acceleration"),
+                          IO::parse_constants(prm.get("Function constants"),
+                                              "Body force/Function constants"),
+                          3,
+                          "Body force/Acceleration");
       prm.leave_subsection();
     }
   } // namespace Geometry

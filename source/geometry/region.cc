@@ -25,7 +25,7 @@ namespace perideal
       require(space != std::string::npos,
               parameter_name,
               "'" + text + "' is not a region; " + allowed);
-      const std::string kind = text.substr(0, space);
+      const std::string         kind = text.substr(0, space);
       const std::vector<double> v =
         IO::parse_doubles(text.substr(space + 1), parameter_name, 6);
       if (kind == "box")

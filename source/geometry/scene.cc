@@ -3,7 +3,6 @@
 #include <perideal/io/parameter_tools.h>
 
 #include <deal.II/distributed/tria.h>
-
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 
@@ -65,12 +64,12 @@ namespace perideal
     Scene::parse_parameters(dealii::ParameterHandler &prm)
     {
       prm.enter_subsection("Geometry");
-      mesh_source = prm.get("Mesh source");
-      mesh_file   = prm.get("Mesh file");
-      lower_corner =
-        IO::parse_point(prm.get("Box lower corner"), "Geometry/Box lower corner");
-      upper_corner =
-        IO::parse_point(prm.get("Box upper corner"), "Geometry/Box upper corner");
+      mesh_source  = prm.get("Mesh source");
+      mesh_file    = prm.get("Mesh file");
+      lower_corner = IO::parse_point(prm.get("Box lower corner"),
+                                     "Geometry/Box lower corner");
+      upper_corner = IO::parse_point(prm.get("Box upper corner"),
+                                     "Geometry/Box upper corner");
       const std::vector<double> n =
         IO::parse_doubles(prm.get("Subdivisions"), "Geometry/Subdivisions", 3);
       subdivisions.resize(3);
@@ -102,9 +101,9 @@ namespace perideal
 
 
     void
-    Scene::set_box(const dealii::Point<3> &                   lower,
-                   const dealii::Point<3> &                   upper,
-                   const std::vector<unsigned int> &          n,
+    Scene::set_box(const dealii::Point<3>                    &lower,
+                   const dealii::Point<3>                    &upper,
+                   const std::vector<unsigned int>           &n,
                    const std::vector<dealii::BoundingBox<3>> &notch_boxes)
     {
       mesh_source  = "box";

@@ -82,7 +82,7 @@ namespace perideal
 
     void
     read_parameter_file(dealii::ParameterHandler &prm,
-                        const std::string &       filename)
+                        const std::string        &filename)
     {
       {
         std::ifstream in(filename);
@@ -106,7 +106,7 @@ namespace perideal
     int
     run_scene(dealii::ParameterHandler &prm, const std::string &filename)
     {
-      const MPI_Comm              comm = MPI_COMM_WORLD;
+      const MPI_Comm             comm = MPI_COMM_WORLD;
       dealii::ConditionalOStream pcout(
         std::cout, dealii::Utilities::MPI::this_mpi_process(comm) == 0);
 
@@ -169,7 +169,7 @@ namespace perideal
       try
         {
           dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
-          const bool root =
+          const bool                               root =
             dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
 
           std::string filename;
@@ -210,8 +210,7 @@ namespace perideal
           if (print_parameters)
             {
               if (root)
-                prm.print_parameters(std::cout,
-                                     dealii::ParameterHandler::PRM);
+                prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
               return 0;
             }
           if (filename.empty())

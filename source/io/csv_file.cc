@@ -15,8 +15,7 @@ namespace perideal
     {
       out.open(filename, std::ios::out | std::ios::trunc);
       if (!out)
-        throw std::runtime_error("cannot open '" + filename +
-                                 "' for writing");
+        throw std::runtime_error("cannot open '" + filename + "' for writing");
       out << header << '\n' << std::flush;
     }
 
@@ -55,8 +54,8 @@ namespace perideal
           throw std::runtime_error("cannot write '" + tmp + "'");
       }
       if (std::rename(tmp.c_str(), filename.c_str()) != 0)
-        throw std::runtime_error("cannot rename '" + tmp + "' to '" +
-                                 filename + "'");
+        throw std::runtime_error("cannot rename '" + tmp + "' to '" + filename +
+                                 "'");
     }
   } // namespace IO
 } // namespace perideal

@@ -3,7 +3,6 @@
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/utilities.h>
-
 #include <deal.II/lac/vector.h>
 
 #include <cmath>
@@ -36,8 +35,7 @@ namespace perideal
         throw InputError(parameter,
                          "expected " + std::to_string(n_expected) +
                            " numbers separated by '" +
-                           std::string(1, separator) + "', got '" + text +
-                           "'");
+                           std::string(1, separator) + "', got '" + text + "'");
       return values;
     }
 
@@ -88,8 +86,7 @@ namespace perideal
           if (eq == std::string::npos)
             throw InputError(parameter,
                              "'" + entry + "' is not of the form name=value");
-          const std::string name =
-            dealii::Utilities::trim(entry.substr(0, eq));
+          const std::string name = dealii::Utilities::trim(entry.substr(0, eq));
           const std::vector<double> value =
             parse_doubles(entry.substr(eq + 1), parameter, 1);
           constants[name] = value[0];
@@ -100,10 +97,10 @@ namespace perideal
 
 
     std::unique_ptr<dealii::FunctionParser<3>>
-    make_function(const std::string &                  expression,
+    make_function(const std::string                   &expression,
                   const std::map<std::string, double> &constants,
                   const unsigned int                   n_components,
-                  const std::string &                  parameter,
+                  const std::string                   &parameter,
                   const bool                           time_dependent)
     {
       const std::vector<std::string> components =

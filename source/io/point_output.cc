@@ -53,11 +53,11 @@ namespace perideal
 
 
 
-    std::vector<
-      std::tuple<unsigned int,
-                 unsigned int,
-                 std::string,
-                 dealii::DataComponentInterpretation::DataComponentInterpretation>>
+    std::vector<std::tuple<
+      unsigned int,
+      unsigned int,
+      std::string,
+      dealii::DataComponentInterpretation::DataComponentInterpretation>>
     PointOutput::get_nonscalar_data_ranges() const
     {
       std::vector<std::tuple<
@@ -73,11 +73,11 @@ namespace perideal
               names[c + 1] == n.substr(0, n.size() - 2) + "_y" &&
               names[c + 2] == n.substr(0, n.size() - 2) + "_z")
             {
-              ranges.emplace_back(
-                c,
-                c + 2,
-                n.substr(0, n.size() - 2),
-                dealii::DataComponentInterpretation::component_is_part_of_vector);
+              ranges.emplace_back(c,
+                                  c + 2,
+                                  n.substr(0, n.size() - 2),
+                                  dealii::DataComponentInterpretation::
+                                    component_is_part_of_vector);
               c += 2;
             }
         }
@@ -110,7 +110,7 @@ namespace perideal
         }
       if (hdf5)
         {
-          const std::string name = stem + ".h5";
+          const std::string                  name = stem + ".h5";
           dealii::DataOutBase::DataOutFilter filter(
             dealii::DataOutBase::DataOutFilterFlags(false, false));
           write_filtered_data(filter);

@@ -68,9 +68,9 @@ namespace perideal
     RunParameters::parse_parameters(dealii::ParameterHandler &prm)
     {
       prm.enter_subsection("Simulation");
-      model     = prm.get("Model");
-      end_time  = prm.get_double("End time");
-      time_step = prm.get_double("Time step");
+      model                   = prm.get("Model");
+      end_time                = prm.get_double("End time");
+      time_step               = prm.get_double("Time step");
       time_step_safety_factor = prm.get_double("Time step safety factor");
       prm.leave_subsection();
       require(end_time > 0, "Simulation/End time", "must be positive");
@@ -82,14 +82,14 @@ namespace perideal
               "must lie in (0, 1]");
 
       prm.enter_subsection("Output");
-      output_directory     = prm.get("Directory");
-      output_interval      = prm.get_double("Interval");
-      field_output_interval = prm.get_double("Field interval");
-      progress_interval    = prm.get_integer("Progress interval");
-      print_timing_summary = prm.get_bool("Print timing summary");
+      output_directory          = prm.get("Directory");
+      output_interval           = prm.get_double("Interval");
+      field_output_interval     = prm.get_double("Field interval");
+      progress_interval         = prm.get_integer("Progress interval");
+      print_timing_summary      = prm.get_bool("Print timing summary");
       const std::string formats = prm.get("Field formats");
-      write_vtu  = formats.find("vtu") != std::string::npos;
-      write_hdf5 = formats.find("hdf5") != std::string::npos;
+      write_vtu                 = formats.find("vtu") != std::string::npos;
+      write_hdf5                = formats.find("hdf5") != std::string::npos;
       prm.leave_subsection();
       require(!output_directory.empty(),
               "Output/Directory",

@@ -10,9 +10,7 @@ namespace perideal
     using dealii::Tensor;
 
     void
-    polar_decomposition(const Tensor<2, 3> &F,
-                        Tensor<2, 3> &      R,
-                        Tensor<2, 3> &      V)
+    polar_decomposition(const Tensor<2, 3> &F, Tensor<2, 3> &R, Tensor<2, 3> &V)
     {
       Eigen::Matrix3d f;
       for (unsigned int i = 0; i < 3; ++i)
@@ -22,9 +20,9 @@ namespace perideal
       const Eigen::JacobiSVD<Eigen::Matrix3d> svd(f,
                                                   Eigen::ComputeFullU |
                                                     Eigen::ComputeFullV);
-      Eigen::Matrix3d u = svd.matrixU();
-      Eigen::Matrix3d w = svd.matrixV();
-      Eigen::Vector3d s = svd.singularValues();
+      Eigen::Matrix3d                         u = svd.matrixU();
+      Eigen::Matrix3d                         w = svd.matrixV();
+      Eigen::Vector3d                         s = svd.singularValues();
       if ((u * w.transpose()).determinant() < 0)
         {
           u.col(2) *= -1;
@@ -44,8 +42,8 @@ namespace perideal
 
     Tensor<2, 3>
     rotation_rate(const SymmetricTensor<2, 3> &D,
-                  const Tensor<2, 3> &         W,
-                  const Tensor<2, 3> &         V)
+                  const Tensor<2, 3>          &W,
+                  const Tensor<2, 3>          &V)
     {
       // Axial vector of W: W a = w x a.
       const Tensor<1, 3> w({W[2][1], W[0][2], W[1][0]});
@@ -59,9 +57,8 @@ namespace perideal
               sum += V[j][m] * D[m][k];
             VD[j][k] = sum;
           }
-      const Tensor<1, 3> z({VD[1][2] - VD[2][1],
-                            VD[2][0] - VD[0][2],
-                            VD[0][1] - VD[1][0]});
+      const Tensor<1, 3> z(
+        {VD[1][2] - VD[2][1], VD[2][0] - VD[0][2], VD[0][1] - VD[1][0]});
       const Tensor<2, 3> A =
         dealii::trace(V) * dealii::unit_symmetric_tensor<3>() - V;
       const Tensor<1, 3> omega = w + dealii::invert(A) * z;
@@ -89,8 +86,8 @@ namespace perideal
     SymmetricTensor<2, 3>
     flanagan_taylor_update(const Tensor<2, 3> &L,
                            const double        dt,
-                           Tensor<2, 3> &      R,
-                           Tensor<2, 3> &      V)
+                           Tensor<2, 3>       &R,
+                           Tensor<2, 3>       &V)
     {
       const SymmetricTensor<2, 3> D = dealii::symmetrize(L);
       const Tensor<2, 3>          W = 0.5 * (L - dealii::transpose(L));
@@ -108,8 +105,8 @@ namespace perideal
       V = dealii::symmetrize(V);
 
       // Eq. 26: unrotated rate of deformation.
-      return dealii::symmetrize(dealii::transpose(R_half) *
-                                Tensor<2, 3>(D) * R_half);
+      return dealii::symmetrize(dealii::transpose(R_half) * Tensor<2, 3>(D) *
+                                R_half);
     }
   } // namespace Materials
 } // namespace perideal

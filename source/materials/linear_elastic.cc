@@ -17,8 +17,7 @@ namespace perideal
                                  MaterialState &state) const
     {
       state.stress +=
-        dt * (lambda * dealii::trace(d) *
-                dealii::unit_symmetric_tensor<3>() +
+        dt * (lambda * dealii::trace(d) * dealii::unit_symmetric_tensor<3>() +
               2. * mu * d);
     }
   } // namespace Materials

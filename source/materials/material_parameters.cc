@@ -19,7 +19,10 @@ namespace perideal
                         Selection("elastic|von Mises"),
                         "elastic: isotropic hypoelastic; von Mises: "
                         "elastic-plastic with linear isotropic hardening.");
-      prm.declare_entry("Density", "7800", Double(), "Mass density [kg/m^3], > 0.");
+      prm.declare_entry("Density",
+                        "7800",
+                        Double(),
+                        "Mass density [kg/m^3], > 0.");
       prm.declare_entry("Young's modulus", "200e9", Double(), "[Pa], > 0.");
       prm.declare_entry("Poisson's ratio", "0.3", Double(), "In (-1, 0.5).");
       prm.declare_entry("Yield strength",

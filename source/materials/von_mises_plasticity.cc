@@ -25,9 +25,9 @@ namespace perideal
     {
       // Elastic predictor.
       const dealii::SymmetricTensor<2, 3> trial =
-        state.stress + dt * (lambda * dealii::trace(d) *
-                               dealii::unit_symmetric_tensor<3>() +
-                             2. * mu * d);
+        state.stress +
+        dt * (lambda * dealii::trace(d) * dealii::unit_symmetric_tensor<3>() +
+              2. * mu * d);
       const dealii::SymmetricTensor<2, 3> s = dealii::deviator(trial);
       const double q = std::sqrt(1.5 * (s * s)); // von Mises stress
       const double current_yield =
@@ -41,7 +41,7 @@ namespace perideal
       // Radial return: with associated flow the deviator shrinks along
       // itself; the consistency condition is linear for linear hardening.
       const double delta_gamma = f / (3. * mu + hardening_modulus);
-      state.stress = trial - (3. * mu * delta_gamma / q) * s;
+      state.stress             = trial - (3. * mu * delta_gamma / q) * s;
       state.equivalent_plastic_strain += delta_gamma;
     }
   } // namespace Materials

@@ -10,12 +10,12 @@ namespace perideal
   namespace PD
   {
     BondFamilies
-    find_bond_families(const NodeSet &          nodes,
+    find_bond_families(const NodeSet           &nodes,
                        const double             horizon,
                        const InfluenceFunction &influence)
     {
       const unsigned int n_local = nodes.n_local();
-      const auto &       X       = nodes.reference_position;
+      const auto        &X       = nodes.reference_position;
 
       // Cell list: bins of one horizon, counting sort of the nodes.
       dealii::Point<3> lo = X.empty() ? dealii::Point<3>() : X[0];
@@ -28,19 +28,21 @@ namespace perideal
           }
       std::array<long, 3> n_bins;
       for (unsigned int d = 0; d < 3; ++d)
-        n_bins[d] =
-          std::max(1L, static_cast<long>(std::floor((hi[d] - lo[d]) / horizon)) + 1);
+        n_bins[d] = std::max(
+          1L, static_cast<long>(std::floor((hi[d] - lo[d]) / horizon)) + 1);
       auto bin_of = [&](const dealii::Point<3> &p, const unsigned int d) {
         return std::min(n_bins[d] - 1,
-                        static_cast<long>(std::floor((p[d] - lo[d]) / horizon)));
+                        static_cast<long>(
+                          std::floor((p[d] - lo[d]) / horizon)));
       };
-      const std::size_t        total_bins = n_bins[0] * n_bins[1] * n_bins[2];
+      const std::size_t         total_bins = n_bins[0] * n_bins[1] * n_bins[2];
       std::vector<unsigned int> bin_start(total_bins + 1, 0);
       std::vector<std::size_t>  node_bin(n_local);
       for (unsigned int i = 0; i < n_local; ++i)
         {
-          node_bin[i] = bin_of(X[i], 0) +
-                        n_bins[0] * (bin_of(X[i], 1) + n_bins[1] * bin_of(X[i], 2));
+          node_bin[i] =
+            bin_of(X[i], 0) +
+            n_bins[0] * (bin_of(X[i], 1) + n_bins[1] * bin_of(X[i], 2));
           ++bin_start[node_bin[i] + 1];
         }
       for (std::size_t b = 0; b < total_bins; ++b)
@@ -61,9 +63,15 @@ namespace perideal
           family.clear();
           const long bx = bin_of(X[i], 0), by = bin_of(X[i], 1),
                      bz = bin_of(X[i], 2);
-          for (long z = std::max(0L, bz - 1); z <= std::min(n_bins[2] - 1, bz + 1); ++z)
-            for (long y = std::max(0L, by - 1); y <= std::min(n_bins[1] - 1, by + 1); ++y)
-              for (long x = std::max(0L, bx - 1); x <= std::min(n_bins[0] - 1, bx + 1); ++x)
+          for (long z = std::max(0L, bz - 1);
+               z <= std::min(n_bins[2] - 1, bz + 1);
+               ++z)
+            for (long y = std::max(0L, by - 1);
+                 y <= std::min(n_bins[1] - 1, by + 1);
+                 ++y)
+              for (long x = std::max(0L, bx - 1);
+                   x <= std::min(n_bins[0] - 1, bx + 1);
+                   ++x)
                 {
                   const std::size_t b = x + n_bins[0] * (y + n_bins[1] * z);
                   for (unsigned int k = bin_start[b]; k < bin_start[b + 1]; ++k)

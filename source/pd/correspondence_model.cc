@@ -25,22 +25,21 @@ namespace perideal
 
     CorrespondenceModel::CorrespondenceModel(
       NodeSet                              nodes_in,
-      const PDParameters &                 pd,
+      const PDParameters                  &pd,
       const Materials::MaterialParameters &mat)
       : nodes(std::move(nodes_in))
       , horizon(pd.horizon_for_spacing(nodes.spacing))
       , density(mat.density)
-      , micromodulus(18. * mat.bulk_modulus() /
-                     (M_PI * std::pow(horizon, 4)))
+      , micromodulus(18. * mat.bulk_modulus() / (M_PI * std::pow(horizon, 4)))
       , stabilization_modulus(pd.stabilization_coefficient * micromodulus /
                               horizon)
       , max_condition(pd.max_shape_tensor_condition)
       , material(mat.create_model())
     {
-      bonds = find_bond_families(nodes,
-                                 horizon,
-                                 InfluenceFunction(pd.influence_function,
-                                                   horizon));
+      bonds =
+        find_bond_families(nodes,
+                           horizon,
+                           InfluenceFunction(pd.influence_function, horizon));
       const unsigned int n_local = nodes.n_local();
       const unsigned int n_owned = nodes.n_owned;
       displacement.assign(n_local, Tensor<1, 3>());
@@ -65,12 +64,13 @@ namespace perideal
     bool
     CorrespondenceModel::compute_shape_tensor(const unsigned int i)
     {
-      const auto &          X = nodes.reference_position;
+      const auto           &X = nodes.reference_position;
       SymmetricTensor<2, 3> K;
       for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
         {
           const Tensor<1, 3> xi = X[bonds.neighbor[b]] - X[i];
-          K += bonds.weight[b] * dealii::symmetrize(dealii::outer_product(xi, xi));
+          K +=
+            bonds.weight[b] * dealii::symmetrize(dealii::outer_product(xi, xi));
         }
       const std::array<double, 3> lambda = dealii::eigenvalues(K);
       if (!(lambda[2] > 0) || lambda[0] > max_condition * lambda[2])
@@ -88,8 +88,8 @@ namespace perideal
         if (!compute_shape_tensor(i))
           {
             std::ostringstream msg;
-            msg << "the node at (" << nodes.reference_position[i]
-                << ") has " << bonds.offset[i + 1] - bonds.offset[i]
+            msg << "the node at (" << nodes.reference_position[i] << ") has "
+                << bonds.offset[i + 1] - bonds.offset[i]
                 << " bonds that do not span three dimensions (its shape "
                    "tensor is singular or has a condition number above the "
                    "bound). A family needs at least 3 non-coplanar bonds: "
@@ -119,19 +119,19 @@ namespace perideal
     void
     CorrespondenceModel::compute_deformation_gradients()
     {
-      const auto *X     = nodes.reference_position.data();
-      const auto *y     = current_position.data();
-      const auto *v     = velocity.data();
-      const auto *off   = bonds.offset.data();
-      const auto *nb    = bonds.neighbor.data();
-      const auto *wgt   = bonds.weight.data();
-      auto        chunk = [&](const unsigned int begin, const unsigned int end) {
+      const auto *X   = nodes.reference_position.data();
+      const auto *y   = current_position.data();
+      const auto *v   = velocity.data();
+      const auto *off = bonds.offset.data();
+      const auto *nb  = bonds.neighbor.data();
+      const auto *wgt = bonds.weight.data();
+      auto chunk      = [&](const unsigned int begin, const unsigned int end) {
         for (unsigned int i = begin; i < end; ++i)
           {
             if (detached[i])
               continue;
             // N = sum w V Y (x) xi,  N' = sum w V (v_j - v_i) (x) xi
-            double n[9] = {}, nd[9] = {};
+            double       n[9] = {}, nd[9] = {};
             const double xi0 = X[i][0], xi1 = X[i][1], xi2 = X[i][2];
             const double yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
             const double vi0 = v[i][0], vi1 = v[i][1], vi2 = v[i][2];
@@ -176,7 +176,10 @@ namespace perideal
             deformation_gradient_rate[i] = Nd * shape_tensor_inverse[i];
           }
       };
-      dealii::parallel::apply_to_subranges(0u, nodes.n_owned, chunk, grain_size);
+      dealii::parallel::apply_to_subranges(0u,
+                                           nodes.n_owned,
+                                           chunk,
+                                           grain_size);
     }
 
 
@@ -194,7 +197,8 @@ namespace perideal
       const Tensor<2, 3> P = dealii::determinant(F) *
                              Tensor<2, 3>(cauchy_stress[i]) *
                              dealii::transpose(dealii::invert(F));
-      force_operator[i] = P * shape_tensor_inverse[i] - stabilization_modulus * F;
+      force_operator[i] =
+        P * shape_tensor_inverse[i] - stabilization_modulus * F;
     }
 
 
@@ -215,11 +219,8 @@ namespace perideal
             const Tensor<2, 3> L     = Fd * dealii::invert(F_mid);
 
             const SymmetricTensor<2, 3> s_old = material_state[i].stress;
-            const SymmetricTensor<2, 3> d =
-              Materials::flanagan_taylor_update(L,
-                                                dt,
-                                                rotation[i],
-                                                left_stretch[i]);
+            const SymmetricTensor<2, 3> d = Materials::flanagan_taylor_update(
+              L, dt, rotation[i], left_stretch[i]);
             material->update_stress(d, dt, material_state[i]);
             strain_energy_density[i] +=
               dt * dealii::determinant(F_mid) * 0.5 *
@@ -227,12 +228,16 @@ namespace perideal
 
             // Eq. 27: back to the global frame.
             const Tensor<2, 3> &R = rotation[i];
-            cauchy_stress[i] = dealii::symmetrize(
-              R * Tensor<2, 3>(material_state[i].stress) * dealii::transpose(R));
+            cauchy_stress[i] =
+              dealii::symmetrize(R * Tensor<2, 3>(material_state[i].stress) *
+                                 dealii::transpose(R));
             compute_force_operator(i);
           }
       };
-      dealii::parallel::apply_to_subranges(0u, nodes.n_owned, chunk, grain_size);
+      dealii::parallel::apply_to_subranges(0u,
+                                           nodes.n_owned,
+                                           chunk,
+                                           grain_size);
     }
 
 
@@ -240,21 +245,21 @@ namespace perideal
     void
     CorrespondenceModel::compute_force_densities()
     {
-      const auto * X   = nodes.reference_position.data();
-      const auto * y   = current_position.data();
-      const auto * off = bonds.offset.data();
-      const auto * nb  = bonds.neighbor.data();
-      const auto * wgt = bonds.weight.data();
-      const auto * B   = force_operator.data();
+      const auto  *X   = nodes.reference_position.data();
+      const auto  *y   = current_position.data();
+      const auto  *off = bonds.offset.data();
+      const auto  *nb  = bonds.neighbor.data();
+      const auto  *wgt = bonds.weight.data();
+      const auto  *B   = force_operator.data();
       const double g2  = 2. * stabilization_modulus;
-      auto chunk = [&](const unsigned int begin, const unsigned int end) {
+      auto chunk       = [&](const unsigned int begin, const unsigned int end) {
         for (unsigned int i = begin; i < end; ++i)
           {
-            double       f0 = 0, f1 = 0, f2 = 0;
-            const double xi0 = X[i][0], xi1 = X[i][1], xi2 = X[i][2];
-            const double yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
-            const Tensor<2, 3> &Bi = B[i];
-            const double b00 = Bi[0][0], b01 = Bi[0][1], b02 = Bi[0][2],
+            double              f0 = 0, f1 = 0, f2 = 0;
+            const double        xi0 = X[i][0], xi1 = X[i][1], xi2 = X[i][2];
+            const double        yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
+            const Tensor<2, 3> &Bi  = B[i];
+            const double        b00 = Bi[0][0], b01 = Bi[0][1], b02 = Bi[0][2],
                          b10 = Bi[1][0], b11 = Bi[1][1], b12 = Bi[1][2],
                          b20 = Bi[2][0], b21 = Bi[2][1], b22 = Bi[2][2];
             for (unsigned int b = off[i]; b < off[i + 1]; ++b)
@@ -278,7 +283,10 @@ namespace perideal
             force_density[i][2] = f2;
           }
       };
-      dealii::parallel::apply_to_subranges(0u, nodes.n_owned, chunk, grain_size);
+      dealii::parallel::apply_to_subranges(0u,
+                                           nodes.n_owned,
+                                           chunk,
+                                           grain_size);
     }
 
 
@@ -310,8 +318,8 @@ namespace perideal
                 if (bonds.neighbor[b] < nodes.n_owned)
                   queue.push_back(bonds.neighbor[b]);
               }
-          force_operator[i] = Tensor<2, 3>();
-          cauchy_stress[i]  = SymmetricTensor<2, 3>();
+          force_operator[i]        = Tensor<2, 3>();
+          cauchy_stress[i]         = SymmetricTensor<2, 3>();
           material_state[i].stress = SymmetricTensor<2, 3>();
         }
       return n_detached;
@@ -346,8 +354,8 @@ namespace perideal
     double
     CorrespondenceModel::bond_stiffness_time_step() const
     {
-      const auto &X     = nodes.reference_position;
-      double      dt2   = std::numeric_limits<double>::max();
+      const auto &X   = nodes.reference_position;
+      double      dt2 = std::numeric_limits<double>::max();
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
           double sum = 0;

@@ -13,7 +13,9 @@ namespace perideal
     {
       /** Interleave the low 21 bits of three integers (Morton code). */
       std::uint64_t
-      morton_code(const std::uint64_t a, const std::uint64_t b, const std::uint64_t c)
+      morton_code(const std::uint64_t a,
+                  const std::uint64_t b,
+                  const std::uint64_t c)
       {
         auto spread = [](std::uint64_t x) {
           x &= 0x1fffff;
@@ -39,7 +41,7 @@ namespace perideal
       dealii::Point<3>              lo(std::numeric_limits<double>::max(),
                           std::numeric_limits<double>::max(),
                           std::numeric_limits<double>::max());
-      double                        min_volume = std::numeric_limits<double>::max();
+      double min_volume = std::numeric_limits<double>::max();
       for (const auto &cell : tria.active_cell_iterators())
         {
           const unsigned int c = cell->active_cell_index();

@@ -21,10 +21,11 @@ namespace perideal
     {
       Tensor<1, 3>
       evaluate(const dealii::FunctionParser<3> &f,
-               const Point<3> &                 p,
+               const Point<3>                  &p,
                const double                     t)
       {
-        dealii::FunctionParser<3> &g = const_cast<dealii::FunctionParser<3> &>(f);
+        dealii::FunctionParser<3> &g =
+          const_cast<dealii::FunctionParser<3> &>(f);
         g.set_time(t);
         Tensor<1, 3> value;
         for (unsigned int d = 0; d < 3; ++d)
@@ -52,8 +53,8 @@ namespace perideal
 
 
     PeridynamicProblem::PeridynamicProblem(dealii::ParameterHandler &prm,
-                                           const IO::RunParameters & run,
-                                           dealii::TimerOutput &     timer)
+                                           const IO::RunParameters  &run,
+                                           dealii::TimerOutput      &timer)
       : run(run)
       , timer(timer)
     {
@@ -124,7 +125,7 @@ namespace perideal
     std::string
     PeridynamicProblem::size_summary() const
     {
-      const NodeSet &    nodes = model->get_nodes();
+      const NodeSet     &nodes = model->get_nodes();
       std::ostringstream out;
       out << "  peridynamic nodes      " << nodes.n_owned << "\n"
           << "  bonds (directed)       " << model->get_bonds().n_bonds() << " ("
@@ -133,11 +134,12 @@ namespace perideal
           << " per node)\n"
           << "  spacing, horizon       " << nodes.spacing << " m, "
           << model->get_horizon() << " m\n"
-          << "  material               " << material.model << ", E = "
-          << material.youngs_modulus << " Pa, nu = " << material.poissons_ratio
+          << "  material               " << material.model
+          << ", E = " << material.youngs_modulus
+          << " Pa, nu = " << material.poissons_ratio
           << ", rho = " << material.density << " kg/m^3\n"
-          << "  bond failure           "
-          << (failure.active() ? "on" : "off") << "\n";
+          << "  bond failure           " << (failure.active() ? "on" : "off")
+          << "\n";
       return out.str();
     }
 
@@ -179,7 +181,8 @@ namespace perideal
               for (unsigned int d = 0; d < 3; ++d)
                 if (bc.components[d])
                   {
-                    if (bc.type == Geometry::BoundaryCondition::Type::displacement)
+                    if (bc.type ==
+                        Geometry::BoundaryCondition::Type::displacement)
                       model->displacement[i][d] = g[d];
                     else
                       model->velocity[i][d] = g[d];
@@ -207,7 +210,8 @@ namespace perideal
 
 
     void
-    PeridynamicProblem::apply_boundary_conditions(const double t, const double dt)
+    PeridynamicProblem::apply_boundary_conditions(const double t,
+                                                  const double dt)
     {
       const NodeSet &nodes = model->get_nodes();
       const double   rho   = model->get_density();
@@ -229,16 +233,18 @@ namespace perideal
                     const double v_free = model->velocity[i][d];
                     const double v_new =
                       is_displacement ?
-                        (g[d] - (model->displacement[i][d] - dt * v_free)) / dt :
+                        (g[d] - (model->displacement[i][d] - dt * v_free)) /
+                          dt :
                         g[d];
                     // Work of the reaction impulse m (v_new - v_free) over
                     // the step's displacement dt v_new.
-                    work_external += rho * nodes.volume[i] * (v_new - v_free) * v_new;
+                    work_external +=
+                      rho * nodes.volume[i] * (v_new - v_free) * v_new;
                     model->velocity[i][d] = v_new;
                     model->displacement[i][d] =
-                      is_displacement ? g[d] :
-                                        model->displacement[i][d] - dt * v_free +
-                                          dt * v_new;
+                      is_displacement ?
+                        g[d] :
+                        model->displacement[i][d] - dt * v_free + dt * v_new;
                   }
             }
         }
@@ -249,8 +255,8 @@ namespace perideal
     void
     PeridynamicProblem::advance(const double time, const double dt)
     {
-      const NodeSet &nodes = model->get_nodes();
-      const double   rho   = model->get_density();
+      const NodeSet &nodes      = model->get_nodes();
+      const double   rho        = model->get_density();
       const bool     body_force = initial.has_body_force;
       {
         dealii::TimerOutput::Scope scope(timer, "pd: time integration");
@@ -273,13 +279,12 @@ namespace perideal
           1024);
         if (body_force)
           for (unsigned int i = 0; i < nodes.n_owned; ++i)
-            work_external +=
-              rho * nodes.volume[i] *
-              (evaluate(*initial.body_acceleration,
-                        nodes.reference_position[i],
-                        time) *
-               model->velocity[i]) *
-              dt;
+            work_external += rho * nodes.volume[i] *
+                             (evaluate(*initial.body_acceleration,
+                                       nodes.reference_position[i],
+                                       time) *
+                              model->velocity[i]) *
+                             dt;
         apply_boundary_conditions(time + dt, dt);
         double vmax = 0;
         for (unsigned int i = 0; i < nodes.n_owned; ++i)
@@ -287,7 +292,7 @@ namespace perideal
             model->current_position[i] =
               nodes.reference_position[i] + model->displacement[i];
             const double s = model->velocity[i].norm_square();
-            vmax = (s > vmax || !std::isfinite(s)) ? s : vmax;
+            vmax           = (s > vmax || !std::isfinite(s)) ? s : vmax;
           }
         max_speed = std::sqrt(vmax);
       }
@@ -330,8 +335,8 @@ namespace perideal
       const double limit = 10. * material.dilatational_wave_speed();
       if (std::isfinite(max_speed) && max_speed <= limit)
         return report;
-      const NodeSet &nodes = model->get_nodes();
-      unsigned int   worst = 0;
+      const NodeSet &nodes       = model->get_nodes();
+      unsigned int   worst       = 0;
       double         worst_speed = -1;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
@@ -346,8 +351,10 @@ namespace perideal
         }
       std::ostringstream msg;
       msg << "the speed of node " << nodes.global_id[worst] << " at ("
-          << nodes.reference_position[worst] << ") is " << worst_speed
-          << " m/s" << (std::isfinite(worst_speed) ? ", above ten times the wave speed (" : " (")
+          << nodes.reference_position[worst] << ") is " << worst_speed << " m/s"
+          << (std::isfinite(worst_speed) ?
+                ", above ten times the wave speed (" :
+                " (")
           << limit << " m/s)";
       report.stable  = false;
       report.message = msg.str();
@@ -409,7 +416,7 @@ namespace perideal
       for (unsigned int p = 0; p < probe_nodes.size(); ++p)
         probes.write(time, p, sample(probe_nodes[p]));
 
-      const NodeSet &    nodes = model->get_nodes();
+      const NodeSet    &nodes = model->get_nodes();
       IO::StatisticsRow row;
       row.step           = step;
       row.time           = time;
@@ -420,14 +427,15 @@ namespace perideal
       row.max_velocity   = 0;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
-          row.max_velocity = std::max(row.max_velocity, model->velocity[i].norm());
+          row.max_velocity =
+            std::max(row.max_velocity, model->velocity[i].norm());
           row.damaged_nodes += (model->damage(i) > 0);
         }
       row.broken_bonds = failure.n_broken_bonds();
       row.fragments    = Damage::count_fragments(model->get_bonds(),
                                               nodes.n_owned,
                                               failure.minimum_fragment_size);
-      row.wall_time = wall_time;
+      row.wall_time    = wall_time;
       statistics.write(row);
 
       if (field_output && time >= next_field_time - 1e-9 * dt)
@@ -447,13 +455,12 @@ namespace perideal
       field_output->begin_frame(
         std::vector<Point<3>>(nodes.reference_position.begin(),
                               nodes.reference_position.begin() + nodes.n_owned),
-        {"displacement_x", "displacement_y", "displacement_z",
-         "velocity_x",     "velocity_y",     "velocity_z",
-         "stress_xx",      "stress_yy",      "stress_zz",
-         "stress_xy",      "stress_xz",      "stress_yz",
-         "von_mises",      "strain_xx",      "strain_yy",
-         "strain_zz",      "strain_xy",      "strain_xz",
-         "strain_yz",      "plastic_strain", "damage"});
+        {"displacement_x", "displacement_y", "displacement_z", "velocity_x",
+         "velocity_y",     "velocity_z",     "stress_xx",      "stress_yy",
+         "stress_zz",      "stress_xy",      "stress_xz",      "stress_yz",
+         "von_mises",      "strain_xx",      "strain_yy",      "strain_zz",
+         "strain_xy",      "strain_xz",      "strain_yz",      "plastic_strain",
+         "damage"});
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
           const IO::ProbeSample s = sample(i);
@@ -462,13 +469,16 @@ namespace perideal
             field_output->set(i, c++, s.displacement[d]);
           for (unsigned int d = 0; d < 3; ++d)
             field_output->set(i, c++, s.velocity[d]);
-          const unsigned int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+          const unsigned int pairs[6][2] = {
+            {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
           for (const auto &p : pairs)
             field_output->set(i, c++, s.stress[p[0]][p[1]]);
           field_output->set(i, c++, s.von_mises);
           for (const auto &p : pairs)
             field_output->set(i, c++, s.strain[p[0]][p[1]]);
-          field_output->set(i, c++, model->material_state[i].equivalent_plastic_strain);
+          field_output->set(i,
+                            c++,
+                            model->material_state[i].equivalent_plastic_strain);
           field_output->set(i, c++, s.damage);
         }
       field_output->write_frame(time);

@@ -24,15 +24,16 @@ namespace perideal
 
 
     RunSummary
-    run_time_loop(ExplicitProblem &           problem,
-                  const IO::RunParameters &   run,
+    run_time_loop(ExplicitProblem            &problem,
+                  const IO::RunParameters    &run,
                   dealii::ConditionalOStream &pcout)
     {
       RunSummary summary;
 
       const double stable = problem.stable_time_step(pcout);
-      const double dt =
-        run.time_step > 0 ? run.time_step : run.time_step_safety_factor * stable;
+      const double dt     = run.time_step > 0 ?
+                              run.time_step :
+                              run.time_step_safety_factor * stable;
       pcout << "  time step              " << dt << " s ("
             << std::setprecision(3) << 100. * dt / stable
             << std::setprecision(6) << "% of the stable estimate"
@@ -41,10 +42,10 @@ namespace perideal
         pcout << "  warning: the time step exceeds the stable estimate; the "
                  "run will stop if it becomes unstable\n";
 
-      const unsigned int n_steps = static_cast<unsigned int>(
-        std::ceil(run.end_time / dt * (1 - 1e-12)));
-      pcout << "  steps                  " << n_steps << " to t = "
-            << n_steps * dt << " s\n"
+      const unsigned int n_steps =
+        static_cast<unsigned int>(std::ceil(run.end_time / dt * (1 - 1e-12)));
+      pcout << "  steps                  " << n_steps
+            << " to t = " << n_steps * dt << " s\n"
             << std::endl;
       summary.time_step = dt;
 
@@ -60,7 +61,7 @@ namespace perideal
           time = step * dt;
 
           const StabilityReport report = problem.check_stability();
-          const bool output_now = step == n_steps || !report.stable ||
+          const bool output_now        = step == n_steps || !report.stable ||
                                   time >= next_output - 1e-9 * dt;
           if (output_now)
             {
@@ -89,9 +90,9 @@ namespace perideal
             {
               const double elapsed = wall.wall_time();
               const double left    = elapsed / step * (n_steps - step);
-              pcout << "step " << std::setw(7) << step << "  t = "
-                    << std::scientific << std::setprecision(4) << time
-                    << " s  dt = " << std::setprecision(3) << dt
+              pcout << "step " << std::setw(7) << step
+                    << "  t = " << std::scientific << std::setprecision(4)
+                    << time << " s  dt = " << std::setprecision(3) << dt
                     << std::defaultfloat << std::setprecision(6) << " s  "
                     << std::fixed << std::setprecision(1) << std::setw(5)
                     << 100. * step / n_steps << "%" << std::defaultfloat

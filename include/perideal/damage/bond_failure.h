@@ -93,14 +93,14 @@ namespace perideal
       criterion_names();
 
     private:
-      bool use_equivalent = false;
-      bool use_volumetric = false;
-      bool use_stretch    = false;
-      bool small_strain   = false;
-      double fracture_energy = 0;
+      bool                      use_equivalent  = false;
+      bool                      use_volumetric  = false;
+      bool                      use_stretch     = false;
+      bool                      small_strain    = false;
+      double                    fracture_energy = 0;
       CriticalValueDistribution equivalent, volumetric, stretch;
-      std::vector<double> equivalent_crit, volumetric_crit, stretch_crit;
-      unsigned long n_broken = 0;
+      std::vector<double>       equivalent_crit, volumetric_crit, stretch_crit;
+      unsigned long             n_broken = 0;
 
       // Work arrays, one entry per local node.
       std::vector<dealii::SymmetricTensor<2, 3>> strain;

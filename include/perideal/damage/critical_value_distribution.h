@@ -23,7 +23,7 @@ namespace perideal
       /** Declare the distribution entries in the current subsection. */
       static void
       declare_parameters(dealii::ParameterHandler &prm,
-                         const std::string &       default_value);
+                         const std::string        &default_value);
 
       /** Read them; @p path names the subsection in error messages. */
       void
@@ -41,12 +41,12 @@ namespace perideal
       double
       requested_mean() const;
 
-      std::string  kind = "constant";
-      double       mean = 1;
-      double       coefficient_of_variation = 0;
-      double       minimum = 0;
-      double       weibull_modulus = 1;
-      std::uint64_t seed = 1;
+      std::string   kind                     = "constant";
+      double        mean                     = 1;
+      double        coefficient_of_variation = 0;
+      double        minimum                  = 0;
+      double        weibull_modulus          = 1;
+      std::uint64_t seed                     = 1;
       /** Distinguishes the draws of different criteria. */
       std::uint64_t stream = 0;
 

@@ -45,11 +45,11 @@ namespace perideal
         box,
         plane
       };
-      Kind                  kind = Kind::all;
-      dealii::Point<3>      a, b; // box corners, or plane point and normal
-      dealii::Tensor<1, 3>  normal;
-      double                tolerance = 0;
-      std::string           text;
+      Kind                 kind = Kind::all;
+      dealii::Point<3>     a, b; // box corners, or plane point and normal
+      dealii::Tensor<1, 3> normal;
+      double               tolerance = 0;
+      std::string          text;
     };
   } // namespace Geometry
 } // namespace perideal

@@ -4,7 +4,6 @@
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
-
 #include <deal.II/grid/tria.h>
 
 #include <string>
@@ -43,9 +42,9 @@ namespace perideal
 
       /** Set the box directly (used by tests and benchmarks). */
       void
-      set_box(const dealii::Point<3> &             lower,
-              const dealii::Point<3> &             upper,
-              const std::vector<unsigned int> &    subdivisions,
+      set_box(const dealii::Point<3>                    &lower,
+              const dealii::Point<3>                    &upper,
+              const std::vector<unsigned int>           &subdivisions,
               const std::vector<dealii::BoundingBox<3>> &notches = {});
 
       /** Boxes removed from the body. */

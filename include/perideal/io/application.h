@@ -21,7 +21,7 @@ namespace perideal
      */
     void
     read_parameter_file(dealii::ParameterHandler &prm,
-                        const std::string &       filename);
+                        const std::string        &filename);
 
     /**
      * Run the scene described by @p prm (already read from @p filename):

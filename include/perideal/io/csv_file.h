@@ -35,7 +35,8 @@ namespace perideal
       std::ofstream out;
     };
 
-    /** Write @p content to @p filename through a temporary file and a rename. */
+    /** Write @p content to @p filename through a temporary file and a rename.
+     */
     void
     write_file_atomically(const std::string &filename,
                           const std::string &content);

@@ -47,10 +47,10 @@ namespace perideal
      * @p parameter.
      */
     std::unique_ptr<dealii::FunctionParser<3>>
-    make_function(const std::string &                  expression,
+    make_function(const std::string                   &expression,
                   const std::map<std::string, double> &constants,
                   const unsigned int                   n_components,
-                  const std::string &                  parameter,
+                  const std::string                   &parameter,
                   const bool                           time_dependent = true);
   } // namespace IO
 } // namespace perideal

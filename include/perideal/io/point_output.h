@@ -35,7 +35,7 @@ namespace perideal
        */
       void
       begin_frame(const std::vector<dealii::Point<3>> &points,
-                  const std::vector<std::string> &     component_names);
+                  const std::vector<std::string>      &component_names);
 
       /** Set component @p c of point @p i. */
       void
@@ -59,16 +59,16 @@ namespace perideal
       {
         return names;
       }
-      std::vector<
-        std::tuple<unsigned int,
-                   unsigned int,
-                   std::string,
-                   dealii::DataComponentInterpretation::DataComponentInterpretation>>
+      std::vector<std::tuple<
+        unsigned int,
+        unsigned int,
+        std::string,
+        dealii::DataComponentInterpretation::DataComponentInterpretation>>
       get_nonscalar_data_ranges() const override;
 
-      std::string directory, base_name;
-      bool        vtu, hdf5;
-      unsigned int frame = 0;
+      std::string                                   directory, base_name;
+      bool                                          vtu, hdf5;
+      unsigned int                                  frame = 0;
       std::vector<dealii::DataOutBase::Patch<0, 3>> patches;
       std::vector<std::string>                      names;
       std::vector<std::pair<double, std::string>>   vtu_series;

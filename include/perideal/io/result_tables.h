@@ -19,13 +19,13 @@ namespace perideal
     struct ProbeSample
     {
       /** Reference position of the node (PD) or the requested point (FE). */
-      dealii::Point<3>             position;
-      dealii::Tensor<1, 3>         displacement;
-      dealii::Tensor<1, 3>         velocity;
+      dealii::Point<3>              position;
+      dealii::Tensor<1, 3>          displacement;
+      dealii::Tensor<1, 3>          velocity;
       dealii::SymmetricTensor<2, 3> stress; ///< Cauchy stress
       dealii::SymmetricTensor<2, 3> strain; ///< Lagrangian (Green) strain
-      double                       von_mises = 0;
-      double                       damage    = 0;
+      double                        von_mises = 0;
+      double                        damage    = 0;
     };
 
     /** probes.csv: one row per probe and output time. */
@@ -44,17 +44,17 @@ namespace perideal
     /** One row of statistics.csv. */
     struct StatisticsRow
     {
-      unsigned int step           = 0;
-      double       time           = 0;
-      double       time_step      = 0;
-      double       kinetic_energy = 0;
-      double       strain_energy  = 0;
-      double       external_work  = 0;
-      double       max_velocity   = 0;
-      unsigned long broken_bonds  = 0;
-      unsigned long damaged_nodes = 0;
-      unsigned long fragments     = 0;
-      double       wall_time      = 0;
+      unsigned int  step           = 0;
+      double        time           = 0;
+      double        time_step      = 0;
+      double        kinetic_energy = 0;
+      double        strain_energy  = 0;
+      double        external_work  = 0;
+      double        max_velocity   = 0;
+      unsigned long broken_bonds   = 0;
+      unsigned long damaged_nodes  = 0;
+      unsigned long fragments      = 0;
+      double        wall_time      = 0;
     };
 
     /** statistics.csv: one row per output step. */

@@ -35,7 +35,7 @@ namespace perideal
       /** Simulated time between field outputs [s]; 0: every output step. */
       double field_output_interval = 0;
       /** Steps between progress lines on screen; 0 switches them off. */
-      unsigned int progress_interval = 100;
+      unsigned int progress_interval    = 100;
       bool         print_timing_summary = true;
       bool         write_vtu            = true;
       bool         write_hdf5           = true;

@@ -15,8 +15,8 @@ namespace perideal
      */
     void
     polar_decomposition(const dealii::Tensor<2, 3> &F,
-                        dealii::Tensor<2, 3> &      R,
-                        dealii::Tensor<2, 3> &      V);
+                        dealii::Tensor<2, 3>       &R,
+                        dealii::Tensor<2, 3>       &V);
 
     /**
      * Rotation rate Omega = R' R^T of F = V R for the velocity gradient
@@ -27,8 +27,8 @@ namespace perideal
      */
     dealii::Tensor<2, 3>
     rotation_rate(const dealii::SymmetricTensor<2, 3> &D,
-                  const dealii::Tensor<2, 3> &         W,
-                  const dealii::Tensor<2, 3> &         V);
+                  const dealii::Tensor<2, 3>          &W,
+                  const dealii::Tensor<2, 3>          &V);
 
     /**
      * One step of the Flanagan-Taylor objective update (eq. 23-26) for a
@@ -41,8 +41,8 @@ namespace perideal
     dealii::SymmetricTensor<2, 3>
     flanagan_taylor_update(const dealii::Tensor<2, 3> &L,
                            const double                dt,
-                           dealii::Tensor<2, 3> &      R,
-                           dealii::Tensor<2, 3> &      V);
+                           dealii::Tensor<2, 3>       &R,
+                           dealii::Tensor<2, 3>       &V);
 
     /** Cayley rotation (I - h Omega)^-1 (I + h Omega). */
     dealii::Tensor<2, 3>

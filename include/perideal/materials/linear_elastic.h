@@ -19,7 +19,7 @@ namespace perideal
       void
       update_stress(const dealii::SymmetricTensor<2, 3> &d,
                     const double                         dt,
-                    MaterialState &                      state) const override;
+                    MaterialState                       &state) const override;
 
       std::string
       name() const override

@@ -36,7 +36,7 @@ namespace perideal
       virtual void
       update_stress(const dealii::SymmetricTensor<2, 3> &d,
                     const double                         dt,
-                    MaterialState &                      state) const = 0;
+                    MaterialState                       &state) const = 0;
 
       /** Name as written in the parameter file. */
       virtual std::string

@@ -24,12 +24,13 @@ namespace perideal
       parse_parameters(dealii::ParameterHandler &prm);
 
       /** "elastic" or "von Mises". */
-      std::string model = "elastic";
-      double      density         = 7800;  ///< [kg/m^3]
-      double      youngs_modulus  = 200e9; ///< [Pa]
-      double      poissons_ratio  = 0.3;
-      double      yield_strength  = 1e300; ///< initial yield stress [Pa]
-      double      hardening_modulus = 0; ///< d(yield stress)/d(eq. plastic strain) [Pa]
+      std::string model          = "elastic";
+      double      density        = 7800;  ///< [kg/m^3]
+      double      youngs_modulus = 200e9; ///< [Pa]
+      double      poissons_ratio = 0.3;
+      double      yield_strength = 1e300; ///< initial yield stress [Pa]
+      double      hardening_modulus =
+        0; ///< d(yield stress)/d(eq. plastic strain) [Pa]
 
       double
       lame_lambda() const;

@@ -43,8 +43,8 @@ namespace perideal
       void
       break_bond(const unsigned int b)
       {
-        intact[b] = 0;
-        weight[b] = 0;
+        intact[b]            = 0;
+        weight[b]            = 0;
         const unsigned int r = reverse[b];
         if (r != static_cast<unsigned int>(-1))
           {
@@ -59,7 +59,7 @@ namespace perideal
      * list with bins of one horizon: O(N) for a bounded family size.
      */
     BondFamilies
-    find_bond_families(const NodeSet &          nodes,
+    find_bond_families(const NodeSet           &nodes,
                        const double             horizon,
                        const InfluenceFunction &influence);
   } // namespace PD

@@ -30,9 +30,9 @@ namespace perideal
     class CorrespondenceModel
     {
     public:
-      CorrespondenceModel(NodeSet                               nodes,
-                          const PDParameters &                  pd_parameters,
-                          const Materials::MaterialParameters & material);
+      CorrespondenceModel(NodeSet                              nodes,
+                          const PDParameters                  &pd_parameters,
+                          const Materials::MaterialParameters &material);
 
       /**
        * Shape tensors of all nodes (throws an InputError naming the
@@ -144,7 +144,7 @@ namespace perideal
       std::vector<Materials::MaterialState>      material_state;
       std::vector<dealii::SymmetricTensor<2, 3>> cauchy_stress;
       /** Stress work per unit reference volume [J/m^3]. */
-      std::vector<double> strain_energy_density;
+      std::vector<double>       strain_energy_density;
       std::vector<std::uint8_t> detached;
 
     private:
@@ -159,8 +159,8 @@ namespace perideal
       double       density;
       double       micromodulus;
       /** C_s c / delta. */
-      double stabilization_modulus;
-      double max_condition;
+      double                                    stabilization_modulus;
+      double                                    max_condition;
       std::unique_ptr<Materials::MaterialModel> material;
       std::vector<dealii::Tensor<2, 3>>         force_operator;
     };

@@ -16,7 +16,7 @@ namespace perideal
     public:
       /** "constant", "conical" (1 - r/delta), "inverse distance" (delta/r)
        * or "gaussian" (exp(-(2r/delta)^2)). */
-      InfluenceFunction(const std::string &name = "constant",
+      InfluenceFunction(const std::string &name    = "constant",
                         const double       horizon = 1);
 
       double

@@ -2,7 +2,6 @@
 #define perideal_pd_node_set_h
 
 #include <deal.II/base/point.h>
-
 #include <deal.II/grid/tria.h>
 
 #include <cstdint>

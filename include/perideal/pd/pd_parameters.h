@@ -20,7 +20,7 @@ namespace perideal
       /** Absolute horizon [m]; 0 means Horizon factor times the spacing. */
       double horizon = 0;
       /** m in delta = m dx. */
-      double horizon_factor = 3.015;
+      double      horizon_factor     = 3.015;
       std::string influence_function = "constant";
       /**
        * Dimensionless coefficient C_s of the zero-energy-mode control

@@ -40,8 +40,8 @@ namespace perideal
        * errors are raised here, before the first step.
        */
       PeridynamicProblem(dealii::ParameterHandler &prm,
-                         const IO::RunParameters & run,
-                         dealii::TimerOutput &     timer);
+                         const IO::RunParameters  &run,
+                         dealii::TimerOutput      &timer);
 
       std::string
       size_summary() const override;
@@ -98,15 +98,15 @@ namespace perideal
       void
       write_fields(const double time);
 
-      const IO::RunParameters &       run;
-      dealii::TimerOutput &           timer;
-      Geometry::Scene                 scene;
-      Materials::MaterialParameters   material;
-      PDParameters                    pd_parameters;
-      Geometry::InitialConditionParameters initial;
+      const IO::RunParameters              &run;
+      dealii::TimerOutput                  &timer;
+      Geometry::Scene                       scene;
+      Materials::MaterialParameters         material;
+      PDParameters                          pd_parameters;
+      Geometry::InitialConditionParameters  initial;
       Geometry::BoundaryConditionParameters boundary;
-      Damage::BondFailure             failure;
-      std::unique_ptr<CorrespondenceModel> model;
+      Damage::BondFailure                   failure;
+      std::unique_ptr<CorrespondenceModel>  model;
 
       /** Per condition, the owned nodes it acts on. */
       std::vector<std::vector<unsigned int>> bc_nodes;
@@ -114,13 +114,13 @@ namespace perideal
       std::vector<std::uint8_t> prescribed;
       std::vector<unsigned int> probe_nodes;
 
-      double work_external   = 0;
-      double next_field_time = 0;
-      double max_speed     = 0;
-      unsigned int step_count = 0;
+      double       work_external   = 0;
+      double       next_field_time = 0;
+      double       max_speed       = 0;
+      unsigned int step_count      = 0;
 
-      IO::ProbeTable      probes;
-      IO::StatisticsTable statistics;
+      IO::ProbeTable                   probes;
+      IO::StatisticsTable              statistics;
       std::unique_ptr<IO::PointOutput> field_output;
     };
   } // namespace PD

@@ -29,8 +29,8 @@ namespace perideal
      * state it reached).
      */
     RunSummary
-    run_time_loop(ExplicitProblem &           problem,
-                  const IO::RunParameters &   run,
+    run_time_loop(ExplicitProblem            &problem,
+                  const IO::RunParameters    &run,
                   dealii::ConditionalOStream &pcout);
   } // namespace TimeIntegration
 } // namespace perideal

@@ -15,6 +15,11 @@ foreach(_prm ${_bad_inputs})
             $<TARGET_FILE:perideal> ${_prm}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+add_test(NAME bad_input/missing_file
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/check.sh
+          $<TARGET_FILE:perideal> ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/no_such_file.prm
+          "cannot open the parameter file"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # Formatting: every source file is clang-formatted (deal.II style).
 find_program(CLANG_FORMAT_EXECUTABLE NAMES clang-format-14 clang-format)

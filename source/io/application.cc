@@ -103,6 +103,61 @@ namespace perideal
 
 
 
+    namespace
+    {
+      /** Header, problem, output directory and time loop of run_scene(). */
+      int
+      run_problem(dealii::ParameterHandler   &prm,
+                  const std::string          &filename,
+                  const RunParameters        &run,
+                  dealii::TimerOutput        &timer,
+                  dealii::ConditionalOStream &pcout)
+      {
+        const MPI_Comm comm = MPI_COMM_WORLD;
+        pcout << "PeriDeal " << PERIDEAL_VERSION << " (git "
+              << PERIDEAL_GIT_REVISION << ")\n"
+              << "  input                  " << filename << "\n"
+              << "  MPI processes          "
+              << dealii::Utilities::MPI::n_mpi_processes(comm) << "\n"
+              << "  threads per process    "
+              << dealii::MultithreadInfo::n_threads() << "\n"
+              << "  model                  " << run.model << "\n";
+
+        std::unique_ptr<TimeIntegration::ExplicitProblem> problem;
+        {
+          dealii::TimerOutput::Scope scope(timer, "setup");
+          problem = std::make_unique<PD::PeridynamicProblem>(prm, run, timer);
+        }
+        pcout << problem->size_summary();
+
+        // Only a fully checked input gets an output directory.
+        if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+          {
+            std::filesystem::create_directories(run.output_directory);
+            std::filesystem::copy_file(
+              filename,
+              run.output_directory + "/input.prm",
+              std::filesystem::copy_options::overwrite_existing);
+            std::ofstream all(run.output_directory + "/parameters.prm");
+            prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
+          }
+        pcout << "  output directory       " << run.output_directory << "\n";
+
+        const TimeIntegration::RunSummary summary =
+          TimeIntegration::run_time_loop(*problem, run, pcout);
+        if (!summary.stable)
+          {
+            std::cerr << "perideal: " << summary.message << std::endl;
+            return 2;
+          }
+        pcout << "done: " << summary.n_steps << " steps to t = " << summary.time
+              << " s" << std::endl;
+        return 0;
+      }
+    } // namespace
+
+
+
     int
     run_scene(dealii::ParameterHandler &prm, const std::string &filename)
     {
@@ -113,52 +168,30 @@ namespace perideal
       RunParameters run;
       run.parse_parameters(prm);
 
-      dealii::TimerOutput timer(comm,
-                                pcout,
-                                run.print_timing_summary ?
-                                  dealii::TimerOutput::summary :
-                                  dealii::TimerOutput::never,
-                                dealii::TimerOutput::wall_times);
-
-      pcout << "PeriDeal " << PERIDEAL_VERSION << " (git "
-            << PERIDEAL_GIT_REVISION << ")\n"
-            << "  input                  " << filename << "\n"
-            << "  MPI processes          "
-            << dealii::Utilities::MPI::n_mpi_processes(comm) << "\n"
-            << "  threads per process    "
-            << dealii::MultithreadInfo::n_threads() << "\n"
-            << "  model                  " << run.model << "\n";
-
-      std::unique_ptr<TimeIntegration::ExplicitProblem> problem;
+      // Errors are carried out of the timer's scope: a TimerOutput
+      // destroyed during stack unwinding would print a warning.
+      std::exception_ptr error;
+      int                code = 0;
       {
-        dealii::TimerOutput::Scope scope(timer, "setup");
-        problem = std::make_unique<PD::PeridynamicProblem>(prm, run, timer);
+        dealii::TimerOutput timer(comm,
+                                  pcout,
+                                  run.print_timing_summary ?
+                                    dealii::TimerOutput::summary :
+                                    dealii::TimerOutput::never,
+                                  dealii::TimerOutput::wall_times);
+        try
+          {
+            code = run_problem(prm, filename, run, timer, pcout);
+          }
+        catch (...)
+          {
+            error = std::current_exception();
+            timer.disable_output();
+          }
       }
-      pcout << problem->size_summary();
-
-      // Only a fully checked input gets an output directory.
-      if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
-        {
-          std::filesystem::create_directories(run.output_directory);
-          std::filesystem::copy_file(
-            filename,
-            run.output_directory + "/input.prm",
-            std::filesystem::copy_options::overwrite_existing);
-          std::ofstream all(run.output_directory + "/parameters.prm");
-          prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
-        }
-      pcout << "  output directory       " << run.output_directory << "\n";
-
-      const TimeIntegration::RunSummary summary =
-        TimeIntegration::run_time_loop(*problem, run, pcout);
-      if (!summary.stable)
-        {
-          std::cerr << "perideal: " << summary.message << std::endl;
-          return 2;
-        }
-      pcout << "done: " << summary.n_steps << " steps to t = " << summary.time
-            << " s" << std::endl;
-      return 0;
+      if (error)
+        std::rethrow_exception(error);
+      return code;
     }
 
 

@@ -6,6 +6,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <cmath>
+#include <iostream>
 #include <sstream>
 
 namespace perideal
@@ -112,6 +113,10 @@ namespace perideal
                            " components separated by ';', expected " +
                            std::to_string(n_components));
       auto function = std::make_unique<dealii::FunctionParser<3>>(n_components);
+      // deal.II prints muparser's diagnostics to std::cerr before throwing;
+      // the error message below says the same in one line.
+      std::ostringstream muted;
+      std::streambuf    *cerr_buffer = std::cerr.rdbuf(muted.rdbuf());
       try
         {
           function->initialize(time_dependent ? "x,y,z,t" : "x,y,z",
@@ -121,9 +126,11 @@ namespace perideal
           // muparser compiles lazily: evaluate once so that errors show now.
           dealii::Vector<double> value(n_components);
           function->vector_value(dealii::Point<3>(), value);
+          std::cerr.rdbuf(cerr_buffer);
         }
       catch (const dealii::ExceptionBase &e)
         {
+          std::cerr.rdbuf(cerr_buffer);
           std::ostringstream info;
           e.print_info(info);
           throw InputError(parameter,

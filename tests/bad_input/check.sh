@@ -5,7 +5,7 @@
 # was created.
 set -u
 exe="$1"; prm="$2"
-expect=$(sed -n '1s/^# expect: //p' "$prm")
+expect="${3:-$(sed -n '1s/^# expect: //p' "$prm" 2>/dev/null)}"
 [[ -n "$expect" ]] || { echo "$prm: first line must be '# expect: TEXT'"; exit 2; }
 work=$(mktemp -d)
 cd "$work"

@@ -2,6 +2,7 @@
 #include <perideal/materials/flanagan_taylor.h>
 #include <perideal/pd/correspondence_model.h>
 
+#include <deal.II/base/memory_consumption.h>
 #include <deal.II/base/parallel.h>
 
 #include <cmath>
@@ -347,6 +348,34 @@ namespace perideal
           all += bonds.influence_volume[b];
         }
       return all > 0 ? 1. - intact / all : 1.;
+    }
+
+
+
+    std::size_t
+    CorrespondenceModel::memory_consumption() const
+    {
+      using dealii::MemoryConsumption::memory_consumption;
+      return memory_consumption(nodes.reference_position) +
+             memory_consumption(nodes.volume) +
+             memory_consumption(nodes.global_id) +
+             memory_consumption(bonds.offset) +
+             memory_consumption(bonds.neighbor) +
+             memory_consumption(bonds.influence_volume) +
+             memory_consumption(bonds.weight) +
+             memory_consumption(bonds.intact) +
+             memory_consumption(bonds.reverse) +
+             memory_consumption(displacement) + memory_consumption(velocity) +
+             memory_consumption(current_position) +
+             memory_consumption(force_density) +
+             memory_consumption(shape_tensor_inverse) +
+             memory_consumption(deformation_gradient) +
+             memory_consumption(deformation_gradient_rate) +
+             memory_consumption(rotation) + memory_consumption(left_stretch) +
+             material_state.size() * sizeof(Materials::MaterialState) +
+             memory_consumption(cauchy_stress) +
+             memory_consumption(strain_energy_density) +
+             memory_consumption(detached) + memory_consumption(force_operator);
     }
 
 

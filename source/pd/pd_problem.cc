@@ -6,6 +6,7 @@
 #include <deal.II/base/parallel.h>
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
@@ -199,6 +200,7 @@ namespace perideal
 
       if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
         {
+          std::filesystem::create_directories(run.output_directory);
           probes.open(run.output_directory);
           statistics.open(run.output_directory);
           if (run.write_vtu || run.write_hdf5)

@@ -102,6 +102,10 @@ namespace perideal
       double
       bond_stiffness_time_step() const;
 
+      /** Bytes held by the nodes, bonds and per-node state. */
+      std::size_t
+      memory_consumption() const;
+
       const NodeSet &
       get_nodes() const
       {

@@ -1,0 +1,85 @@
+// Throughput of the correspondence core on the paper's 16,770-node notched
+// bar lattice (prm/notched_bar.prm, delta = 3.015 x 2.566 mm): 200 steps
+// with 1 and with 2 threads. Prints directed bonds per second (each i->j
+// entry counts once per step), node-steps per second and peak memory per
+// node. Usage: pd_throughput [file.prm] [steps]
+
+#include <perideal/io/application.h>
+#include <perideal/io/run_parameters.h>
+#include <perideal/pd/pd_problem.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
+#include <deal.II/base/timer.h>
+
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+using namespace dealii;
+using namespace perideal;
+
+namespace
+{
+  /** Peak resident memory of this process [bytes] (VmHWM). */
+  double
+  peak_memory()
+  {
+    std::ifstream in("/proc/self/status");
+    std::string   line;
+    while (std::getline(in, line))
+      if (line.rfind("VmHWM:", 0) == 0)
+        return std::stod(line.substr(6)) * 1024.;
+    return 0;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const std::string                file =
+    argc > 1 ? argv[1] :
+                              std::string(PERIDEAL_SOURCE_DIR) + "/prm/notched_bar.prm";
+  const unsigned int n_steps = argc > 2 ? std::stoi(argv[2]) : 200;
+
+  for (const unsigned int n_threads : {1u, 2u})
+    {
+      MultithreadInfo::set_thread_limit(n_threads);
+      ParameterHandler prm;
+      IO::declare_all_parameters(prm);
+      IO::read_parameter_file(prm, file);
+      prm.enter_subsection("Output");
+      prm.set("Field formats", "none");
+      prm.set("Directory", "benchmark_output");
+      prm.leave_subsection();
+      IO::RunParameters run;
+      run.parse_parameters(prm);
+      std::ostringstream sink;
+      TimerOutput timer(sink, TimerOutput::never, TimerOutput::wall_times);
+      PD::PeridynamicProblem problem(prm, run, timer);
+      const double           dt = run.time_step;
+      problem.initialize(dt);
+
+      Timer clock;
+      for (unsigned int n = 0; n < n_steps; ++n)
+        problem.advance(n * dt, dt);
+      const double seconds = clock.wall_time();
+
+      const auto  &model   = problem.get_model();
+      const double n_nodes = model.get_nodes().n_owned;
+      const double n_bonds = model.get_bonds().n_bonds();
+      std::cout << "threads " << n_threads << ": " << n_nodes << " nodes, "
+                << n_bonds << " directed bonds, " << n_steps << " steps in "
+                << seconds << " s\n"
+                << "  directed bonds per second  "
+                << n_bonds * n_steps / seconds / 1e6 << " million\n"
+                << "  node-steps per second      "
+                << n_nodes * n_steps / seconds / 1e6 << " million\n"
+                << "  broken bonds at the end    "
+                << problem.get_bond_failure().n_broken_bonds() << "\n"
+                << "  peak memory per node       " << peak_memory() / n_nodes
+                << " bytes (process peak " << peak_memory() / 1048576.
+                << " MiB)" << std::endl;
+    }
+}

@@ -1,3 +1,4 @@
+#include <perideal/fem/fe_problem.h>
 #include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/scene.h>
 #include <perideal/io/application.h>
@@ -76,13 +77,14 @@ namespace perideal
       Geometry::BoundaryConditionParameters::declare_parameters(prm);
       declare_probe_parameters(prm);
       PD::PeridynamicProblem::declare_parameters(prm);
+      FEM::FiniteElementProblem::declare_parameters(prm);
     }
 
 
 
     void
     read_parameter_file(dealii::ParameterHandler &prm,
-                        const std::string &       filename)
+                        const std::string        &filename)
     {
       {
         std::ifstream in(filename);
@@ -106,7 +108,7 @@ namespace perideal
     int
     run_scene(dealii::ParameterHandler &prm, const std::string &filename)
     {
-      const MPI_Comm              comm = MPI_COMM_WORLD;
+      const MPI_Comm             comm = MPI_COMM_WORLD;
       dealii::ConditionalOStream pcout(
         std::cout, dealii::Utilities::MPI::this_mpi_process(comm) == 0);
 
@@ -132,7 +134,11 @@ namespace perideal
       std::unique_ptr<TimeIntegration::ExplicitProblem> problem;
       {
         dealii::TimerOutput::Scope scope(timer, "setup");
-        problem = std::make_unique<PD::PeridynamicProblem>(prm, run, timer);
+        if (run.model == "fem")
+          problem =
+            std::make_unique<FEM::FiniteElementProblem>(prm, run, timer, comm);
+        else
+          problem = std::make_unique<PD::PeridynamicProblem>(prm, run, timer);
       }
       pcout << problem->size_summary();
 
@@ -169,7 +175,7 @@ namespace perideal
       try
         {
           dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
-          const bool root =
+          const bool                               root =
             dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
 
           std::string filename;
@@ -210,8 +216,7 @@ namespace perideal
           if (print_parameters)
             {
               if (root)
-                prm.print_parameters(std::cout,
-                                     dealii::ParameterHandler::PRM);
+                prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
               return 0;
             }
           if (filename.empty())

@@ -1,0 +1,87 @@
+#ifndef perideal_fem_fe_parameters_h
+#define perideal_fem_fe_parameters_h
+
+#include <perideal/geometry/region.h>
+
+#include <deal.II/base/bounding_box.h>
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace perideal
+{
+  namespace FEM
+  {
+    /** A prescribed traction (force per reference area) on boundary faces. */
+    struct TractionCondition
+    {
+      /** Faces with this boundary id, or -1 to select faces by region. */
+      int boundary_id = -1;
+      /** Faces whose centre lies in this region (if boundary_id < 0). */
+      Geometry::Region region;
+      /** t(x, y, z, t) [Pa], three components. */
+      std::shared_ptr<dealii::FunctionParser<3>> function;
+      /** The subsection it came from, for messages. */
+      std::string name;
+    };
+
+    /**
+     * The subsection "Finite elements" (discretisation, material law,
+     * refinement, damping, tractions) and the finite element option
+     * "Boundary id" of the shared subsections "Boundary condition N".
+     */
+    struct FEParameters
+    {
+      static constexpr unsigned int max_tractions = 3;
+
+      /** Declare "Finite elements" and "Boundary condition N/Boundary id". */
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+
+      /** Read and check them; errors name the parameter. */
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
+
+      /** Parse the traction functions and regions; @p tolerance [m] widens
+       * the regions. Called once the mesh size is known. */
+      void
+      parse_tractions(dealii::ParameterHandler &prm, const double tolerance);
+
+      /** Polynomial degree p of FE_Q(p) (1 ... 4). */
+      unsigned int degree = 1;
+
+      enum class Law
+      {
+        linear_elastic,
+        st_venant_kirchhoff
+      };
+      /** Small-strain linear elasticity or total-Lagrangian St. Venant-
+       * Kirchhoff (exact under large rotations). */
+      Law law = Law::linear_elastic;
+
+      /** Cells whose centre lies in one of these boxes are refined. */
+      std::vector<dealii::BoundingBox<3>> refinement_boxes;
+      /** How many times the cells in the refinement boxes are refined. */
+      unsigned int box_refinements = 0;
+
+      /** Stiffness-proportional (Rayleigh) damping coefficient beta [s]:
+       * sigma += beta C : sym(grad v). */
+      double stiffness_damping = 0;
+      /** Linear and quadratic bulk viscosity coefficients (von Neumann-
+       * Richtmyer / Wilkins), applied in compression only. */
+      double bulk_viscosity_linear    = 0;
+      double bulk_viscosity_quadratic = 0;
+
+      /** Per "Boundary condition N" that is not "none" (in order), the
+       * boundary id it acts on, or -1 for its Region. */
+      std::vector<int> condition_boundary_ids;
+
+      std::vector<TractionCondition> tractions;
+    };
+  } // namespace FEM
+} // namespace perideal
+
+#endif

@@ -1,0 +1,125 @@
+#ifndef perideal_fem_internal_force_h
+#define perideal_fem_internal_force_h
+
+#include <perideal/fem/fe_parameters.h>
+
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/mapping.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/la_parallel_vector.h>
+
+namespace perideal
+{
+  namespace FEM
+  {
+    using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
+
+    /**
+     * The elastic law of the finite element side, written in terms of the
+     * displacement gradient H = grad_X u (F = I + H): small-strain linear
+     * elasticity or the total-Lagrangian St. Venant-Kirchhoff law. Both
+     * give the first Piola-Kirchhoff stress P that the weak form
+     * integrates, so one cell loop serves both.
+     */
+    class ElasticLaw
+    {
+    public:
+      ElasticLaw(const FEParameters::Law law,
+                 const double            lambda,
+                 const double            mu);
+
+      /** First Piola-Kirchhoff stress (equal to sigma for linear). */
+      dealii::Tensor<2, 3>
+      first_piola(const dealii::Tensor<2, 3> &H) const;
+
+      /** Strain energy per reference volume [J/m^3]. */
+      double
+      energy_density(const dealii::Tensor<2, 3> &H) const;
+
+      /** Cauchy stress sigma = J^-1 F S F^T (linear: the small-strain
+       * stress). */
+      dealii::SymmetricTensor<2, 3>
+      cauchy_stress(const dealii::Tensor<2, 3> &H) const;
+
+      /** C : sym(A): the isotropic elasticity tensor applied to A. */
+      dealii::SymmetricTensor<2, 3>
+      elastic_stress(const dealii::SymmetricTensor<2, 3> &strain) const
+      {
+        return lambda * dealii::trace(strain) *
+                 dealii::unit_symmetric_tensor<3>() +
+               2. * mu * strain;
+      }
+
+      FEParameters::Law
+      get_law() const
+      {
+        return law;
+      }
+
+    private:
+      FEParameters::Law law;
+      double            lambda, mu;
+    };
+
+
+
+    /** Optional viscous damping of the internal force (all off by
+     * default). */
+    struct DampingParameters
+    {
+      double stiffness  = 0; ///< stiffness-proportional beta [s]
+      double linear     = 0; ///< bulk viscosity b1
+      double quadratic  = 0; ///< bulk viscosity b2
+      double density    = 0; ///< [kg/m^3]
+      double wave_speed = 0; ///< dilatational [m/s]
+      bool
+      active() const
+      {
+        return stiffness > 0 || linear > 0 || quadratic > 0;
+      }
+    };
+
+
+
+    /**
+     * The internal force vector f = -int grad(phi_i) : P dV by a loop over
+     * the locally owned cells (no global matrix, no solve), condensed onto
+     * the unconstrained degrees of freedom by the hanging-node constraints.
+     * Optional damping adds a viscous stress from the velocity gradient.
+     */
+    class InternalForce
+    {
+    public:
+      using Damping = DampingParameters;
+
+      InternalForce(const dealii::Mapping<3>                &mapping,
+                    const dealii::DoFHandler<3>             &dof_handler,
+                    const dealii::AffineConstraints<double> &constraints,
+                    const ElasticLaw                        &law,
+                    const Damping &damping = Damping());
+
+      /**
+       * f = internal force at displacement @p u and velocity @p v (both
+       * with ghost values; v is only read if damping is active). @p f must
+       * have the ghost layout of u; it is zeroed, assembled and compressed.
+       */
+      void
+      compute(const VectorType &u, const VectorType &v, VectorType &f) const;
+
+      /** Strain energy int W(grad u) dV over the whole body (collective). */
+      double
+      strain_energy(const VectorType &u) const;
+
+    private:
+      const dealii::Mapping<3>                &mapping;
+      const dealii::DoFHandler<3>             &dof_handler;
+      const dealii::AffineConstraints<double> &constraints;
+      ElasticLaw                               law;
+      Damping                                  damping;
+    };
+  } // namespace FEM
+} // namespace perideal
+
+#endif

@@ -344,7 +344,8 @@ namespace perideal
                 if (cell->is_locally_owned() || cell->is_ghost())
                   for (const unsigned int f : cell->face_indices())
                     if (cell->face(f)->at_boundary() &&
-                        cell->face(f)->boundary_id() == id)
+                        cell->face(f)->boundary_id() ==
+                          static_cast<dealii::types::boundary_id>(id))
                       {
                         cell->get_dof_indices(dofs);
                         for (unsigned int i = 0; i < dofs.size(); ++i)

@@ -1,0 +1,132 @@
+// Energy conservation and the stable step of the finite element side, on a
+// small free bar (6 x 1 x 1 Q2 cells, the middle ones refined once, so
+// hanging nodes take part).
+// - Energy: undamped free vibration from an initial displacement in the
+//   first free-free mode shape for 20,000 steps at 90% of the stable step.
+//   For a linear body the central difference conserves
+//   1/2 v^{n-1/2} M v^{n+1/2} + 1/2 u^n K u^n exactly (the kinetic energy
+//   of statistics.csv is this product), so the total may drift only by
+//   round-off; the St. Venant-Kirchhoff body is conserved to O(dt^2)
+//   (acceptance: within 0.1% of the initial value).
+// - Stability: the central difference is stable iff dt < 2 / omega_max;
+//   the printed estimate is 2 / omega_max from power iteration. 10% above
+//   it the run must stop with the time loop's "unstable" message, 90% of
+//   it must run stably (from a rough initial velocity that excites the
+//   highest mode).
+#include <perideal/time_integration/time_loop.h>
+
+#include <deal.II/base/conditional_ostream.h>
+
+#include "fem_bar_common.h"
+#include "tests.h"
+
+using namespace perideal_tests;
+
+namespace
+{
+  const std::string base =
+    "subsection Simulation\n set Model = fem\n end\n"
+    "subsection Geometry\n set Box lower corner = 0, 0, 0\n"
+    " set Box upper corner = 0.06, 0.01, 0.01\n"
+    " set Subdivisions = 6, 1, 1\nend\n"
+    "subsection Material\n set Density = 2710\n set Young's modulus = 69e9\n"
+    " set Poisson's ratio = 0.33\nend\n"
+    "subsection Finite elements\n set Polynomial degree = 2\n"
+    " set Refinement boxes = 0.02,0,0,0.04,0.01,0.01\n"
+    " set Box refinements = 1\nend\n"
+    "subsection Output\n set Directory = dynamics_output\n"
+    " set Field formats = none\n set Progress interval = 0\n"
+    " set Print timing summary = false\nend\n";
+
+  double
+  energy_drift(const std::string &law)
+  {
+    dealii::ParameterHandler prm;
+    read_parameters(prm,
+                    base +
+                      "subsection Finite elements\n set Material law = " + law +
+                      "\nend\nsubsection Initial conditions\n"
+                      " set Displacement = 1e-5*cos(pi*x/0.06); 0; 0\n"
+                      " set Function constants = pi=3.141592653589793\nend\n");
+    perideal::IO::RunParameters run;
+    run.parse_parameters(prm);
+    std::filesystem::create_directories(run.output_directory);
+    dealii::TimerOutput                 timer(MPI_COMM_WORLD,
+                              std::cout,
+                              dealii::TimerOutput::never,
+                              dealii::TimerOutput::wall_times);
+    perideal::FEM::FiniteElementProblem problem(prm, run, timer);
+    dealii::ConditionalOStream          quiet(std::cout, false);
+    const double dt = 0.9 * problem.stable_time_step(quiet);
+    problem.initialize(dt);
+    const double e0    = problem.kinetic_energy(dt) + problem.strain_energy();
+    double       drift = 0;
+    for (unsigned int step = 1; step <= 20000; ++step)
+      {
+        problem.advance((step - 1) * dt, dt);
+        if (step % 100 == 0)
+          drift = std::max(drift,
+                           std::abs(problem.kinetic_energy(dt) +
+                                    problem.strain_energy() -
+                                    problem.external_work() - e0) /
+                             e0);
+      }
+    std::cout << "energy, " << law << ": 20000 steps of " << dt
+              << " s, largest relative change of the total " << drift
+              << std::endl;
+    return drift;
+  }
+
+  perideal::TimeIntegration::RunSummary
+  run_at(const double fraction, double &stable)
+  {
+    dealii::ParameterHandler prm;
+    read_parameters(prm,
+                    base + "subsection Initial conditions\n"
+                           " set Velocity = sin(3e4*x + 1e4*y); "
+                           "cos(2e4*x*y + 3e4*z); sin(5e4*z*x)\nend\n");
+    perideal::IO::RunParameters run;
+    run.parse_parameters(prm);
+    std::filesystem::create_directories(run.output_directory);
+    dealii::TimerOutput                 timer(MPI_COMM_WORLD,
+                              std::cout,
+                              dealii::TimerOutput::never,
+                              dealii::TimerOutput::wall_times);
+    perideal::FEM::FiniteElementProblem problem(prm, run, timer);
+    dealii::ConditionalOStream          quiet(std::cout, false);
+    stable              = problem.stable_time_step(quiet);
+    run.time_step       = fraction * stable;
+    run.end_time        = 3000 * run.time_step;
+    run.output_interval = 100 * run.time_step;
+    return perideal::TimeIntegration::run_time_loop(problem, run, quiet);
+  }
+} // namespace
+
+
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  initlog();
+
+  check(energy_drift("linear elastic") < 1e-3,
+        "energy: linear, 20000 steps within 0.1%");
+  check(energy_drift("St Venant-Kirchhoff") < 1e-3,
+        "energy: St Venant-Kirchhoff, 20000 steps within 0.1%");
+
+  double     stable = 0;
+  const auto above  = run_at(1.1, stable);
+  std::cout << "stable step " << stable
+            << " s; at 110%: " << (above.stable ? "ran " : "stopped after ")
+            << above.n_steps << " steps: " << above.message << std::endl;
+  check(!above.stable && above.message.find("unstable") != std::string::npos &&
+          above.message.find("time step") != std::string::npos,
+        "110% of the stable step: detected with a message");
+  const auto below = run_at(0.9, stable);
+  std::cout << "at 90%: " << (below.stable ? "ran " : "stopped after ")
+            << below.n_steps << " steps " << below.message << std::endl;
+  check(below.stable && below.n_steps == 3000,
+        "90% of the stable step: 3000 steps stable");
+  return 0;
+}

@@ -184,6 +184,12 @@ namespace perideal
           const std::string prefix = "parameter 'Geometry/Mesh file': ";
           if (text.compare(0, prefix.size(), prefix) == 0)
             text = text.substr(prefix.size());
+          // deal.II's generic I/O explanation says nothing about meshes.
+          const std::size_t io = text.find("An input/output error");
+          if (io != std::string::npos)
+            text = text.substr(0, io) +
+                   "it does not parse in the format its extension names "
+                   "(.msh Gmsh, .inp Abaqus, .ucd, .vtk, ...)";
           throw InputError("Geometry/Mesh file", text);
         }
 

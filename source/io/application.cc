@@ -115,12 +115,14 @@ namespace perideal
       RunParameters run;
       run.parse_parameters(prm);
 
-      dealii::TimerOutput timer(comm,
-                                pcout,
-                                run.print_timing_summary ?
-                                  dealii::TimerOutput::summary :
-                                  dealii::TimerOutput::never,
-                                dealii::TimerOutput::wall_times);
+      auto timer_owner =
+        std::make_unique<dealii::TimerOutput>(comm,
+                                              pcout,
+                                              run.print_timing_summary ?
+                                                dealii::TimerOutput::summary :
+                                                dealii::TimerOutput::never,
+                                              dealii::TimerOutput::wall_times);
+      dealii::TimerOutput &timer = *timer_owner;
 
       pcout << "PeriDeal " << PERIDEAL_VERSION << " (git "
             << PERIDEAL_GIT_REVISION << ")\n"
@@ -132,14 +134,27 @@ namespace perideal
             << "  model                  " << run.model << "\n";
 
       std::unique_ptr<TimeIntegration::ExplicitProblem> problem;
-      {
-        dealii::TimerOutput::Scope scope(timer, "setup");
-        if (run.model == "fem")
-          problem =
-            std::make_unique<FEM::FiniteElementProblem>(prm, run, timer, comm);
-        else
-          problem = std::make_unique<PD::PeridynamicProblem>(prm, run, timer);
-      }
+      try
+        {
+          dealii::TimerOutput::Scope scope(timer, "setup");
+          if (run.model == "fem")
+            problem = std::make_unique<FEM::FiniteElementProblem>(prm,
+                                                                  run,
+                                                                  timer,
+                                                                  comm);
+          else
+            problem = std::make_unique<PD::PeridynamicProblem>(prm, run, timer);
+        }
+      catch (...)
+        {
+          // An input error leaves before any step. Destroy the timer here,
+          // where no exception is in flight: in the unwinding its
+          // destructor would print a multi-line notice to stderr next to
+          // the one-line error.
+          timer_owner->disable_output();
+          timer_owner.reset();
+          throw;
+        }
       pcout << problem->size_summary();
 
       // Only a fully checked input gets an output directory.

@@ -13,6 +13,12 @@
 //   it the run must stop with the time loop's "unstable" message, 90% of
 //   it must run stably (from a rough initial velocity that excites the
 //   highest mode).
+// - Tractions: a free bar pulled by 1 MPa on the face x = 0.06 (boundary
+//   id 1) and by 1 MPa in -x on the face x = 0 (selected by region). For
+//   a linear body with constant loads the central difference conserves
+//   the discrete energy minus the load's work F . u, so kinetic plus
+//   strain energy must equal the external work (to 1e-6 relative here),
+//   and the work must be positive (the loads do stretch the bar).
 #include <perideal/time_integration/time_loop.h>
 
 #include <deal.II/base/conditional_ostream.h>
@@ -114,6 +120,35 @@ main(int argc, char **argv)
         "energy: linear, 20000 steps within 0.1%");
   check(energy_drift("St Venant-Kirchhoff") < 1e-3,
         "energy: St Venant-Kirchhoff, 20000 steps within 0.1%");
+
+  {
+    dealii::ParameterHandler prm;
+    read_parameters(prm,
+                    base + "subsection Finite elements\n"
+                           " subsection Traction 1\n set Boundary id = 1\n"
+                           "  set Function = 1e6; 0; 0\n end\n"
+                           " subsection Traction 2\n"
+                           "  set Region = plane 0,0,0, 1,0,0\n"
+                           "  set Function = -1e6; 0; 0\n end\nend\n");
+    perideal::IO::RunParameters run;
+    run.parse_parameters(prm);
+    dealii::TimerOutput                 timer(MPI_COMM_WORLD,
+                              std::cout,
+                              dealii::TimerOutput::never,
+                              dealii::TimerOutput::wall_times);
+    perideal::FEM::FiniteElementProblem problem(prm, run, timer);
+    dealii::ConditionalOStream          quiet(std::cout, false);
+    const double dt = 0.5 * problem.stable_time_step(quiet);
+    problem.initialize(dt);
+    for (unsigned int step = 1; step <= 2000; ++step)
+      problem.advance((step - 1) * dt, dt);
+    const double energy = problem.kinetic_energy(dt) + problem.strain_energy();
+    const double work   = problem.external_work();
+    std::cout << "tractions: energy " << energy << " J, external work " << work
+              << " J" << std::endl;
+    check(work > 0 && std::abs(energy - work) < 1e-6 * work,
+          "tractions: energy equals the work of the tractions");
+  }
 
   double     stable = 0;
   const auto above  = run_at(1.1, stable);

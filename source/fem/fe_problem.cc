@@ -181,6 +181,12 @@ namespace perideal
           // one line per error.
           std::string text = e.what();
           std::replace(text.begin(), text.end(), '\n', ' ');
+          text.erase(std::unique(text.begin(),
+                                 text.end(),
+                                 [](const char a, const char b) {
+                                   return a == ' ' && b == ' ';
+                                 }),
+                     text.end());
           const std::string prefix = "parameter 'Geometry/Mesh file': ";
           if (text.compare(0, prefix.size(), prefix) == 0)
             text = text.substr(prefix.size());

@@ -1,3 +1,4 @@
+#include <perideal/fem/fe_problem.h>
 #include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/scene.h>
 #include <perideal/io/application.h>
@@ -76,6 +77,7 @@ namespace perideal
       Geometry::BoundaryConditionParameters::declare_parameters(prm);
       declare_probe_parameters(prm);
       PD::PeridynamicProblem::declare_parameters(prm);
+      FEM::FiniteElementProblem::declare_parameters(prm);
     }
 
 
@@ -126,7 +128,13 @@ namespace perideal
         std::unique_ptr<TimeIntegration::ExplicitProblem> problem;
         {
           dealii::TimerOutput::Scope scope(timer, "setup");
-          problem = std::make_unique<PD::PeridynamicProblem>(prm, run, timer);
+          if (run.model == "fem")
+            problem = std::make_unique<FEM::FiniteElementProblem>(prm,
+                                                                  run,
+                                                                  timer,
+                                                                  comm);
+          else
+            problem = std::make_unique<PD::PeridynamicProblem>(prm, run, timer);
         }
         pcout << problem->size_summary();
 

@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev       # small dense algebra (polar decomposition, eigenvalues)
   numdiff             # numeric comparison of test output
   openmpi-bin         # mpirun for the MPI tests
-  python3 python3-matplotlib python3-numpy  # plots in scripts/
+  python3 python3-matplotlib python3-numpy python3-h5py  # plots in scripts/
   clang-format        # source formatting check
 )
 

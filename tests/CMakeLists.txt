@@ -21,6 +21,14 @@ add_test(NAME bad_input/missing_file
           "cannot open the parameter file"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
+# Command line: help, unknown option, printed parameters, instability.
+foreach(_case help unknown_option print_parameters unstable)
+  add_test(NAME cli/${_case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check.sh
+            $<TARGET_FILE:perideal> ${_case} ${CMAKE_CURRENT_SOURCE_DIR}/cli
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+
 # Formatting: every source file is clang-formatted (deal.II style).
 find_program(CLANG_FORMAT_EXECUTABLE NAMES clang-format-14 clang-format)
 if(CLANG_FORMAT_EXECUTABLE)

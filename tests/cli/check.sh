@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Command-line behaviour of perideal (see README in this folder).
+# Usage: check.sh PERIDEAL CASE PRM_DIR
+set -u
+exe="$1"; case="$2"; prm_dir="$3"
+work=$(mktemp -d); cd "$work"
+fail() { echo "FAILED: $*"; echo "--- stdout:"; cat stdout 2>/dev/null | tail -20; echo "--- stderr:"; cat stderr 2>/dev/null; cd /; rm -rf "$work"; exit 1; }
+case "$case" in
+  help)
+    "$exe" --help >stdout 2>stderr || fail "--help exit code $?"
+    grep -q "Usage: perideal" stdout || fail "no usage text"
+    grep -q -- "--print-parameters" stdout || fail "usage does not list --print-parameters" ;;
+  unknown_option)
+    "$exe" --frobnicate >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] || fail "exit code $code, expected 1"
+    grep -q "unknown option '--frobnicate'" stderr || fail "message does not name the option" ;;
+  print_parameters)
+    # Every subsection is printed, and the printed file reads back: run on
+    # it, perideal gets past parsing and stops at the first physical check
+    # (the default box has a single cell, too few for a horizon).
+    "$exe" --print-parameters >defaults.prm 2>stderr || fail "exit code $?"
+    for s in Simulation Output Geometry Material Peridynamics Damage "Initial conditions" \
+             "Boundary condition 1" Probes "Finite elements"; do
+      grep -q "^subsection $s\$" defaults.prm || fail "subsection '$s' missing"
+    done
+    grep -q "Young's modulus" defaults.prm || fail "no documentation/defaults"
+    "$exe" defaults.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] || fail "exit code $code on the printed defaults, expected 1"
+    grep -q "Peridynamics/Horizon factor" stderr || fail "the printed defaults did not parse" ;;
+  unstable)
+    # A time step five times the stable estimate: the run must stop with
+    # exit code 2, say where and why, and keep the tables written so far.
+    "$exe" "$prm_dir/unstable_time_step.prm" >stdout 2>stderr; code=$?
+    [[ $code -eq 2 ]] || fail "exit code $code, expected 2"
+    grep -q "unstable at step" stderr || fail "no instability message"
+    grep -q "time step" stderr || fail "message does not name the likely cause"
+    rows=$(wc -l < unstable/statistics.csv)
+    [[ $rows -ge 3 ]] || fail "statistics.csv has $rows lines"
+    tail -1 unstable/statistics.csv | grep -q "nan\|inf" && fail "non-finite values written" ;;
+  *) fail "unknown case $case" ;;
+esac
+echo "$case: OK"
+cd /; rm -rf "$work"

@@ -80,6 +80,12 @@ main(int argc, char **argv)
                 << problem.get_bond_failure().n_broken_bonds() << "\n"
                 << "  peak memory per node       " << peak_memory() / n_nodes
                 << " bytes (process peak " << peak_memory() / 1048576.
-                << " MiB)" << std::endl;
+                << " MiB, with the deal.II mesh used in set-up and the MPI "
+                   "runtime)\n"
+                << "  PD data per node           "
+                << model.memory_consumption() / n_nodes
+                << " bytes (nodes, bonds, kinematic and material state; "
+                   "critical values add 8 bytes per bond)"
+                << std::endl;
     }
 }

@@ -4,7 +4,6 @@ set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 bash "$top/scripts/install-dependencies.sh"
 build="$top/build"
-if [[ ! -f "$build/CMakeCache.txt" ]]; then
-  cmake -S "$top" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-fi
+# Configure every time: cheap once cached, and it picks up new tests.
+cmake -S "$top" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$(nproc)" -- --no-print-directory "$@"

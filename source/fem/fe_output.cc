@@ -1,4 +1,5 @@
 #include <perideal/fem/fe_output.h>
+#include <perideal/io/csv_file.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/numerics/data_out.h>
@@ -65,18 +66,6 @@ namespace perideal
       private:
         const ElasticLaw &law;
       };
-
-      /** Write @p text to @p name through a temporary file and a rename. */
-      void
-      write_atomically(const std::string &name, const std::string &text)
-      {
-        const std::string tmp = name + ".tmp";
-        {
-          std::ofstream out(tmp);
-          out << text;
-        }
-        std::rename(tmp.c_str(), name.c_str());
-      }
     } // namespace
 
 
@@ -139,7 +128,8 @@ namespace perideal
             {
               std::ostringstream pvd;
               dealii::DataOutBase::write_pvd_record(pvd, vtu_series);
-              write_atomically(directory + "/" + base_name + ".pvd", pvd.str());
+              IO::write_file_atomically(directory + "/" + base_name + ".pvd",
+                                        pvd.str());
             }
         }
       if (hdf5)

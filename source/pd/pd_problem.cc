@@ -20,17 +20,13 @@ namespace perideal
 
     namespace
     {
+      /** The three components of @p f at @p p (at the time set on f). */
       Tensor<1, 3>
-      evaluate(const dealii::FunctionParser<3> &f,
-               const Point<3>                  &p,
-               const double                     t)
+      evaluate(const dealii::Function<3> &f, const Point<3> &p)
       {
-        dealii::FunctionParser<3> &g =
-          const_cast<dealii::FunctionParser<3> &>(f);
-        g.set_time(t);
         Tensor<1, 3> value;
         for (unsigned int d = 0; d < 3; ++d)
-          value[d] = g.value(p, d);
+          value[d] = f.value(p, d);
         return value;
       }
 
@@ -168,17 +164,18 @@ namespace perideal
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
           model->displacement[i] =
-            evaluate(*initial.displacement, nodes.reference_position[i], 0);
+            evaluate(*initial.displacement, nodes.reference_position[i]);
           model->velocity[i] =
-            evaluate(*initial.velocity, nodes.reference_position[i], 0);
+            evaluate(*initial.velocity, nodes.reference_position[i]);
         }
       for (unsigned int c = 0; c < boundary.conditions.size(); ++c)
         {
           const auto &bc = boundary.conditions[c];
+          bc.function->set_time(0);
           for (const unsigned int i : bc_nodes[c])
             {
               const Tensor<1, 3> g =
-                evaluate(*bc.function, nodes.reference_position[i], 0);
+                evaluate(*bc.function, nodes.reference_position[i]);
               for (unsigned int d = 0; d < 3; ++d)
                 if (bc.components[d])
                   {
@@ -222,13 +219,13 @@ namespace perideal
           const auto &bc = boundary.conditions[c];
           const bool  is_displacement =
             bc.type == Geometry::BoundaryCondition::Type::displacement;
+          // A velocity condition gives the mean velocity over the step, the
+          // one the central difference uses.
+          bc.function->set_time(is_displacement ? t : t - 0.5 * dt);
           for (const unsigned int i : bc_nodes[c])
             {
-              const Point<3> &X = nodes.reference_position[i];
-              // A velocity condition gives the mean velocity over the step,
-              // the one the central difference uses.
               const Tensor<1, 3> g =
-                evaluate(*bc.function, X, is_displacement ? t : t - 0.5 * dt);
+                evaluate(*bc.function, nodes.reference_position[i]);
               for (unsigned int d = 0; d < 3; ++d)
                 if (bc.components[d])
                   {
@@ -262,6 +259,15 @@ namespace perideal
       const bool     body_force = initial.has_body_force;
       {
         dealii::TimerOutput::Scope scope(timer, "pd: time integration");
+        // Body force at t^n, evaluated serially (muparser's time is shared).
+        if (body_force)
+          {
+            initial.body_acceleration->set_time(time);
+            body_acceleration.resize(nodes.n_owned);
+            for (unsigned int i = 0; i < nodes.n_owned; ++i)
+              body_acceleration[i] = evaluate(*initial.body_acceleration,
+                                              nodes.reference_position[i]);
+          }
         // v^{n+1} = v^n + dt a^n, u^{n+1} = u^n + dt v^{n+1} (eq. 12).
         dealii::parallel::apply_to_subranges(
           0u,
@@ -271,22 +277,17 @@ namespace perideal
               {
                 Tensor<1, 3> a = model->force_density[i] / rho;
                 if (body_force)
-                  a += evaluate(*initial.body_acceleration,
-                                nodes.reference_position[i],
-                                time);
+                  a += body_acceleration[i];
                 model->velocity[i] += dt * a;
                 model->displacement[i] += dt * model->velocity[i];
               }
           },
           1024);
+        // Work of the body force over the step's displacement dt v^{n+1}.
         if (body_force)
           for (unsigned int i = 0; i < nodes.n_owned; ++i)
-            work_external += rho * nodes.volume[i] *
-                             (evaluate(*initial.body_acceleration,
-                                       nodes.reference_position[i],
-                                       time) *
-                              model->velocity[i]) *
-                             dt;
+            work_external += rho * nodes.volume[i] * dt *
+                             (body_acceleration[i] * model->velocity[i]);
         apply_boundary_conditions(time + dt, dt);
         double vmax = 0;
         for (unsigned int i = 0; i < nodes.n_owned; ++i)

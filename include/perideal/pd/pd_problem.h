@@ -113,6 +113,8 @@ namespace perideal
       /** Per node, bit d set if component d is prescribed. */
       std::vector<std::uint8_t> prescribed;
       std::vector<unsigned int> probe_nodes;
+      /** Body force per unit mass at the current step, per owned node. */
+      std::vector<dealii::Tensor<1, 3>> body_acceleration;
 
       double       work_external   = 0;
       double       next_field_time = 0;

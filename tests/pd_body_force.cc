@@ -1,0 +1,61 @@
+// A free body under a uniform body force per unit mass g (the
+// "Body force" subsection): it translates rigidly, so the internal force
+// and the stress stay zero, and the modified central difference gives
+// exactly u^n = g dt^2 n (n + 1) / 2 at every node (sum of v^k = k g dt).
+
+#include <perideal/io/run_parameters.h>
+#include <perideal/pd/pd_problem.h>
+
+#include <deal.II/base/mpi.h>
+
+#include "tests.h"
+
+using namespace dealii;
+using namespace perideal;
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  perideal_tests::initlog();
+  ParameterHandler prm;
+  perideal_tests::parse_from_string(prm, R"(
+    subsection Geometry
+      set Box upper corner = 0.006, 0.004, 0.004
+      set Subdivisions = 6, 4, 4
+    end
+    subsection Body force
+      set Acceleration = 0; 0; -9.81e4
+    end
+    subsection Output
+      set Directory = out
+      set Field formats = none
+    end)");
+  IO::RunParameters run;
+  run.parse_parameters(prm);
+  std::ostringstream sink;
+  TimerOutput        timer(sink, TimerOutput::never, TimerOutput::wall_times);
+  PD::PeridynamicProblem problem(prm, run, timer);
+  const double           dt = 1e-7;
+  problem.initialize(dt);
+  const unsigned int n = 200;
+  for (unsigned int k = 0; k < n; ++k)
+    problem.advance(k * dt, dt);
+  const auto  &model    = problem.get_model();
+  const double expected = -9.81e4 * dt * dt * n * (n + 1) / 2.;
+  double       err = 0, stress = 0;
+  for (unsigned int i = 0; i < model.get_nodes().n_owned; ++i)
+    {
+      err = std::max(
+        err,
+        (model.displacement[i] - Tensor<1, 3>({0., 0., expected})).norm() /
+          std::abs(expected));
+      stress = std::max(stress, model.cauchy_stress[i].norm());
+    }
+  std::cout << "displacement error " << err << ", max |sigma| " << stress
+            << " Pa" << std::endl;
+  perideal_tests::check(err < 1e-12, "u = g dt^2 n (n+1)/2 at every node");
+  // Relative to the stress of a 1e-3 strain state, as in pd_rigid_motion.
+  perideal_tests::check(stress < 1e-10 * 200e9 * 1e-3,
+                        "no stress in rigid translation");
+}

@@ -22,7 +22,7 @@ add_test(NAME bad_input/missing_file
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # Command line: help, unknown option, printed parameters, instability.
-foreach(_case help unknown_option print_parameters unstable)
+foreach(_case help unknown_option print_parameters unstable fields)
   add_test(NAME cli/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_CURRENT_SOURCE_DIR}/cli

@@ -37,6 +37,23 @@ case "$case" in
     rows=$(wc -l < unstable/statistics.csv)
     [[ $rows -ge 3 ]] || fail "statistics.csv has $rows lines"
     tail -1 unstable/statistics.csv | grep -q "nan\|inf" && fail "non-finite values written" ;;
+  fields)
+    # Field series: three frames (t = 0, 1e-7, 2e-7 s) as VTU + PVD and
+    # HDF5 + XDMF, no temporary files left, tables with a row per output.
+    "$exe" "$prm_dir/fields.prm" >stdout 2>stderr || fail "exit code $?"
+    cd fields
+    for f in input.prm parameters.prm probes.csv statistics.csv pd_fields.pvd pd_fields.xdmf \
+             pd_fields-00000.vtu pd_fields-00002.vtu pd_fields-00000.h5 pd_fields-00002.h5; do
+      [[ -s $f ]] || fail "missing $f"
+    done
+    [[ -e pd_fields-00003.vtu ]] && fail "more than three frames"
+    ls | grep -q '\.tmp$' && fail "temporary files left"
+    [[ $(grep -c '<DataSet' pd_fields.pvd) -eq 3 ]] || fail "PVD does not list 3 frames"
+    [[ $(grep -c '<Time Value' pd_fields.xdmf) -eq 3 ]] || fail "XDMF does not list 3 frames"
+    grep -q 'NumberOfElements="192"' pd_fields.xdmf || fail "XDMF does not hold 192 nodes (6 x 2 x 2 cells refined once)"
+    grep -q 'Name="damage"' pd_fields.vtu 2>/dev/null || grep -q 'Name="damage"' pd_fields-00001.vtu || fail "VTU lacks damage"
+    [[ $(wc -l < statistics.csv) -eq 6 ]] || fail "statistics.csv should have a header and 5 rows"
+    cd .. ;;
   *) fail "unknown case $case" ;;
 esac
 echo "$case: OK"

@@ -352,6 +352,31 @@ namespace perideal
 
 
 
+    double
+    CorrespondenceModel::stabilization_energy() const
+    {
+      if (stabilization_modulus == 0)
+        return 0;
+      const auto &X = nodes.reference_position;
+      double      e = 0;
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        {
+          double sum = 0;
+          for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+            {
+              const unsigned int j = bonds.neighbor[b];
+              const Tensor<1, 3> z =
+                (current_position[j] - current_position[i]) -
+                deformation_gradient[i] * (X[j] - X[i]);
+              sum += bonds.weight[b] * z.norm_square();
+            }
+          e += nodes.volume[i] * sum;
+        }
+      return 0.5 * stabilization_modulus * e;
+    }
+
+
+
     std::size_t
     CorrespondenceModel::memory_consumption() const
     {

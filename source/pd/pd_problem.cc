@@ -171,19 +171,29 @@ namespace perideal
       for (unsigned int c = 0; c < boundary.conditions.size(); ++c)
         {
           const auto &bc = boundary.conditions[c];
-          bc.function->set_time(0);
+          // The condition overrides the initial conditions on its
+          // components; a prescribed displacement also sets the initial
+          // velocity to its rate over the first step, so that the initial
+          // state is consistent with the motion the condition imposes.
+          const bool is_displacement =
+            bc.type == Geometry::BoundaryCondition::Type::displacement;
           for (const unsigned int i : bc_nodes[c])
             {
-              const Tensor<1, 3> g =
-                evaluate(*bc.function, nodes.reference_position[i]);
+              const Point<3> &X = nodes.reference_position[i];
+              bc.function->set_time(0);
+              const Tensor<1, 3> g0 = evaluate(*bc.function, X);
+              bc.function->set_time(dt);
+              const Tensor<1, 3> g1 = evaluate(*bc.function, X);
               for (unsigned int d = 0; d < 3; ++d)
                 if (bc.components[d])
                   {
-                    if (bc.type ==
-                        Geometry::BoundaryCondition::Type::displacement)
-                      model->displacement[i][d] = g[d];
+                    if (is_displacement)
+                      {
+                        model->displacement[i][d] = g0[d];
+                        model->velocity[i][d]     = (g1[d] - g0[d]) / dt;
+                      }
                     else
-                      model->velocity[i][d] = g[d];
+                      model->velocity[i][d] = g0[d];
                   }
             }
         }
@@ -193,7 +203,6 @@ namespace perideal
       model->initialize();
       failure.initialize(*model, material.bulk_modulus());
       model->compute_force_densities();
-      (void)dt;
 
       if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
         {
@@ -383,13 +392,26 @@ namespace perideal
 
 
     double
-    PeridynamicProblem::kinetic_energy() const
+    PeridynamicProblem::kinetic_energy(const double dt) const
     {
+      // The central difference keeps v^{n-1/2} and v^{n+1/2} apart; the
+      // kinetic energy at t^n that it conserves with the potential energy
+      // is m v^{n-1/2} . v^{n+1/2} / 2, the second velocity being the one
+      // the next step will compute from the current forces.
       const NodeSet &nodes = model->get_nodes();
+      const double   rho   = model->get_density();
       double         e     = 0;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        e += 0.5 * model->get_density() * nodes.volume[i] *
-             model->velocity[i].norm_square();
+        {
+          Tensor<1, 3> next =
+            model->velocity[i] + dt * model->force_density[i] / rho;
+          if (initial.has_body_force && !body_acceleration.empty())
+            next += dt * body_acceleration[i];
+          for (unsigned int d = 0; d < 3; ++d)
+            if (prescribed[i] & (1u << d))
+              next[d] = model->velocity[i][d];
+          e += 0.5 * rho * nodes.volume[i] * (model->velocity[i] * next);
+        }
       return e;
     }
 
@@ -402,7 +424,7 @@ namespace perideal
       double         e     = 0;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         e += nodes.volume[i] * model->strain_energy_density[i];
-      return e;
+      return e + model->stabilization_energy();
     }
 
 
@@ -424,7 +446,7 @@ namespace perideal
       row.step           = step;
       row.time           = time;
       row.time_step      = dt;
-      row.kinetic_energy = kinetic_energy();
+      row.kinetic_energy = kinetic_energy(dt);
       row.strain_energy  = strain_energy();
       row.external_work  = work_external;
       row.max_velocity   = 0;

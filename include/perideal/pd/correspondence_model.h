@@ -102,6 +102,15 @@ namespace perideal
       double
       bond_stiffness_time_step() const;
 
+      /**
+       * Energy of the zero-energy-mode control,
+       * W = C_s c / (2 delta) sum_i V_i sum_j mu w V_j |Y - F_i xi|^2: its
+       * negative gradient is the control force (F minimises the sum, so
+       * F's own variation drops out).
+       */
+      double
+      stabilization_energy() const;
+
       /** Bytes held by the nodes, bonds and per-node state. */
       std::size_t
       memory_consumption() const;

@@ -74,9 +74,10 @@ namespace perideal
       IO::ProbeSample
       sample(const unsigned int i) const;
 
-      /** Kinetic energy, stress work and external work now. */
+      /** Kinetic energy at the current time (steps of @p dt). */
       double
-      kinetic_energy() const;
+      kinetic_energy(const double dt) const;
+      /** Stress work plus the energy of the zero-energy-mode control. */
       double
       strain_energy() const;
       double

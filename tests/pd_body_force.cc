@@ -31,12 +31,9 @@ main(int argc, char **argv)
       set Directory = out
       set Field formats = none
     end)");
-  IO::RunParameters run;
-  run.parse_parameters(prm);
-  std::ostringstream sink;
-  TimerOutput        timer(sink, TimerOutput::never, TimerOutput::wall_times);
-  PD::PeridynamicProblem problem(prm, run, timer);
-  const double           dt = 1e-7;
+  perideal_tests::QuietProblem quiet_problem(prm);
+  PD::PeridynamicProblem      &problem = *quiet_problem.problem;
+  const double                 dt      = 1e-7;
   problem.initialize(dt);
   const unsigned int n = 200;
   for (unsigned int k = 0; k < n; ++k)

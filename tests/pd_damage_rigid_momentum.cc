@@ -41,14 +41,11 @@ main(int argc, char **argv)
   {
     ParameterHandler prm;
     perideal_tests::parse_from_string(prm, scene);
-    IO::RunParameters run;
-    run.parse_parameters(prm);
-    std::ostringstream sink;
-    TimerOutput        timer(sink, TimerOutput::never, TimerOutput::wall_times);
-    PD::PeridynamicProblem problem(prm, run, timer);
-    auto                  &model = problem.get_model();
-    const PD::NodeSet     &nodes = model.get_nodes();
-    auto                  &bonds = model.get_bonds();
+    perideal_tests::QuietProblem quiet_problem(prm);
+    PD::PeridynamicProblem      &problem = *quiet_problem.problem;
+    auto                        &model   = problem.get_model();
+    const PD::NodeSet           &nodes   = model.get_nodes();
+    auto                        &bonds   = model.get_bonds();
     for (unsigned int i = 0; i < nodes.n_owned; ++i)
       for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
         if (nodes.reference_position[i][0] *
@@ -111,13 +108,11 @@ main(int argc, char **argv)
           set Coefficient of variation = 0.2
         end
       end)");
-    IO::RunParameters run;
-    run.parse_parameters(prm);
-    std::ostringstream sink;
-    ConditionalOStream quiet(sink, false);
-    TimerOutput        timer(sink, TimerOutput::never, TimerOutput::wall_times);
-    PD::PeridynamicProblem problem(prm, run, timer);
-    const double           dt = 0.5 * problem.stable_time_step(quiet);
+    perideal_tests::QuietProblem quiet_problem(prm);
+    PD::PeridynamicProblem      &problem = *quiet_problem.problem;
+    std::ostringstream           sink;
+    ConditionalOStream           quiet(sink, false);
+    const double                 dt = 0.5 * problem.stable_time_step(quiet);
     problem.initialize(dt);
     auto                            &model = problem.get_model();
     const PD::NodeSet               &nodes = model.get_nodes();

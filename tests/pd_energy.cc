@@ -23,20 +23,12 @@ main(int argc, char **argv)
   perideal_tests::initlog();
   const std::string file =
     std::string(SOURCE_DIR) + "/../prm/velocity_gradient_bar.prm";
-  ParameterHandler prm;
-  perideal::IO::declare_all_parameters(prm);
-  perideal::IO::read_parameter_file(prm, file);
-  perideal_tests::set_parameter(prm, "Material/Model", "elastic");
-  perideal_tests::set_parameter(prm, "Simulation/End time", "5e-5");
-  perideal_tests::set_parameter(prm, "Output/Directory", "energy");
-  perideal_tests::set_parameter(prm, "Output/Interval", "1e-6");
-  perideal_tests::set_parameter(prm, "Output/Field formats", "none");
-  perideal_tests::set_parameter(prm, "Output/Progress interval", "0");
-  perideal_tests::set_parameter(prm, "Output/Print timing summary", "false");
-  std::ostringstream silent;
-  auto              *old  = std::cout.rdbuf(silent.rdbuf());
-  const int          code = perideal::IO::run_scene(prm, file);
-  std::cout.rdbuf(old);
+  const int code =
+    perideal_tests::run_scene_quietly(file,
+                                      {{"Material/Model", "elastic"},
+                                       {"Simulation/End time", "5e-5"},
+                                       {"Output/Directory", "energy"},
+                                       {"Output/Interval", "1e-6"}});
 
   const auto   rows  = perideal_tests::read_csv("energy/statistics.csv");
   const double e0    = rows.front().at("total_energy");

@@ -40,13 +40,11 @@ main(int argc, char **argv)
       set Field formats = none
     end
   )");
-  IO::RunParameters run;
-  run.parse_parameters(prm);
-  std::ostringstream sink;
-  ConditionalOStream quiet(sink, false);
-  TimerOutput        timer(sink, TimerOutput::never, TimerOutput::wall_times);
-  PD::PeridynamicProblem problem(prm, run, timer);
-  const double           dt = 0.5 * problem.stable_time_step(quiet);
+  perideal_tests::QuietProblem quiet_problem(prm);
+  PD::PeridynamicProblem      &problem = *quiet_problem.problem;
+  std::ostringstream           sink;
+  ConditionalOStream           quiet(sink, false);
+  const double                 dt = 0.5 * problem.stable_time_step(quiet);
   problem.initialize(dt);
 
   PD::CorrespondenceModel         &model = problem.get_model();

@@ -67,12 +67,10 @@ main(int argc, char **argv)
       perideal_tests::set_parameter(prm, "Output/Field formats", "none");
       if (!failure_on)
         perideal_tests::set_parameter(prm, "Damage/Failure criteria", "");
-      IO::RunParameters run;
-      run.parse_parameters(prm);
-      std::ostringstream sink;
-      TimerOutput timer(sink, TimerOutput::never, TimerOutput::wall_times);
-      PD::PeridynamicProblem problem(prm, run, timer);
-      const double           dt = run.time_step;
+      perideal_tests::QuietProblem quiet_problem(prm);
+      PD::PeridynamicProblem      &problem = *quiet_problem.problem;
+      const IO::RunParameters     &run     = quiet_problem.run;
+      const double                 dt      = run.time_step;
       problem.initialize(dt);
       auto              &model   = problem.get_model();
       const PD::NodeSet &nodes   = model.get_nodes();

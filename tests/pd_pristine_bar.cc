@@ -31,12 +31,10 @@ main(int argc, char **argv)
                           std::string(SOURCE_DIR) + "/../prm/pristine_bar.prm");
   perideal_tests::set_parameter(prm, "Output/Directory", "pristine");
   perideal_tests::set_parameter(prm, "Output/Field formats", "none");
-  IO::RunParameters run;
-  run.parse_parameters(prm);
-  std::ostringstream sink;
-  TimerOutput        timer(sink, TimerOutput::never, TimerOutput::wall_times);
-  PD::PeridynamicProblem problem(prm, run, timer);
-  const double           dt = run.time_step;
+  perideal_tests::QuietProblem quiet_problem(prm);
+  PD::PeridynamicProblem      &problem = *quiet_problem.problem;
+  const IO::RunParameters     &run     = quiet_problem.run;
+  const double                 dt      = run.time_step;
   problem.initialize(dt);
   const double n_bonds = problem.get_model().get_bonds().n_bonds() / 2.;
 

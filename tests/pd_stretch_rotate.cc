@@ -26,24 +26,13 @@ main(int argc, char **argv)
 
   for (const unsigned int n : {10u, 100u, 1000u})
     {
-      ParameterHandler prm;
-      perideal::IO::declare_all_parameters(prm);
-      perideal::IO::read_parameter_file(prm, file);
       const std::string dir = "stretch_rotate_" + std::to_string(n);
-      perideal_tests::set_parameter(prm,
-                                    "Simulation/Time step",
-                                    perideal_tests::to_string(T / n));
-      perideal_tests::set_parameter(prm, "Output/Directory", dir);
-      perideal_tests::set_parameter(prm, "Output/Interval", "0");
-      perideal_tests::set_parameter(prm, "Output/Field formats", "none");
-      perideal_tests::set_parameter(prm, "Output/Progress interval", "0");
-      perideal_tests::set_parameter(prm,
-                                    "Output/Print timing summary",
-                                    "false");
-      std::ostringstream silent;
-      auto              *old  = std::cout.rdbuf(silent.rdbuf());
-      const int          code = perideal::IO::run_scene(prm, file);
-      std::cout.rdbuf(old);
+      const int         code =
+        perideal_tests::run_scene_quietly(file,
+                                          {{"Simulation/Time step",
+                                            perideal_tests::to_string(T / n)},
+                                           {"Output/Directory", dir},
+                                           {"Output/Interval", "0"}});
 
       const auto rows      = perideal_tests::read_csv(dir + "/probes.csv");
       double     max_error = 0, vm_ref = 0, vm_dev = 0, sxz_45 = 0;

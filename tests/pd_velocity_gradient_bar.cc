@@ -23,17 +23,8 @@ main(int argc, char **argv)
   perideal_tests::initlog();
   const std::string file =
     std::string(SOURCE_DIR) + "/../prm/velocity_gradient_bar.prm";
-  ParameterHandler prm;
-  perideal::IO::declare_all_parameters(prm);
-  perideal::IO::read_parameter_file(prm, file);
-  perideal_tests::set_parameter(prm, "Output/Directory", "bar");
-  perideal_tests::set_parameter(prm, "Output/Field formats", "none");
-  perideal_tests::set_parameter(prm, "Output/Progress interval", "0");
-  perideal_tests::set_parameter(prm, "Output/Print timing summary", "false");
-  std::ostringstream silent;
-  auto              *old  = std::cout.rdbuf(silent.rdbuf());
-  const int          code = perideal::IO::run_scene(prm, file);
-  std::cout.rdbuf(old);
+  const int code =
+    perideal_tests::run_scene_quietly(file, {{"Output/Directory", "bar"}});
   perideal_tests::check(code == 0, "run completes");
 
   const double E = 69e9, rho = 2710, c = std::sqrt(E / rho), l = 0.254;

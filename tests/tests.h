@@ -137,3 +137,56 @@ namespace perideal_tests
     prm.parse_input_from_string(text);
   }
 } // namespace perideal_tests
+
+#include <perideal/io/run_parameters.h>
+#include <perideal/pd/pd_problem.h>
+
+#include <deal.II/base/timer.h>
+
+#include <iostream>
+#include <memory>
+
+namespace perideal_tests
+{
+  /** A peridynamic problem built from @p prm, its timer silenced. */
+  struct QuietProblem
+  {
+    explicit QuietProblem(dealii::ParameterHandler &prm)
+      : timer(sink, dealii::TimerOutput::never, dealii::TimerOutput::wall_times)
+    {
+      run.parse_parameters(prm);
+      problem =
+        std::make_unique<perideal::PD::PeridynamicProblem>(prm, run, timer);
+    }
+
+    perideal::IO::RunParameters                       run;
+    std::ostringstream                                sink;
+    dealii::TimerOutput                               timer;
+    std::unique_ptr<perideal::PD::PeridynamicProblem> problem;
+  };
+
+  /**
+   * Run the scene of the parameter file @p file through the application
+   * (as the executable does) with "Subsection/Entry" overrides, no field
+   * files, no screen output. Returns the exit code.
+   */
+  inline int
+  run_scene_quietly(
+    const std::string                                      &file,
+    const std::vector<std::pair<std::string, std::string>> &overrides)
+  {
+    dealii::ParameterHandler prm;
+    perideal::IO::declare_all_parameters(prm);
+    perideal::IO::read_parameter_file(prm, file);
+    set_parameter(prm, "Output/Field formats", "none");
+    set_parameter(prm, "Output/Progress interval", "0");
+    set_parameter(prm, "Output/Print timing summary", "false");
+    for (const auto &o : overrides)
+      set_parameter(prm, o.first, o.second);
+    std::ostringstream silent;
+    auto              *old  = std::cout.rdbuf(silent.rdbuf());
+    const int          code = perideal::IO::run_scene(prm, file);
+    std::cout.rdbuf(old);
+    return code;
+  }
+} // namespace perideal_tests

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace perideal
 {
@@ -119,11 +120,21 @@ namespace perideal
 
       std::ostringstream number;
       number << std::setw(5) << std::setfill('0') << frame;
+      // Every file is written under a temporary name (collectively, one
+      // file per frame) and renamed by rank 0 once complete.
+      auto publish = [&](const std::string &name) {
+        MPI_Barrier(comm);
+        if (root && std::rename((directory + "/" + name + ".tmp").c_str(),
+                                (directory + "/" + name).c_str()) != 0)
+          throw std::runtime_error("cannot rename '" + directory + "/" + name +
+                                   ".tmp'");
+      };
       if (vtu)
         {
-          const std::string record = data_out.write_vtu_with_pvtu_record(
-            directory + "/", base_name, frame, comm, 5, 0);
-          vtu_series.emplace_back(time, record);
+          const std::string name = base_name + "-" + number.str() + ".vtu";
+          data_out.write_vtu_in_parallel(directory + "/" + name + ".tmp", comm);
+          publish(name);
+          vtu_series.emplace_back(time, name);
           if (root)
             {
               std::ostringstream pvd;
@@ -138,14 +149,18 @@ namespace perideal
           dealii::DataOutBase::DataOutFilter filter(
             dealii::DataOutBase::DataOutFilterFlags(true, true));
           data_out.write_filtered_data(filter);
-          data_out.write_hdf5_parallel(filter, directory + "/" + h5, comm);
+          data_out.write_hdf5_parallel(filter,
+                                       directory + "/" + h5 + ".tmp",
+                                       comm);
+          publish(h5);
           xdmf_series.push_back(
             data_out.create_xdmf_entry(filter, h5, time, comm));
           // write_xdmf_file writes on rank 0 only.
-          const std::string xdmf = directory + "/" + base_name + ".xdmf";
-          data_out.write_xdmf_file(xdmf_series, xdmf + ".tmp", comm);
-          if (root)
-            std::rename((xdmf + ".tmp").c_str(), xdmf.c_str());
+          const std::string xdmf = base_name + ".xdmf";
+          data_out.write_xdmf_file(xdmf_series,
+                                   directory + "/" + xdmf + ".tmp",
+                                   comm);
+          publish(xdmf);
         }
       ++frame;
     }

@@ -29,6 +29,16 @@ foreach(_case help unknown_option print_parameters unstable fields)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 
+# Application tests: a .prm run through perideal, a chosen output table
+# compared by numdiff with one computed from formulas by NAME_reference.py.
+# Tolerances per column (fields: 12-17 stresses [Pa], 24 von Mises [Pa],
+# everything else relative).
+add_test(NAME app/stretch_rotate
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/check.sh
+          $<TARGET_FILE:perideal> stretch_rotate probes.csv
+          -r 1e-9 -a 1e-2:12-17 -a 1e-2:24 -a 1e-15:6-11 -a 1e-15:18-23
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
 # Formatting: every source file is clang-formatted (deal.II style).
 find_program(CLANG_FORMAT_EXECUTABLE NAMES clang-format-14 clang-format)
 if(CLANG_FORMAT_EXECUTABLE)

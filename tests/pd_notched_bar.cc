@@ -87,6 +87,9 @@ main(int argc, char **argv)
         }
       const auto   probe = PD::nearest_node(nodes, Point<3>(0.06, 0, 0)).first;
       double       t_first = -1, t_probe = -1, first_max_distance = 0;
+      double       t_separated = -1;
+      const auto   left = PD::nearest_node(nodes, Point<3>(-0.128, 0, 0)).first;
+      const auto   right = PD::nearest_node(nodes, Point<3>(0.128, 0, 0)).first;
       const double spacing = nodes.spacing;
       for (unsigned int n = 1; n <= 500; ++n)
         {
@@ -103,6 +106,13 @@ main(int argc, char **argv)
             }
           if (t_probe < 0 && model.damage(probe) > 0)
             t_probe = t;
+          if (t_separated < 0 && t_first > 0 && n % 5 == 0)
+            {
+              const auto l =
+                Damage::fragment_labels(model.get_bonds(), nodes.n_owned);
+              if (l[left] != l[right])
+                t_separated = t;
+            }
           if (failure_on && n == 300)
             {
               // 15 us: broken bonds next to the notch plane at every node
@@ -135,17 +145,17 @@ main(int argc, char **argv)
         }
       const std::vector<unsigned int> label =
         Damage::fragment_labels(model.get_bonds(), nodes.n_owned);
-      const auto left  = PD::nearest_node(nodes, Point<3>(-0.128, 0, 0)).first;
-      const auto right = PD::nearest_node(nodes, Point<3>(0.128, 0, 0)).first;
       const unsigned int n_fragments =
         Damage::count_fragments(model.get_bonds(),
                                 nodes.n_owned,
                                 failure.minimum_fragment_size);
-      std::cout << tag << ": first broken bond at " << t_first << " s, at most "
-                << first_max_distance
-                << " m from a notch tip; interior probe breaks at " << t_probe
-                << " s; " << failure.n_broken_bonds() << " broken bonds, "
-                << n_fragments << " fragments at 25 us" << std::endl;
+      std::cout
+        << tag << ": first broken bond at " << t_first << " s, at most "
+        << first_max_distance
+        << " m from a notch tip; interior probe breaks at " << t_probe << " s; "
+        << failure.n_broken_bonds() << " broken bonds, " << n_fragments
+        << " fragments at 25 us; the ends are apart (checked every 5 steps) from "
+        << t_separated << " s" << std::endl;
       if (failure_on)
         {
           perideal_tests::check(

@@ -151,12 +151,15 @@ namespace perideal_tests
   /** A peridynamic problem built from @p prm, its timer silenced. */
   struct QuietProblem
   {
-    explicit QuietProblem(dealii::ParameterHandler &prm)
+    explicit QuietProblem(dealii::ParameterHandler &prm,
+                          const MPI_Comm            comm = MPI_COMM_WORLD)
       : timer(sink, dealii::TimerOutput::never, dealii::TimerOutput::wall_times)
     {
       run.parse_parameters(prm);
-      problem =
-        std::make_unique<perideal::PD::PeridynamicProblem>(prm, run, timer);
+      problem = std::make_unique<perideal::PD::PeridynamicProblem>(prm,
+                                                                   run,
+                                                                   timer,
+                                                                   comm);
     }
 
     perideal::IO::RunParameters                       run;

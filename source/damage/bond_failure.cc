@@ -1,7 +1,9 @@
 #include <perideal/damage/bond_failure.h>
 #include <perideal/io/input_error.h>
 #include <perideal/pd/correspondence_model.h>
+#include <perideal/pd/ghost_exchange.h>
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/parallel.h>
 #include <deal.II/base/utilities.h>
 
@@ -178,7 +180,8 @@ namespace perideal
 
 
     unsigned long
-    BondFailure::break_bonds(PD::CorrespondenceModel &model)
+    BondFailure::break_bonds(PD::CorrespondenceModel &model,
+                             const PD::GhostExchange *ghosts)
     {
       if (!active())
         return 0;
@@ -200,6 +203,11 @@ namespace perideal
             }
         },
         256);
+      if (ghosts)
+        {
+          ghosts->update(strain);
+          ghosts->update(node_equivalent_strain);
+        }
 
       // The equivalent strain is a norm of the deviator, hence convex:
       // E_eq((E_i + E_j)/2) <= (E_eq(E_i) + E_eq(E_j))/2, which lets most
@@ -253,13 +261,42 @@ namespace perideal
       for (unsigned int i = 0; i < n_owned; ++i)
         if (lost_bond[i])
           changed.push_back(i);
-      if (changed.empty())
+      const MPI_Comm comm = ghosts ? ghosts->get_communicator() : MPI_COMM_SELF;
+      if (!dealii::Utilities::MPI::logical_or(!changed.empty(), comm))
         return 0;
       model.update_after_bond_breaking(changed);
+
+      // A node detached on another process took its bonds with it there;
+      // the bonds to it break here too, which may detach more nodes.
+      if (ghosts && ghosts->n_processes() > 1)
+        for (bool more = true; more;)
+          {
+            ghosts->update(model.detached);
+            std::vector<unsigned int> hit;
+            for (unsigned int i = 0; i < n_owned; ++i)
+              {
+                bool lost = false;
+                for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
+                     ++b)
+                  if (bonds.intact[b] && bonds.neighbor[b] >= n_owned &&
+                      model.detached[bonds.neighbor[b]])
+                    {
+                      bonds.intact[b] = 0;
+                      bonds.weight[b] = 0;
+                      lost            = true;
+                    }
+                if (lost)
+                  hit.push_back(i);
+              }
+            if (!hit.empty())
+              model.update_after_bond_breaking(hit);
+            more = dealii::Utilities::MPI::logical_or(!hit.empty(), comm);
+          }
 
       unsigned long n_broken_directed = 0;
       for (unsigned int b = 0; b < bonds.n_bonds(); ++b)
         n_broken_directed += (bonds.intact[b] == 0);
+      n_broken_directed = dealii::Utilities::MPI::sum(n_broken_directed, comm);
       const unsigned long previous = n_broken;
       n_broken                     = n_broken_directed / 2;
       return n_broken - previous;

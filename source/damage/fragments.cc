@@ -1,5 +1,6 @@
 #include <perideal/damage/fragments.h>
 
+#include <algorithm>
 #include <numeric>
 
 namespace perideal
@@ -28,6 +29,81 @@ namespace perideal
       for (unsigned int i = 0; i < n_owned; ++i)
         parent[i] = find(i);
       return parent;
+    }
+
+
+
+    namespace
+    {
+      /** Union-find over Morton positions with path halving. */
+      struct DisjointSets
+      {
+        explicit DisjointSets(const unsigned int n)
+          : parent(n)
+        {
+          std::iota(parent.begin(), parent.end(), 0u);
+        }
+        unsigned int
+        find(unsigned int a)
+        {
+          while (parent[a] != a)
+            a = parent[a] = parent[parent[a]];
+          return a;
+        }
+        void
+        join(const unsigned int a, const unsigned int b)
+        {
+          const unsigned int x = find(a), y = find(b);
+          if (x != y)
+            parent[std::max(x, y)] = std::min(x, y);
+        }
+        std::vector<unsigned int> parent;
+      };
+    } // namespace
+
+
+
+    unsigned int
+    count_fragments(const PD::NodeSet      &nodes,
+                    const PD::BondFamilies &bonds,
+                    const unsigned int      minimum_size,
+                    const MPI_Comm          comm)
+    {
+      const unsigned int n = nodes.n_global;
+      DisjointSets       sets(n);
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+          if (bonds.intact[b])
+            sets.join(nodes.position(i), nodes.position(bonds.neighbor[b]));
+      for (unsigned int p = 0; p < n; ++p)
+        sets.parent[p] = sets.find(p);
+
+      const unsigned int n_ranks =
+        dealii::Utilities::MPI::n_mpi_processes(comm);
+      const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+      std::vector<unsigned int> all(root ? std::size_t(n) * n_ranks : 0);
+      const int                 ierr = MPI_Gather(sets.parent.data(),
+                                  n,
+                                  MPI_UNSIGNED,
+                                  all.data(),
+                                  n,
+                                  MPI_UNSIGNED,
+                                  0,
+                                  comm);
+      AssertThrowMPI(ierr);
+      if (!root)
+        return 0;
+      DisjointSets merged(n);
+      for (unsigned int r = 0; r < n_ranks; ++r)
+        for (unsigned int p = 0; p < n; ++p)
+          merged.join(p, all[std::size_t(r) * n + p]);
+      std::vector<unsigned int> size(n, 0);
+      for (unsigned int p = 0; p < n; ++p)
+        ++size[merged.find(p)];
+      unsigned int count = 0;
+      for (const unsigned int s : size)
+        count += (s > minimum_size);
+      return count;
     }
 
 

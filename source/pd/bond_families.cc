@@ -81,7 +81,14 @@ namespace perideal
                         family.push_back(j);
                     }
                 }
-          std::sort(family.begin(), family.end());
+          // Families in Morton order of the neighbours, independent of the
+          // partition: sums over a family add in the same order on any
+          // number of processes.
+          std::sort(family.begin(),
+                    family.end(),
+                    [&](const unsigned int a, const unsigned int b) {
+                      return nodes.position(a) < nodes.position(b);
+                    });
           for (const unsigned int j : family)
             {
               bonds.neighbor.push_back(j);
@@ -102,7 +109,10 @@ namespace perideal
               continue;
             const auto first = bonds.neighbor.begin() + bonds.offset[j];
             const auto last  = bonds.neighbor.begin() + bonds.offset[j + 1];
-            const auto it    = std::lower_bound(first, last, i);
+            const auto it    = std::lower_bound(
+              first, last, i, [&](const unsigned int a, const unsigned int b) {
+                return nodes.position(a) < nodes.position(b);
+              });
             bonds.reverse[b] = it - bonds.neighbor.begin();
           }
       return bonds;

@@ -56,7 +56,7 @@ namespace perideal
       material_state.assign(n_owned, Materials::MaterialState());
       cauchy_stress.assign(n_owned, SymmetricTensor<2, 3>());
       strain_energy_density.assign(n_owned, 0.);
-      detached.assign(n_owned, 0);
+      detached.assign(n_local, 0);
       force_operator.assign(n_local, Tensor<2, 3>());
     }
 

@@ -53,8 +53,9 @@ namespace perideal
         }
 
       NodeSet nodes;
-      nodes.n_owned = n;
-      nodes.spacing = std::cbrt(min_volume);
+      nodes.n_owned  = n;
+      nodes.n_global = n;
+      nodes.spacing  = std::cbrt(min_volume);
 
       std::vector<std::uint64_t> code(n);
       for (unsigned int c = 0; c < n; ++c)
@@ -87,12 +88,41 @@ namespace perideal
 
 
 
+    NodeSet
+    distribute_nodes(const NodeSet     &all,
+                     const unsigned int rank,
+                     const unsigned int n_ranks)
+    {
+      const unsigned int n     = all.n_global;
+      const unsigned int begin = block_begin(n, rank, n_ranks);
+      const unsigned int end   = block_begin(n, rank + 1, n_ranks);
+      NodeSet            nodes;
+      nodes.spacing     = all.spacing;
+      nodes.n_global    = n;
+      nodes.first_owned = begin;
+      nodes.n_owned     = end - begin;
+      nodes.n_ghost     = n - nodes.n_owned;
+      nodes.reference_position.resize(n);
+      nodes.volume.resize(n);
+      nodes.global_id.resize(n);
+      for (unsigned int l = 0; l < n; ++l)
+        {
+          const unsigned int p        = nodes.position(l);
+          nodes.reference_position[l] = all.reference_position[p];
+          nodes.volume[l]             = all.volume[p];
+          nodes.global_id[l]          = all.global_id[p];
+        }
+      return nodes;
+    }
+
+
+
     std::pair<unsigned int, double>
     nearest_node(const NodeSet &nodes, const dealii::Point<3> &p)
     {
       unsigned int best   = 0;
       double       best_d = std::numeric_limits<double>::max();
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+      for (unsigned int i = 0; i < nodes.n_local(); ++i)
         {
           const double d = nodes.reference_position[i].distance_square(p);
           // Ties go to the smaller global identity: independent of order.

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -51,15 +52,13 @@ namespace perideal
 
     PeridynamicProblem::PeridynamicProblem(dealii::ParameterHandler &prm,
                                            const IO::RunParameters  &run,
-                                           dealii::TimerOutput      &timer)
+                                           dealii::TimerOutput      &timer,
+                                           const MPI_Comm            comm)
       : run(run)
       , timer(timer)
+      , comm(comm)
+      , root(dealii::Utilities::MPI::this_mpi_process(comm) == 0)
     {
-      if (dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
-        throw std::runtime_error(
-          "Simulation/Model = pd runs on one MPI process in this version of "
-          "PeriDeal (the distributed peridynamic side comes next); start it "
-          "without mpirun or with -np 1.");
       scene.parse_parameters(prm);
       material.parse_parameters(prm);
       pd_parameters.parse_parameters(prm);
@@ -70,29 +69,40 @@ namespace perideal
                 "Material/Yield strength",
                 "must be set for the von Mises model");
 
+      // Every process builds the same node list and keeps its block of
+      // it; checks below therefore give the same verdict everywhere.
       dealii::Triangulation<3> tria;
       scene.create_triangulation(tria);
-      NodeSet nodes = create_nodes(tria);
+      NodeSet nodes =
+        distribute_nodes(create_nodes(tria),
+                         dealii::Utilities::MPI::this_mpi_process(comm),
+                         dealii::Utilities::MPI::n_mpi_processes(comm));
       boundary.parse_parameters(prm, nodes.spacing);
       model = std::make_unique<CorrespondenceModel>(std::move(nodes),
                                                     pd_parameters,
                                                     material);
       const NodeSet &node_set = model->get_nodes();
+      ghosts                  = std::make_unique<GhostExchange>(node_set, comm);
 
-      // Node sets of the boundary conditions.
+      // Node sets of the boundary conditions (owned nodes; the check looks
+      // at all nodes, which every process holds).
       prescribed.assign(node_set.n_owned, 0);
       for (const auto &bc : boundary.conditions)
         {
           std::vector<unsigned int> selected;
-          for (unsigned int i = 0; i < node_set.n_owned; ++i)
+          bool                      any = false;
+          for (unsigned int i = 0; i < node_set.n_local(); ++i)
             if (bc.region.contains(node_set.reference_position[i]))
               {
+                any = true;
+                if (i >= node_set.n_owned)
+                  continue;
                 selected.push_back(i);
                 for (unsigned int d = 0; d < 3; ++d)
                   if (bc.components[d])
                     prescribed[i] |= (1u << d);
               }
-          require(!selected.empty(),
+          require(any,
                   bc.name + "/Region",
                   "'" + bc.region.description() +
                     "' contains no node of the body");
@@ -114,7 +124,31 @@ namespace perideal
         }
 
       // Shape tensors now, so that a too-small horizon stops here.
-      model->initialize();
+      initialize_model();
+    }
+
+
+
+    void
+    PeridynamicProblem::initialize_model()
+    {
+      // An input error found on one process stops all of them.
+      std::string error;
+      try
+        {
+          ghosts->update(model->current_position);
+          ghosts->update(model->velocity);
+          model->initialize();
+        }
+      catch (const InputError &e)
+        {
+          error = e.what();
+        }
+      for (const std::string &e :
+           dealii::Utilities::MPI::all_gather(comm, error))
+        if (!e.empty())
+          throw std::runtime_error(e);
+      ghosts->update(model->get_force_operators());
     }
 
 
@@ -124,11 +158,11 @@ namespace perideal
     {
       const NodeSet     &nodes = model->get_nodes();
       std::ostringstream out;
-      out << "  peridynamic nodes      " << nodes.n_owned << "\n"
-          << "  bonds (directed)       " << model->get_bonds().n_bonds() << " ("
-          << static_cast<double>(model->get_bonds().n_bonds()) /
-               std::max(1u, nodes.n_owned)
-          << " per node)\n"
+      const double       n_bonds = dealii::Utilities::MPI::sum(
+        static_cast<double>(model->get_bonds().n_bonds()), comm);
+      out << "  peridynamic nodes      " << nodes.n_global << "\n"
+          << "  bonds (directed)       " << n_bonds << " ("
+          << n_bonds / std::max(1u, nodes.n_global) << " per node)\n"
           << "  spacing, horizon       " << nodes.spacing << " m, "
           << model->get_horizon() << " m\n"
           << "  material               " << material.model
@@ -147,7 +181,8 @@ namespace perideal
     {
       const double c0    = material.dilatational_wave_speed();
       const double paper = model->get_horizon() / c0;
-      const double bond  = model->bond_stiffness_time_step();
+      const double bond =
+        dealii::Utilities::MPI::min(model->bond_stiffness_time_step(), comm);
       out << "  stable step, delta/c0  " << paper
           << " s (Warren et al. 2009; not conservative)\n"
           << "  stable step, bonds     " << bond
@@ -200,11 +235,11 @@ namespace perideal
       for (unsigned int i = 0; i < nodes.n_local(); ++i)
         model->current_position[i] =
           nodes.reference_position[i] + model->displacement[i];
-      model->initialize();
+      initialize_model(); // exchanges positions and velocities first
       failure.initialize(*model, material.bulk_modulus());
       model->compute_force_densities();
 
-      if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+      if (root)
         {
           std::filesystem::create_directories(run.output_directory);
           probes.open(run.output_directory);
@@ -306,7 +341,12 @@ namespace perideal
             const double s = model->velocity[i].norm_square();
             vmax           = (s > vmax || !std::isfinite(s)) ? s : vmax;
           }
-        max_speed = std::sqrt(vmax);
+        // A non-finite speed anywhere must reach every process.
+        max_speed = std::isfinite(vmax) ? std::sqrt(vmax) :
+                                          std::numeric_limits<double>::max();
+        max_speed = dealii::Utilities::MPI::max(max_speed, comm);
+        ghosts->update(model->current_position);
+        ghosts->update(model->velocity);
       }
       compute_forces(dt);
       ++step_count;
@@ -328,10 +368,11 @@ namespace perideal
       if (failure.active())
         {
           dealii::TimerOutput::Scope scope(timer, "pd: bond failure");
-          failure.break_bonds(*model);
+          failure.break_bonds(*model, ghosts.get());
         }
       {
         dealii::TimerOutput::Scope scope(timer, "pd: force state");
+        ghosts->update(model->get_force_operators());
         model->compute_force_densities();
       }
     }
@@ -350,7 +391,7 @@ namespace perideal
       const NodeSet &nodes       = model->get_nodes();
       unsigned int   worst       = 0;
       double         worst_speed = -1;
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+      for (unsigned int i = 0; i < nodes.n_local(); ++i)
         {
           const double s = model->velocity[i].norm();
           if (!std::isfinite(s) || s > worst_speed)
@@ -412,7 +453,7 @@ namespace perideal
               next[d] = model->velocity[i][d];
           e += 0.5 * rho * nodes.volume[i] * (model->velocity[i] * next);
         }
-      return e;
+      return dealii::Utilities::MPI::sum(e, comm);
     }
 
 
@@ -424,8 +465,62 @@ namespace perideal
       double         e     = 0;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         e += nodes.volume[i] * model->strain_energy_density[i];
-      return e + model->stabilization_energy();
+      return dealii::Utilities::MPI::sum(e + model->stabilization_energy(),
+                                         comm);
     }
+
+
+
+    double
+    PeridynamicProblem::external_work() const
+    {
+      return dealii::Utilities::MPI::sum(work_external, comm);
+    }
+
+
+
+    namespace
+    {
+      constexpr unsigned int n_sample_values = 23;
+
+      void
+      pack(const IO::ProbeSample &s, double *v)
+      {
+        unsigned int c = 0;
+        for (unsigned int d = 0; d < 3; ++d)
+          v[c++] = s.position[d];
+        for (unsigned int d = 0; d < 3; ++d)
+          v[c++] = s.displacement[d];
+        for (unsigned int d = 0; d < 3; ++d)
+          v[c++] = s.velocity[d];
+        for (unsigned int k = 0; k < 6; ++k)
+          v[c++] = s.stress.access_raw_entry(k);
+        for (unsigned int k = 0; k < 6; ++k)
+          v[c++] = s.strain.access_raw_entry(k);
+        v[c++] = s.von_mises;
+        v[c++] = s.damage;
+      }
+
+      IO::ProbeSample
+      unpack(const double *v)
+      {
+        IO::ProbeSample s;
+        unsigned int    c = 0;
+        for (unsigned int d = 0; d < 3; ++d)
+          s.position[d] = v[c++];
+        for (unsigned int d = 0; d < 3; ++d)
+          s.displacement[d] = v[c++];
+        for (unsigned int d = 0; d < 3; ++d)
+          s.velocity[d] = v[c++];
+        for (unsigned int k = 0; k < 6; ++k)
+          s.stress.access_raw_entry(k) = v[c++];
+        for (unsigned int k = 0; k < 6; ++k)
+          s.strain.access_raw_entry(k) = v[c++];
+        s.von_mises = v[c++];
+        s.damage    = v[c++];
+        return s;
+      }
+    } // namespace
 
 
 
@@ -436,39 +531,52 @@ namespace perideal
                                      const double       wall_time)
     {
       dealii::TimerOutput::Scope scope(timer, "output");
-      if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
-        return;
-      for (unsigned int p = 0; p < probe_nodes.size(); ++p)
-        probes.write(time, p, sample(probe_nodes[p]));
+      const NodeSet             &nodes = model->get_nodes();
 
-      const NodeSet    &nodes = model->get_nodes();
+      // Probes: the owner fills its rows, a sum brings them to rank 0.
+      std::vector<double> local(probe_nodes.size() * n_sample_values, 0.);
+      for (unsigned int p = 0; p < probe_nodes.size(); ++p)
+        if (probe_nodes[p] < nodes.n_owned)
+          pack(sample(probe_nodes[p]), &local[p * n_sample_values]);
+      std::vector<double> gathered(local.size());
+      dealii::Utilities::MPI::sum(local, comm, gathered);
+
       IO::StatisticsRow row;
-      row.step           = step;
-      row.time           = time;
-      row.time_step      = dt;
-      row.kinetic_energy = kinetic_energy(dt);
-      row.strain_energy  = strain_energy();
-      row.external_work  = work_external;
-      row.max_velocity   = 0;
+      row.step                    = step;
+      row.time                    = time;
+      row.time_step               = dt;
+      row.kinetic_energy          = kinetic_energy(dt);
+      row.strain_energy           = strain_energy();
+      row.external_work           = external_work();
+      double        max_velocity  = 0;
+      unsigned long damaged_nodes = 0;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
-          row.max_velocity =
-            std::max(row.max_velocity, model->velocity[i].norm());
-          row.damaged_nodes += (model->damage(i) > 0);
+          max_velocity = std::max(max_velocity, model->velocity[i].norm());
+          damaged_nodes += (model->damage(i) > 0);
         }
-      row.broken_bonds = failure.n_broken_bonds();
-      row.fragments    = Damage::count_fragments(model->get_bonds(),
-                                              nodes.n_owned,
-                                              failure.minimum_fragment_size);
-      row.wall_time    = wall_time;
-      statistics.write(row);
+      row.max_velocity  = dealii::Utilities::MPI::max(max_velocity, comm);
+      row.damaged_nodes = dealii::Utilities::MPI::sum(damaged_nodes, comm);
+      row.broken_bonds  = failure.n_broken_bonds();
+      row.fragments     = Damage::count_fragments(nodes,
+                                              model->get_bonds(),
+                                              failure.minimum_fragment_size,
+                                              comm);
+      row.wall_time     = wall_time;
 
-      if (field_output && time >= next_field_time - 1e-9 * dt)
+      const bool fields_now = (run.write_vtu || run.write_hdf5) &&
+                              time >= next_field_time - 1e-9 * dt;
+      if (fields_now)
         {
           write_fields(time);
           while (next_field_time <= time + 1e-9 * dt)
             next_field_time += std::max(run.field_output_interval, dt);
         }
+      if (!root)
+        return;
+      for (unsigned int p = 0; p < probe_nodes.size(); ++p)
+        probes.write(time, p, unpack(&gathered[p * n_sample_values]));
+      statistics.write(row);
     }
 
 
@@ -476,36 +584,65 @@ namespace perideal
     void
     PeridynamicProblem::write_fields(const double time)
     {
-      const NodeSet &nodes = model->get_nodes();
+      const NodeSet      &nodes    = model->get_nodes();
+      const unsigned int  n_values = 21;
+      std::vector<double> local(nodes.n_owned * n_values);
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        {
+          const IO::ProbeSample s = sample(i);
+          double               *v = &local[i * n_values];
+          unsigned int          c = 0;
+          for (unsigned int d = 0; d < 3; ++d)
+            v[c++] = s.displacement[d];
+          for (unsigned int d = 0; d < 3; ++d)
+            v[c++] = s.velocity[d];
+          const unsigned int pairs[6][2] = {
+            {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+          for (const auto &p : pairs)
+            v[c++] = s.stress[p[0]][p[1]];
+          v[c++] = s.von_mises;
+          for (const auto &p : pairs)
+            v[c++] = s.strain[p[0]][p[1]];
+          v[c++] = model->material_state[i].equivalent_plastic_strain;
+          v[c++] = s.damage;
+        }
+      // Rank 0 receives the blocks in rank order, which is Morton order,
+      // the order of its own local nodes.
+      const unsigned int n_ranks =
+        dealii::Utilities::MPI::n_mpi_processes(comm);
+      std::vector<int> counts(n_ranks), displacements(n_ranks);
+      for (unsigned int r = 0; r < n_ranks; ++r)
+        {
+          displacements[r] = block_begin(nodes.n_global, r, n_ranks) * n_values;
+          counts[r] = block_begin(nodes.n_global, r + 1, n_ranks) * n_values -
+                      displacements[r];
+        }
+      std::vector<double> all(root ? nodes.n_global * n_values : 0);
+      const int           ierr = MPI_Gatherv(local.data(),
+                                   local.size(),
+                                   MPI_DOUBLE,
+                                   all.data(),
+                                   counts.data(),
+                                   displacements.data(),
+                                   MPI_DOUBLE,
+                                   0,
+                                   comm);
+      AssertThrowMPI(ierr);
+      if (!root)
+        return;
       field_output->begin_frame(
         std::vector<Point<3>>(nodes.reference_position.begin(),
-                              nodes.reference_position.begin() + nodes.n_owned),
+                              nodes.reference_position.begin() +
+                                nodes.n_global),
         {"displacement_x", "displacement_y", "displacement_z", "velocity_x",
          "velocity_y",     "velocity_z",     "stress_xx",      "stress_yy",
          "stress_zz",      "stress_xy",      "stress_xz",      "stress_yz",
          "von_mises",      "strain_xx",      "strain_yy",      "strain_zz",
          "strain_xy",      "strain_xz",      "strain_yz",      "plastic_strain",
          "damage"});
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        {
-          const IO::ProbeSample s = sample(i);
-          unsigned int          c = 0;
-          for (unsigned int d = 0; d < 3; ++d)
-            field_output->set(i, c++, s.displacement[d]);
-          for (unsigned int d = 0; d < 3; ++d)
-            field_output->set(i, c++, s.velocity[d]);
-          const unsigned int pairs[6][2] = {
-            {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
-          for (const auto &p : pairs)
-            field_output->set(i, c++, s.stress[p[0]][p[1]]);
-          field_output->set(i, c++, s.von_mises);
-          for (const auto &p : pairs)
-            field_output->set(i, c++, s.strain[p[0]][p[1]]);
-          field_output->set(i,
-                            c++,
-                            model->material_state[i].equivalent_plastic_strain);
-          field_output->set(i, c++, s.damage);
-        }
+      for (unsigned int i = 0; i < nodes.n_global; ++i)
+        for (unsigned int c = 0; c < n_values; ++c)
+          field_output->set(i, c, all[i * n_values + c]);
       field_output->write_frame(time);
     }
   } // namespace PD

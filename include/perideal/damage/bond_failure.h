@@ -14,7 +14,8 @@ namespace perideal
   namespace PD
   {
     class CorrespondenceModel;
-  }
+    class GhostExchange;
+  } // namespace PD
 
   namespace Damage
   {
@@ -69,10 +70,13 @@ namespace perideal
        * Break every intact bond of @p model whose criterion value exceeds
        * its critical value, then let the model recompute K (and detach
        * nodes) where bonds broke. Returns the number of bonds (undirected)
-       * broken by this call, detachment included.
+       * broken by this call, detachment included. With @p ghosts the call
+       * is collective: ghost strains and detachments are exchanged and the
+       * counts are over all processes.
        */
       unsigned long
-      break_bonds(PD::CorrespondenceModel &model);
+      break_bonds(PD::CorrespondenceModel &model,
+                  const PD::GhostExchange *ghosts = nullptr);
 
       /** Broken bonds (undirected) so far. */
       unsigned long

@@ -2,6 +2,9 @@
 #define perideal_damage_fragments_h
 
 #include <perideal/pd/bond_families.h>
+#include <perideal/pd/node_set.h>
+
+#include <deal.II/base/mpi.h>
 
 #include <vector>
 
@@ -16,6 +19,17 @@ namespace perideal
      */
     std::vector<unsigned int>
     fragment_labels(const PD::BondFamilies &bonds, const unsigned int n_owned);
+
+    /**
+     * Number of components with more than @p minimum_size nodes, over all
+     * processes of @p comm (each contributes the bonds of its owned nodes;
+     * rank 0 merges). The result is valid on rank 0.
+     */
+    unsigned int
+    count_fragments(const PD::NodeSet      &nodes,
+                    const PD::BondFamilies &bonds,
+                    const unsigned int      minimum_size,
+                    const MPI_Comm          comm);
 
     /** Number of components with more than @p minimum_size nodes. */
     unsigned int

@@ -14,7 +14,9 @@ namespace perideal
     /**
      * The families H_i of the owned nodes, stored flat (compressed rows):
      * the bonds of node i are the entries [offset[i], offset[i+1]), sorted
-     * by neighbour index. Each entry is a directed bond i->j.
+     * by the neighbours' Morton positions (NodeSet::position()), an order
+     * that does not depend on the partition. Each entry is a directed bond
+     * i->j.
      */
     struct BondFamilies
     {

@@ -115,6 +115,13 @@ namespace perideal
       std::size_t
       memory_consumption() const;
 
+      /** B_i of every local node (the ghosts' filled by the exchange). */
+      std::vector<dealii::Tensor<2, 3>> &
+      get_force_operators()
+      {
+        return force_operator;
+      }
+
       const NodeSet &
       get_nodes() const
       {

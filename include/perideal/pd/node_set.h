@@ -15,11 +15,14 @@ namespace perideal
      * The peridynamic nodes of this process: one per PD cell, at the cell
      * centre, carrying the cell volume. Local indices [0, n_owned) are the
      * nodes this process integrates, [n_owned, n_owned + n_ghost) copies of
-     * neighbours' nodes within a horizon (none while the PD side runs on a
-     * single process). Local order is a Morton (Z-order) curve through the
-     * lattice, so that bond neighbours are close in memory; the global
-     * identity is the cell's index in the whole mesh and does not depend on
-     * the partition or the local order.
+     * other processes' nodes. The nodes are numbered along a Morton
+     * (Z-order) curve through the lattice (the "position" of a node), so
+     * that bond neighbours are close in memory; each process owns a
+     * contiguous block of positions starting at first_owned, and local
+     * index l holds position (l + first_owned) mod n_global. (In this
+     * version every process keeps every node, the others' as ghosts.)
+     * The global identity is the cell's index in the whole mesh and does
+     * not depend on the partition or the local order.
      */
     struct NodeSet
     {
@@ -32,6 +35,18 @@ namespace perideal
 
       /** Lattice spacing: cube root of the smallest node volume [m]. */
       double spacing = 0;
+
+      /** Morton position of local node 0, and the number of all nodes. */
+      unsigned int first_owned = 0;
+      unsigned int n_global    = 0;
+
+      /** Morton position of local node @p l: a partition-independent order. */
+      unsigned int
+      position(const unsigned int l) const
+      {
+        const unsigned int p = l + first_owned;
+        return p < n_global ? p : p - n_global;
+      }
 
       unsigned int
       n_local() const
@@ -49,7 +64,27 @@ namespace perideal
     create_nodes(const dealii::Triangulation<3> &tria,
                  const bool                      reverse_order = false);
 
-    /** Index of the owned node nearest to @p p, and its distance. */
+    /**
+     * Keep the nodes of @p all (as made by create_nodes()) with the block
+     * of positions of process @p rank out of @p n_ranks as owned and the
+     * others as ghosts, rotated so that the owned nodes come first.
+     */
+    NodeSet
+    distribute_nodes(const NodeSet     &all,
+                     const unsigned int rank,
+                     const unsigned int n_ranks);
+
+    /** First Morton position owned by @p rank: blocks of near-equal size. */
+    inline unsigned int
+    block_begin(const unsigned int n,
+                const unsigned int rank,
+                const unsigned int n_ranks)
+    {
+      return static_cast<unsigned int>(
+        (static_cast<unsigned long long>(n) * rank) / n_ranks);
+    }
+
+    /** Index of the local node nearest to @p p, and its distance. */
     std::pair<unsigned int, double>
     nearest_node(const NodeSet &nodes, const dealii::Point<3> &p);
   } // namespace PD

@@ -9,6 +9,7 @@
 #include <perideal/io/run_parameters.h>
 #include <perideal/materials/material_parameters.h>
 #include <perideal/pd/correspondence_model.h>
+#include <perideal/pd/ghost_exchange.h>
 #include <perideal/pd/pd_parameters.h>
 #include <perideal/time_integration/explicit_problem.h>
 
@@ -41,7 +42,8 @@ namespace perideal
        */
       PeridynamicProblem(dealii::ParameterHandler &prm,
                          const IO::RunParameters  &run,
-                         dealii::TimerOutput      &timer);
+                         dealii::TimerOutput      &timer,
+                         const MPI_Comm            comm = MPI_COMM_WORLD);
 
       std::string
       size_summary() const override;
@@ -74,19 +76,23 @@ namespace perideal
       IO::ProbeSample
       sample(const unsigned int i) const;
 
-      /** Kinetic energy at the current time (steps of @p dt). */
+      /** Kinetic energy at the current time (steps of @p dt); this and
+       * the other energies are sums over all processes (collective). */
       double
       kinetic_energy(const double dt) const;
       /** Stress work plus the energy of the zero-energy-mode control. */
       double
       strain_energy() const;
+      /** Work of the boundary conditions and body forces so far. */
       double
-      external_work() const
-      {
-        return work_external;
-      }
+      external_work() const;
 
     private:
+      /** Shape tensors, F, R, V and force operators of the current state,
+       * with the ghosts brought up to date; input errors are collective. */
+      void
+      initialize_model();
+
       /** Impose the boundary conditions at time @p t on u and v. */
       void
       apply_boundary_conditions(const double t, const double dt);
@@ -101,6 +107,8 @@ namespace perideal
 
       const IO::RunParameters              &run;
       dealii::TimerOutput                  &timer;
+      const MPI_Comm                        comm;
+      const bool                            root;
       Geometry::Scene                       scene;
       Materials::MaterialParameters         material;
       PDParameters                          pd_parameters;
@@ -108,6 +116,7 @@ namespace perideal
       Geometry::BoundaryConditionParameters boundary;
       Damage::BondFailure                   failure;
       std::unique_ptr<CorrespondenceModel>  model;
+      std::unique_ptr<GhostExchange>        ghosts;
 
       /** Per condition, the owned nodes it acts on. */
       std::vector<std::vector<unsigned int>> bc_nodes;

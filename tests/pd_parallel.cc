@@ -1,0 +1,90 @@
+// The peridynamic side on two MPI processes against one: the notched bar
+// (prm/notched_bar.prm) to 10 us, through crack initiation and the bulk
+// failure at 6 us. Exact property of the design: families are summed in
+// the same (Morton) order on any partition, ghost values are copies, and
+// critical values depend on global identities only, so probes.csv must be
+// identical digit for digit, and statistics.csv too but for the energies,
+// which are sums over processes added in another order (1e-12 relative).
+
+#include <deal.II/base/mpi.h>
+
+#include "tests.h"
+
+#include <fstream>
+
+using namespace dealii;
+using namespace perideal;
+
+namespace
+{
+  void
+  run(const MPI_Comm comm, const std::string &directory)
+  {
+    ParameterHandler prm;
+    IO::declare_all_parameters(prm);
+    IO::read_parameter_file(prm,
+                            std::string(SOURCE_DIR) +
+                              "/../prm/notched_bar.prm");
+    perideal_tests::set_parameter(prm, "Output/Directory", directory);
+    perideal_tests::set_parameter(prm, "Output/Field formats", "none");
+    perideal_tests::QuietProblem quiet(prm, comm);
+    auto                        &problem = *quiet.problem;
+    const double                 dt      = quiet.run.time_step;
+    problem.initialize(dt);
+    problem.write_output(0, 0, dt, 0);
+    for (unsigned int n = 1; n <= 200; ++n)
+      {
+        problem.advance((n - 1) * dt, dt);
+        if (n % 10 == 0)
+          problem.write_output(n, n * dt, dt, 0);
+      }
+  }
+
+  std::string
+  contents(const std::string &file)
+  {
+    std::ifstream      in(file);
+    std::ostringstream out;
+    out << in.rdbuf();
+    return out.str();
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const bool root = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  if (root)
+    {
+      perideal_tests::initlog();
+      run(MPI_COMM_SELF, "one_process");
+    }
+  run(MPI_COMM_WORLD, "two_processes");
+  if (!root)
+    return 0;
+  perideal_tests::check(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 2,
+                        "two processes");
+  const std::string a = contents("one_process/probes.csv"),
+                    b = contents("two_processes/probes.csv");
+  perideal_tests::check(!a.empty() && a == b,
+                        "probes.csv identical on 1 and 2 processes");
+  const auto one  = perideal_tests::read_csv("one_process/statistics.csv");
+  const auto rows = perideal_tests::read_csv("two_processes/statistics.csv");
+  bool       same = !rows.empty() && one.size() == rows.size();
+  for (unsigned int k = 0; same && k < rows.size(); ++k)
+    for (const auto &entry : rows[k])
+      {
+        const double x = one[k].at(entry.first), y = entry.second;
+        const bool   energy = entry.first.find("energy") != std::string::npos ||
+                            entry.first == "external_work";
+        same &= energy ?
+                  std::abs(x - y) <= 1e-12 * std::max(std::abs(x), 1e-30) :
+                  x == y;
+      }
+  perideal_tests::check(same, "statistics.csv the same on 1 and 2 processes");
+  std::cout << "broken bonds at 10 us: " << rows.back().at("broken_bonds")
+            << ", fragments " << rows.back().at("fragments") << std::endl;
+  perideal_tests::check(rows.back().at("broken_bonds") > 1000,
+                        "bonds broke during the run");
+}

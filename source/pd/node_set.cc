@@ -1,3 +1,4 @@
+#include <perideal/pd/bond_families.h>
 #include <perideal/pd/node_set.h>
 
 #include <algorithm>
@@ -91,26 +92,55 @@ namespace perideal
     NodeSet
     distribute_nodes(const NodeSet     &all,
                      const unsigned int rank,
-                     const unsigned int n_ranks)
+                     const unsigned int n_ranks,
+                     const double       horizon)
     {
       const unsigned int n     = all.n_global;
       const unsigned int begin = block_begin(n, rank, n_ranks);
       const unsigned int end   = block_begin(n, rank + 1, n_ranks);
-      NodeSet            nodes;
+
+      // All nodes with the owned block first, to find the owned families.
+      NodeSet candidates;
+      candidates.spacing     = all.spacing;
+      candidates.n_global    = n;
+      candidates.n_owned     = end - begin;
+      candidates.n_ghost     = n - candidates.n_owned;
+      candidates.first_owned = begin;
+      for (unsigned int p = 0; p < n; ++p)
+        if (p < begin || p >= end)
+          candidates.ghost_position.push_back(p);
+      candidates.reference_position.resize(n);
+      candidates.volume.resize(n);
+      candidates.global_id.resize(n);
+      for (unsigned int l = 0; l < n; ++l)
+        {
+          const unsigned int p             = candidates.position(l);
+          candidates.reference_position[l] = all.reference_position[p];
+          candidates.volume[l]             = all.volume[p];
+          candidates.global_id[l]          = all.global_id[p];
+        }
+      const BondFamilies bonds =
+        find_bond_families(candidates, horizon, InfluenceFunction());
+      std::vector<bool> needed(n, false);
+      for (const unsigned int j : bonds.neighbor)
+        if (j >= candidates.n_owned)
+          needed[candidates.position(j)] = true;
+
+      NodeSet nodes;
       nodes.spacing     = all.spacing;
       nodes.n_global    = n;
       nodes.first_owned = begin;
       nodes.n_owned     = end - begin;
-      nodes.n_ghost     = n - nodes.n_owned;
-      nodes.reference_position.resize(n);
-      nodes.volume.resize(n);
-      nodes.global_id.resize(n);
-      for (unsigned int l = 0; l < n; ++l)
+      for (unsigned int p = 0; p < n; ++p)
+        if (needed[p])
+          nodes.ghost_position.push_back(p);
+      nodes.n_ghost = nodes.ghost_position.size();
+      for (unsigned int l = 0; l < nodes.n_local(); ++l)
         {
-          const unsigned int p        = nodes.position(l);
-          nodes.reference_position[l] = all.reference_position[p];
-          nodes.volume[l]             = all.volume[p];
-          nodes.global_id[l]          = all.global_id[p];
+          const unsigned int p = nodes.position(l);
+          nodes.reference_position.push_back(all.reference_position[p]);
+          nodes.volume.push_back(all.volume[p]);
+          nodes.global_id.push_back(all.global_id[p]);
         }
       return nodes;
     }

@@ -5,6 +5,8 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parallel.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -73,10 +75,12 @@ namespace perideal
       // it; checks below therefore give the same verdict everywhere.
       dealii::Triangulation<3> tria;
       scene.create_triangulation(tria);
-      NodeSet nodes =
-        distribute_nodes(create_nodes(tria),
+      const NodeSet all = create_nodes(tria);
+      NodeSet       nodes =
+        distribute_nodes(all,
                          dealii::Utilities::MPI::this_mpi_process(comm),
-                         dealii::Utilities::MPI::n_mpi_processes(comm));
+                         dealii::Utilities::MPI::n_mpi_processes(comm),
+                         pd_parameters.horizon_for_spacing(all.spacing));
       boundary.parse_parameters(prm, nodes.spacing);
       model = std::make_unique<CorrespondenceModel>(std::move(nodes),
                                                     pd_parameters,
@@ -84,24 +88,22 @@ namespace perideal
       const NodeSet &node_set = model->get_nodes();
       ghosts                  = std::make_unique<GhostExchange>(node_set, comm);
 
-      // Node sets of the boundary conditions (owned nodes; the check looks
-      // at all nodes, which every process holds).
+      // Node sets of the boundary conditions (owned nodes; the check is
+      // over all processes).
       prescribed.assign(node_set.n_owned, 0);
       for (const auto &bc : boundary.conditions)
         {
           std::vector<unsigned int> selected;
-          bool                      any = false;
-          for (unsigned int i = 0; i < node_set.n_local(); ++i)
+          for (unsigned int i = 0; i < node_set.n_owned; ++i)
             if (bc.region.contains(node_set.reference_position[i]))
               {
-                any = true;
-                if (i >= node_set.n_owned)
-                  continue;
                 selected.push_back(i);
                 for (unsigned int d = 0; d < 3; ++d)
                   if (bc.components[d])
                     prescribed[i] |= (1u << d);
               }
+          const bool any =
+            dealii::Utilities::MPI::logical_or(!selected.empty(), comm);
           require(any,
                   bc.name + "/Region",
                   "'" + bc.region.description() +
@@ -111,7 +113,32 @@ namespace perideal
 
       for (const Point<3> &p : IO::parse_probe_points(prm))
         {
-          const auto nearest = nearest_node(node_set, p);
+          // The nearest owned node here, then the nearest of all (ties to
+          // the smaller global identity); only its owner keeps the index.
+          std::pair<unsigned int, double> nearest(
+            dealii::numbers::invalid_unsigned_int,
+            std::numeric_limits<double>::max());
+          for (unsigned int i = 0; i < node_set.n_owned; ++i)
+            {
+              const double d = node_set.reference_position[i].distance(p);
+              if (d < nearest.second ||
+                  (d == nearest.second &&
+                   node_set.global_id[i] < node_set.global_id[nearest.first]))
+                nearest = {i, d};
+            }
+          const auto candidates = dealii::Utilities::MPI::all_gather(
+            comm,
+            std::make_pair(nearest.second,
+                           nearest.first < node_set.n_owned ?
+                             node_set.global_id[nearest.first] :
+                             std::numeric_limits<std::uint64_t>::max()));
+          const auto best =
+            *std::min_element(candidates.begin(), candidates.end());
+          const bool mine = nearest.first < node_set.n_owned &&
+                            best.second == node_set.global_id[nearest.first];
+          nearest.second = best.first;
+          if (!mine)
+            nearest.first = dealii::numbers::invalid_unsigned_int;
           if (nearest.second > node_set.spacing)
             {
               std::ostringstream msg;
@@ -388,23 +415,28 @@ namespace perideal
       const double limit = 10. * material.dilatational_wave_speed();
       if (std::isfinite(max_speed) && max_speed <= limit)
         return report;
-      const NodeSet &nodes       = model->get_nodes();
-      unsigned int   worst       = 0;
-      double         worst_speed = -1;
-      for (unsigned int i = 0; i < nodes.n_local(); ++i)
+      // The fastest owned node here, then the fastest of all.
+      const NodeSet        &nodes = model->get_nodes();
+      std::array<double, 5> worst{{-1., 0., 0., 0., 0.}};
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
-          const double s = model->velocity[i].norm();
-          if (!std::isfinite(s) || s > worst_speed)
-            {
-              worst       = i;
-              worst_speed = s;
-              if (!std::isfinite(s))
-                break;
-            }
+          double s = model->velocity[i].norm();
+          if (!std::isfinite(s))
+            s = std::numeric_limits<double>::infinity();
+          if (s > worst[0])
+            worst = {{s,
+                      static_cast<double>(nodes.global_id[i]),
+                      nodes.reference_position[i][0],
+                      nodes.reference_position[i][1],
+                      nodes.reference_position[i][2]}};
         }
+      const auto all = dealii::Utilities::MPI::all_gather(comm, worst);
+      worst          = *std::max_element(all.begin(), all.end());
+      const double       worst_speed = worst[0];
       std::ostringstream msg;
-      msg << "the speed of node " << nodes.global_id[worst] << " at ("
-          << nodes.reference_position[worst] << ") is " << worst_speed << " m/s"
+      msg << "the speed of node " << static_cast<std::uint64_t>(worst[1])
+          << " at (" << Point<3>(worst[2], worst[3], worst[4]) << ") is "
+          << (std::isfinite(worst_speed) ? worst_speed : std::nan("")) << " m/s"
           << (std::isfinite(worst_speed) ?
                 ", above ten times the wave speed (" :
                 " (")
@@ -585,13 +617,15 @@ namespace perideal
     PeridynamicProblem::write_fields(const double time)
     {
       const NodeSet      &nodes    = model->get_nodes();
-      const unsigned int  n_values = 21;
+      const unsigned int  n_values = 24; // 3 coordinates, 21 field values
       std::vector<double> local(nodes.n_owned * n_values);
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
           const IO::ProbeSample s = sample(i);
           double               *v = &local[i * n_values];
           unsigned int          c = 0;
+          for (unsigned int d = 0; d < 3; ++d)
+            v[c++] = nodes.reference_position[i][d];
           for (unsigned int d = 0; d < 3; ++d)
             v[c++] = s.displacement[d];
           for (unsigned int d = 0; d < 3; ++d)
@@ -606,8 +640,7 @@ namespace perideal
           v[c++] = model->material_state[i].equivalent_plastic_strain;
           v[c++] = s.damage;
         }
-      // Rank 0 receives the blocks in rank order, which is Morton order,
-      // the order of its own local nodes.
+      // Rank 0 receives the blocks in rank order, which is Morton order.
       const unsigned int n_ranks =
         dealii::Utilities::MPI::n_mpi_processes(comm);
       std::vector<int> counts(n_ranks), displacements(n_ranks);
@@ -630,10 +663,13 @@ namespace perideal
       AssertThrowMPI(ierr);
       if (!root)
         return;
+      std::vector<Point<3>> points(nodes.n_global);
+      for (unsigned int i = 0; i < nodes.n_global; ++i)
+        points[i] = Point<3>(all[i * n_values],
+                             all[i * n_values + 1],
+                             all[i * n_values + 2]);
       field_output->begin_frame(
-        std::vector<Point<3>>(nodes.reference_position.begin(),
-                              nodes.reference_position.begin() +
-                                nodes.n_global),
+        points,
         {"displacement_x", "displacement_y", "displacement_z", "velocity_x",
          "velocity_y",     "velocity_z",     "stress_xx",      "stress_yy",
          "stress_zz",      "stress_xy",      "stress_xz",      "stress_yz",
@@ -641,8 +677,8 @@ namespace perideal
          "strain_xy",      "strain_xz",      "strain_yz",      "plastic_strain",
          "damage"});
       for (unsigned int i = 0; i < nodes.n_global; ++i)
-        for (unsigned int c = 0; c < n_values; ++c)
-          field_output->set(i, c, all[i * n_values + c]);
+        for (unsigned int c = 3; c < n_values; ++c)
+          field_output->set(i, c - 3, all[i * n_values + c]);
       field_output->write_frame(time);
     }
   } // namespace PD

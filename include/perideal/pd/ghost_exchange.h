@@ -6,6 +6,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <cstring>
+#include <map>
 #include <type_traits>
 #include <vector>
 
@@ -14,11 +15,11 @@ namespace perideal
   namespace PD
   {
     /**
-     * Copies the values of owned nodes into the ghost entries of the other
-     * processes. In this version every process holds every node, so one
-     * all-gather per field does it; a neighbour-only exchange replaces it
-     * when the node set itself is distributed. With one process it does
-     * nothing.
+     * Copies the values of owned nodes into the ghost entries of the
+     * processes whose nodes bond to them: each process sends to each of its
+     * neighbours exactly the nodes that neighbour holds as ghosts. The
+     * lists are set up once from the ghosts' Morton positions. With one
+     * process it does nothing.
      */
     class GhostExchange
     {
@@ -43,11 +44,14 @@ namespace perideal
       }
 
     private:
-      MPI_Comm                  comm;
-      unsigned int              n_ranks;
-      unsigned int              n_owned, n_global, first_owned;
-      std::vector<unsigned int> block_start; ///< per rank, and the end
-      mutable std::vector<char> buffer;
+      MPI_Comm     comm;
+      unsigned int n_ranks;
+      /** Per neighbour process: our owned nodes it needs (local indices). */
+      std::map<unsigned int, std::vector<unsigned int>> send_nodes;
+      /** Per neighbour process: our ghosts it owns (local indices). */
+      std::map<unsigned int, std::vector<unsigned int>> receive_nodes;
+      mutable std::vector<std::vector<char>>            send_buffers;
+      mutable std::vector<std::vector<char>>            receive_buffers;
     };
 
 
@@ -60,31 +64,57 @@ namespace perideal
                     "ghost values are sent as bytes");
       if (n_ranks == 1)
         return;
-      std::vector<int> counts(n_ranks), displacements(n_ranks);
-      for (unsigned int r = 0; r < n_ranks; ++r)
+      constexpr int            tag = 1793;
+      std::vector<MPI_Request> requests;
+      send_buffers.resize(send_nodes.size());
+      receive_buffers.resize(receive_nodes.size());
+      unsigned int k = 0;
+      for (const auto &[rank, list] : receive_nodes)
         {
-          counts[r]        = (block_start[r + 1] - block_start[r]) * sizeof(T);
-          displacements[r] = block_start[r] * sizeof(T);
+          receive_buffers[k].resize(list.size() * sizeof(T));
+          requests.emplace_back();
+          const int ierr = MPI_Irecv(receive_buffers[k].data(),
+                                     receive_buffers[k].size(),
+                                     MPI_BYTE,
+                                     rank,
+                                     tag,
+                                     comm,
+                                     &requests.back());
+          AssertThrowMPI(ierr);
+          ++k;
         }
-      buffer.resize(static_cast<std::size_t>(n_global) * sizeof(T));
-      const int ierr = MPI_Allgatherv(values.data(),
-                                      n_owned * sizeof(T),
-                                      MPI_BYTE,
-                                      buffer.data(),
-                                      counts.data(),
-                                      displacements.data(),
-                                      MPI_BYTE,
-                                      comm);
-      AssertThrowMPI(ierr);
-      // Local l holds position (l + first_owned) mod n_global.
-      for (unsigned int l = n_owned; l < n_global; ++l)
+      k = 0;
+      for (const auto &[rank, list] : send_nodes)
         {
-          unsigned int p = l + first_owned;
-          if (p >= n_global)
-            p -= n_global;
-          std::memcpy(static_cast<void *>(&values[l]),
-                      buffer.data() + static_cast<std::size_t>(p) * sizeof(T),
-                      sizeof(T));
+          std::vector<char> &buffer = send_buffers[k];
+          buffer.resize(list.size() * sizeof(T));
+          for (unsigned int i = 0; i < list.size(); ++i)
+            std::memcpy(buffer.data() + i * sizeof(T),
+                        static_cast<const void *>(&values[list[i]]),
+                        sizeof(T));
+          requests.emplace_back();
+          const int ierr = MPI_Isend(buffer.data(),
+                                     buffer.size(),
+                                     MPI_BYTE,
+                                     rank,
+                                     tag,
+                                     comm,
+                                     &requests.back());
+          AssertThrowMPI(ierr);
+          ++k;
+        }
+      const int ierr =
+        MPI_Waitall(requests.size(), requests.data(), MPI_STATUSES_IGNORE);
+      AssertThrowMPI(ierr);
+      k = 0;
+      for (const auto &[rank, list] : receive_nodes)
+        {
+          (void)rank;
+          for (unsigned int i = 0; i < list.size(); ++i)
+            std::memcpy(static_cast<void *>(&values[list[i]]),
+                        receive_buffers[k].data() + i * sizeof(T),
+                        sizeof(T));
+          ++k;
         }
     }
   } // namespace PD

@@ -15,12 +15,11 @@ namespace perideal
      * The peridynamic nodes of this process: one per PD cell, at the cell
      * centre, carrying the cell volume. Local indices [0, n_owned) are the
      * nodes this process integrates, [n_owned, n_owned + n_ghost) copies of
-     * other processes' nodes. The nodes are numbered along a Morton
-     * (Z-order) curve through the lattice (the "position" of a node), so
-     * that bond neighbours are close in memory; each process owns a
-     * contiguous block of positions starting at first_owned, and local
-     * index l holds position (l + first_owned) mod n_global. (In this
-     * version every process keeps every node, the others' as ghosts.)
+     * other processes' nodes within a horizon of an owned node. All nodes
+     * are numbered along a Morton (Z-order) curve through the lattice (the
+     * "position" of a node), so that bond neighbours are close in memory;
+     * each process owns a contiguous block of positions starting at
+     * first_owned, in that order, followed by its ghosts in position order.
      * The global identity is the cell's index in the whole mesh and does
      * not depend on the partition or the local order.
      */
@@ -39,13 +38,14 @@ namespace perideal
       /** Morton position of local node 0, and the number of all nodes. */
       unsigned int first_owned = 0;
       unsigned int n_global    = 0;
+      /** Morton positions of the ghosts (entry k for local n_owned + k). */
+      std::vector<unsigned int> ghost_position;
 
       /** Morton position of local node @p l: a partition-independent order. */
       unsigned int
       position(const unsigned int l) const
       {
-        const unsigned int p = l + first_owned;
-        return p < n_global ? p : p - n_global;
+        return l < n_owned ? first_owned + l : ghost_position[l - n_owned];
       }
 
       unsigned int
@@ -66,13 +66,14 @@ namespace perideal
 
     /**
      * Keep the nodes of @p all (as made by create_nodes()) with the block
-     * of positions of process @p rank out of @p n_ranks as owned and the
-     * others as ghosts, rotated so that the owned nodes come first.
+     * of positions of process @p rank out of @p n_ranks as owned, and as
+     * ghosts the other nodes within @p horizon of an owned one.
      */
     NodeSet
     distribute_nodes(const NodeSet     &all,
                      const unsigned int rank,
-                     const unsigned int n_ranks);
+                     const unsigned int n_ranks,
+                     const double       horizon);
 
     /** First Morton position owned by @p rank: blocks of near-equal size. */
     inline unsigned int

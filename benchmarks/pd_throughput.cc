@@ -2,7 +2,8 @@
 // bar lattice (prm/notched_bar.prm, delta = 3.015 x 2.566 mm): 200 steps
 // with 1 and with 2 threads. Prints directed bonds per second (each i->j
 // entry counts once per step), node-steps per second and peak memory per
-// node. Usage: pd_throughput [file.prm] [steps]
+// node. Usage: [mpirun -np P] pd_throughput [file.prm] [steps]; with P
+// processes the figures are for all of them together, threads per process.
 
 #include <perideal/io/application.h>
 #include <perideal/io/run_parameters.h>
@@ -61,31 +62,42 @@ main(int argc, char **argv)
       const double           dt = run.time_step;
       problem.initialize(dt);
 
+      MPI_Barrier(MPI_COMM_WORLD);
       Timer clock;
       for (unsigned int n = 0; n < n_steps; ++n)
         problem.advance(n * dt, dt);
+      MPI_Barrier(MPI_COMM_WORLD);
       const double seconds = clock.wall_time();
 
+      // Figures for all processes together.
       const auto  &model   = problem.get_model();
-      const double n_nodes = model.get_nodes().n_owned;
-      const double n_bonds = model.get_bonds().n_bonds();
-      std::cout << "threads " << n_threads << ": " << n_nodes << " nodes, "
-                << n_bonds << " directed bonds, " << n_steps << " steps in "
-                << seconds << " s\n"
+      const double n_nodes = model.get_nodes().n_global;
+      const double n_bonds =
+        Utilities::MPI::sum(double(model.get_bonds().n_bonds()),
+                            MPI_COMM_WORLD);
+      const double memory = Utilities::MPI::sum(peak_memory(), MPI_COMM_WORLD);
+      const double pd_memory =
+        Utilities::MPI::sum(double(model.memory_consumption()), MPI_COMM_WORLD);
+      const unsigned long broken = problem.get_bond_failure().n_broken_bonds();
+      if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
+        continue;
+      std::cout << "processes "
+                << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
+                << ", threads per process " << n_threads << ": " << n_nodes
+                << " nodes, " << n_bonds << " directed bonds, " << n_steps
+                << " steps in " << seconds << " s\n"
                 << "  directed bonds per second  "
                 << n_bonds * n_steps / seconds / 1e6 << " million\n"
                 << "  node-steps per second      "
                 << n_nodes * n_steps / seconds / 1e6 << " million\n"
-                << "  broken bonds at the end    "
-                << problem.get_bond_failure().n_broken_bonds() << "\n"
-                << "  peak memory per node       " << peak_memory() / n_nodes
-                << " bytes (process peak " << peak_memory() / 1048576.
+                << "  broken bonds at the end    " << broken << "\n"
+                << "  peak memory per node       " << memory / n_nodes
+                << " bytes (all processes' peaks " << memory / 1048576.
                 << " MiB, with the deal.II mesh used in set-up and the MPI "
                    "runtime)\n"
-                << "  PD data per node           "
-                << model.memory_consumption() / n_nodes
-                << " bytes (nodes, bonds, kinematic and material state; "
-                   "critical values add 8 bytes per bond)"
+                << "  PD data per node           " << pd_memory / n_nodes
+                << " bytes (nodes, ghosts, bonds, kinematic and material "
+                   "state; critical values add 8 bytes per bond)"
                 << std::endl;
     }
 }

@@ -779,10 +779,10 @@ namespace perideal
     FiniteElementProblem::check_stability() const
     {
       TimeIntegration::StabilityReport report;
-      // No solid under impact moves at ten times its wave speed; an
-      // unstable explicit step gets there within a few dozen steps.
-      const double limit = 10. * material.dilatational_wave_speed();
-      if (std::isfinite(max_speed) && max_speed <= limit)
+      const double                     limit =
+        TimeIntegration::runaway_speed(material.dilatational_wave_speed());
+      if (!TimeIntegration::is_runaway(max_speed,
+                                       material.dilatational_wave_speed()))
         return report;
       std::ostringstream msg;
       msg << "the largest finite element node speed is " << max_speed

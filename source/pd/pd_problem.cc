@@ -410,10 +410,10 @@ namespace perideal
     PeridynamicProblem::check_stability() const
     {
       TimeIntegration::StabilityReport report;
-      // No solid under impact moves at ten times its wave speed; an
-      // unstable explicit step gets there within a few dozen steps.
-      const double limit = 10. * material.dilatational_wave_speed();
-      if (std::isfinite(max_speed) && max_speed <= limit)
+      const double                     limit =
+        TimeIntegration::runaway_speed(material.dilatational_wave_speed());
+      if (!TimeIntegration::is_runaway(max_speed,
+                                       material.dilatational_wave_speed()))
         return report;
       // The fastest owned node here, then the fastest of all.
       const NodeSet        &nodes = model->get_nodes();

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/conditional_ostream.h>
 
+#include <cmath>
 #include <string>
 
 namespace perideal
@@ -15,6 +16,24 @@ namespace perideal
       bool        stable = true;
       std::string message; ///< where and what, if not stable
     };
+
+    /**
+     * The speed above which a run counts as unstable: no solid under impact
+     * moves at ten times its dilatational wave speed, and an unstable
+     * explicit step gets there within a few dozen steps.
+     */
+    inline double
+    runaway_speed(const double wave_speed)
+    {
+      return 10. * wave_speed;
+    }
+
+    /** Whether @p speed is non-finite or beyond runaway_speed(). */
+    inline bool
+    is_runaway(const double speed, const double wave_speed)
+    {
+      return !std::isfinite(speed) || speed > runaway_speed(wave_speed);
+    }
 
     /**
      * What the common explicit time loop needs of a model (peridynamic,

@@ -6,12 +6,23 @@
 // n_z^2) - 1, largest (= e) for bonds along x. Just below the critical
 // value no bond breaks; just above, every bond breaks (strain criteria) or
 // exactly the bonds along x (stretch).
+//
+// "Bond strain = endpoint average with bond stretch": for the affine
+// stretch E_b = E, so the same thresholds hold. Its own closed form: the
+// nodes x >= 3 mm are moved rigidly by g along x while every node keeps
+// F = I (as nodes do on both faces of an opened crack). Then E_b =
+// s n (x) n with the bond's Green strain s = (2 g xi_x + g^2) / (2 |xi|^2),
+// and E_eq(E_b) = 2|s|/3; the largest s is that of the shortest bonds
+// across the cut, xi = h e_x: s = g/h + g^2/(2 h^2). At E_eq = crit (1 +-
+// 1e-6) none of them, or exactly those (one per lattice column), break.
 
 #include <perideal/damage/bond_failure.h>
 #include <perideal/geometry/scene.h>
 #include <perideal/pd/correspondence_model.h>
 
 #include "tests.h"
+
+#include <random>
 
 using namespace dealii;
 using namespace perideal;
@@ -23,11 +34,17 @@ namespace
   broken_at(const std::string &criterion,
             const double       crit,
             const double       e,
-            unsigned long     &n_axial)
+            unsigned long     &n_axial,
+            const bool         with_stretch = false,
+            const double       gap          = 0)
   {
     ParameterHandler prm;
     perideal_tests::parse_from_string(prm, "");
     perideal_tests::set_parameter(prm, "Damage/Failure criteria", criterion);
+    if (with_stretch)
+      perideal_tests::set_parameter(prm,
+                                    "Damage/Bond strain",
+                                    "endpoint average with bond stretch");
     const std::string sub =
       criterion == "equivalent strain" ? "Equivalent strain" :
       criterion == "volumetric strain" ? "Volumetric strain" :
@@ -53,6 +70,8 @@ namespace
       {
         Point<3> y = nodes.reference_position[i];
         y[0] *= 1 + e;
+        if (gap > 0 && y[0] >= 0.003 - 1e-12)
+          y[0] += gap;
         model.current_position[i] = y;
         const auto &b             = model.get_bonds();
         for (unsigned int k = b.offset[i]; k < b.offset[i + 1]; ++k)
@@ -63,6 +82,9 @@ namespace
           }
       }
     model.compute_deformation_gradients();
+    if (gap > 0)
+      for (auto &F : model.deformation_gradient)
+        F = unit_symmetric_tensor<3>();
     failure.break_bonds(model);
     unsigned long broken = 0;
     for (const auto mu : model.get_bonds().intact)
@@ -90,6 +112,92 @@ main()
                           std::to_string(below));
     perideal_tests::check(above > 0 && above % 2 == 0,
                           "equivalent strain: bonds break just above");
+    const unsigned long below_s = broken_at(
+      "equivalent strain", crit, e_for(a * (1 - 1e-6)), n_axial, true);
+    const unsigned long above_s = broken_at(
+      "equivalent strain", crit, e_for(a * (1 + 1e-6)), n_axial, true);
+    perideal_tests::check(below_s == 0 && above_s == above,
+                          "equivalent strain with bond stretch, affine: "
+                          "the same thresholds",
+                          std::to_string(below_s) + ", " +
+                            std::to_string(above_s));
+  }
+  // Bond stretch across a rigid cut: 2 s / 3 = crit with s = g/h + g^2/2h^2.
+  {
+    const double crit = 0.0042, h = 0.001;
+    auto g_for = [&](const double s) { return h * (std::sqrt(1 + 2 * s) - 1); };
+    const unsigned long below = broken_at("equivalent strain",
+                                          crit,
+                                          0,
+                                          n_axial,
+                                          true,
+                                          g_for(1.5 * crit * (1 - 1e-6)));
+    const unsigned long above = broken_at("equivalent strain",
+                                          crit,
+                                          0,
+                                          n_axial,
+                                          true,
+                                          g_for(1.5 * crit * (1 + 1e-6)));
+    const unsigned long plain = broken_at(
+      "equivalent strain", crit, 0, n_axial, false, g_for(100 * crit));
+    std::cout << "bond stretch across a cut: " << above
+              << " directed bonds broken just above" << std::endl;
+    perideal_tests::check(below == 0,
+                          "bond stretch across a cut: none broken just below",
+                          std::to_string(below));
+    perideal_tests::check(above == 2 * 5 * 4,
+                          "bond stretch across a cut: exactly the 20 shortest "
+                          "bonds across it break just above",
+                          std::to_string(above));
+    perideal_tests::check(plain == 0,
+                          "endpoint average: no bond across the cut breaks "
+                          "even at s = 100 crit",
+                          std::to_string(plain));
+  }
+  // The closed form of E_eq(E_b)^2 used in the failure loop against forming
+  // E_b; and E_b = E for affine motion Y = F xi.
+  {
+    std::mt19937                           rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    double                                 err_closed = 0, err_affine = 0;
+    for (unsigned int n = 0; n < 1000; ++n)
+      {
+        SymmetricTensor<2, 3> Ei, Ej;
+        Tensor<2, 3>          F = unit_symmetric_tensor<3>();
+        Tensor<1, 3>          xi, Y;
+        for (unsigned int a = 0; a < 3; ++a)
+          {
+            xi[a] = u(rng);
+            Y[a]  = xi[a] + 0.01 * u(rng);
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                Ei[a][c] = 0.01 * u(rng);
+                Ej[a][c] = 0.01 * u(rng);
+                F[a][c] += 0.01 * u(rng);
+              }
+          }
+        const double direct = Damage::equivalent_strain(
+          Damage::bond_strain_with_stretch(0.5 * (Ei + Ej), xi, Y));
+        err_closed =
+          std::max(err_closed,
+                   std::abs(
+                     std::sqrt(Damage::equivalent_strain_squared_with_stretch(
+                       Ei, Ej, xi, Y)) -
+                     direct) /
+                     direct);
+        const SymmetricTensor<2, 3> E =
+          0.5 * (symmetrize(transpose(F) * F) - unit_symmetric_tensor<3>());
+        err_affine = std::max(
+          err_affine,
+          (Damage::bond_strain_with_stretch(E, xi, F * xi) - E).norm() /
+            E.norm());
+      }
+    std::cout << "closed form of E_eq(E_b): relative error " << err_closed
+              << "; affine E_b - E: " << err_affine << std::endl;
+    perideal_tests::check(err_closed < 1e-10,
+                          "closed form of E_eq(E_b) equals forming E_b");
+    perideal_tests::check(err_affine < 1e-12,
+                          "affine motion: E_b with bond stretch equals E");
   }
   // Volumetric strain I1 + I2 + I3 = a.
   {

@@ -16,6 +16,13 @@
 // bulk cannot follow from these data (the bulk reaches the critical strain
 // at t_h); the test prints how far from the notch plane damage reaches
 // and the fragment count, see doc/notched_bar.md.
+//
+// prm/notched_bar_low_rate.prm (0.35 L, t_h = 17 us, later than the
+// release waves) must give that picture, checked from its run: first
+// bonds within two spacings of the tips; at 15 us broken bonds across the
+// width next to both tips, nodes with damage above 1/2 only within a
+// horizon of the notch plane and no damage beyond a tenth of the bar; at 25 us
+// exactly two fragments, each with one end, and the interior probe intact.
 
 #include <perideal/damage/fragments.h>
 #include <perideal/io/application.h>
@@ -47,7 +54,7 @@ main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
   perideal_tests::initlog();
-  const std::string file = std::string(SOURCE_DIR) + "/../prm/notched_bar.prm";
+  const std::string dir = std::string(SOURCE_DIR) + "/../prm/";
 
   // Homogeneous interior: p - q = (a - b) + (a^2 - b^2)/2 with a = 787.4 t,
   // b = -262.2 t, and (2/3)(p - q) = 0.0042.
@@ -56,14 +63,19 @@ main(int argc, char **argv)
   std::cout << "homogeneous interior reaches E_eq = 0.0042 at " << t_h << " s"
             << std::endl;
 
-  for (const bool failure_on : {true, false})
+  // The paper's bar with failure on and off, and the low-rate bar.
+  for (const unsigned int run_case : {0, 1, 2})
     {
+      const bool       failure_on = (run_case != 1);
+      const bool       low_rate   = (run_case == 2);
       ParameterHandler prm;
       IO::declare_all_parameters(prm);
-      IO::read_parameter_file(prm, file);
+      IO::read_parameter_file(prm,
+                              dir + (low_rate ? "notched_bar_low_rate.prm" :
+                                                "notched_bar.prm"));
       perideal_tests::set_parameter(prm,
                                     "Output/Directory",
-                                    failure_on ? "on" : "off");
+                                    std::to_string(run_case));
       perideal_tests::set_parameter(prm, "Output/Field formats", "none");
       if (!failure_on)
         perideal_tests::set_parameter(prm, "Damage/Failure criteria", "");
@@ -75,9 +87,11 @@ main(int argc, char **argv)
       auto              &model   = problem.get_model();
       const PD::NodeSet &nodes   = model.get_nodes();
       const auto        &failure = problem.get_bond_failure();
-      const std::string  tag = failure_on ? " (failure on)" : " (failure off)";
+      const std::string  tag     = low_rate   ? " (low rate)" :
+                                   failure_on ? " (failure on)" :
+                                                " (failure off)";
 
-      if (failure_on)
+      if (run_case == 0)
         {
           perideal_tests::check(nodes.n_owned == 16770,
                                 "16,770 nodes",
@@ -133,14 +147,33 @@ main(int argc, char **argv)
                       }
                     across &= found;
                   }
+              double max_x_any = 0;
               for (unsigned int i = 0; i < nodes.n_owned; ++i)
-                if (model.damage(i) > 0.5)
-                  max_x =
-                    std::max(max_x, std::abs(nodes.reference_position[i][0]));
-              std::cout << "15 us: damage > 0.5 reaches |x| = " << max_x
+                {
+                  const double x = std::abs(nodes.reference_position[i][0]);
+                  if (model.damage(i) > 0.5)
+                    max_x = std::max(max_x, x);
+                  if (model.damage(i) > 0)
+                    max_x_any = std::max(max_x_any, x);
+                }
+              std::cout << "15 us" << tag
+                        << ": damage > 0.5 reaches |x| = " << max_x
+                        << " m, damage > 0 |x| = " << max_x_any
                         << " m from the notch plane" << std::endl;
               perideal_tests::check(
-                across, "15 us: broken bonds across the width from both tips");
+                across,
+                "15 us: broken bonds across the width from both tips" + tag);
+              // Near the notch plane: the crack itself (nodes with more
+              // than half their bonds broken, as on the faces of a crack)
+              // within one horizon of it, and no damage at all beyond a
+              // tenth of the bar length.
+              if (low_rate)
+                perideal_tests::check(
+                  max_x <= model.get_horizon() && max_x_any <= 0.0254,
+                  "15 us: the crack within a horizon of the notch plane, no "
+                  "damage beyond a tenth of the bar length" +
+                    tag,
+                  std::to_string(max_x) + ", " + std::to_string(max_x_any));
             }
         }
       const std::vector<unsigned int> label =
@@ -157,10 +190,11 @@ main(int argc, char **argv)
         << " fragments at 25 us; the ends are apart (checked every 5 steps) from "
         << t_separated << " s" << std::endl;
       if (failure_on)
+        perideal_tests::check(
+          t_first > 0 && first_max_distance <= 2 * spacing,
+          "first broken bonds within two spacings of the notch tips" + tag);
+      if (run_case == 0)
         {
-          perideal_tests::check(
-            t_first > 0 && first_max_distance <= 2 * spacing,
-            "first broken bonds within two spacings of the notch tips");
           perideal_tests::check(
             t_first < t_h, "the tips fail before the homogeneous interior");
           perideal_tests::check(
@@ -169,6 +203,14 @@ main(int argc, char **argv)
           perideal_tests::check(
             label[left] != label[right],
             "25 us: the two ends are in different fragments" + tag);
+        }
+      else if (low_rate)
+        {
+          perideal_tests::check(n_fragments == 2 && label[left] != label[right],
+                                "25 us: two fragments, each with one end" + tag,
+                                std::to_string(n_fragments));
+          perideal_tests::check(t_probe < 0,
+                                "the interior probe is intact" + tag);
         }
       else
         {

@@ -45,6 +45,52 @@ namespace perideal
 
 
 
+    SymmetricTensor<2, 3>
+    bond_strain_with_stretch(const SymmetricTensor<2, 3> &E_average,
+                             const dealii::Tensor<1, 3>  &xi,
+                             const dealii::Tensor<1, 3>  &Y)
+    {
+      const double                xi2 = xi.norm_square();
+      const dealii::Tensor<1, 3>  n   = xi / std::sqrt(xi2);
+      const double                s   = 0.5 * (Y.norm_square() - xi2) / xi2;
+      const SymmetricTensor<2, 3> nn =
+        dealii::symmetrize(dealii::outer_product(n, n));
+      return E_average + (s - n * (E_average * n)) * nn;
+    }
+
+
+
+    double
+    equivalent_strain_squared_with_stretch(const SymmetricTensor<2, 3> &E_i,
+                                           const SymmetricTensor<2, 3> &E_j,
+                                           const dealii::Tensor<1, 3>  &xi,
+                                           const dealii::Tensor<1, 3>  &Y)
+    {
+      // With Ebar = (E_i + E_j)/2, D = s - n.Ebar.n and dev(n (x) n) of
+      // norm^2 2/3: |dev E_b|^2 = |dev Ebar|^2 + 2 D (n.Ebar.n - tr/3)
+      // + 2/3 D^2, and E_eq^2 = 2/3 |dev E_b|^2.
+      double e[3][3];
+      for (unsigned int a = 0; a < 3; ++a)
+        for (unsigned int c = a; c < 3; ++c)
+          e[a][c] = e[c][a] = 0.5 * (E_i[a][c] + E_j[a][c]);
+      const double xi2   = xi.norm_square();
+      const double s     = 0.5 * (Y.norm_square() - xi2) / xi2;
+      double       xiExi = 0, EE = 0;
+      for (unsigned int a = 0; a < 3; ++a)
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            xiExi += xi[a] * e[a][c] * xi[c];
+            EE += e[a][c] * e[a][c];
+          }
+      const double tr       = e[0][0] + e[1][1] + e[2][2];
+      const double nEn      = xiExi / xi2;
+      const double D        = s - nEn;
+      const double dev_norm = EE - tr * tr / 3.;
+      return 2. / 3. * (dev_norm + 2. * D * (nEn - tr / 3.) + 2. / 3. * D * D);
+    }
+
+
+
     std::string
     BondFailure::criterion_names()
     {
@@ -70,6 +116,16 @@ namespace perideal
                         "1",
                         Integer(0),
                         "Seed of the per-bond critical values.");
+      prm.declare_entry(
+        "Bond strain",
+        "endpoint average",
+        Selection("endpoint average|endpoint average with bond stretch"),
+        "Strain tensor of a bond for the equivalent- and volumetric-strain "
+        "criteria. 'endpoint average': (E_i + E_j)/2 (Warren et al. 2009). "
+        "'endpoint average with bond stretch': the same with its component "
+        "along the bond replaced by the bond's own Green strain; equal for "
+        "affine motion, but it also breaks bonds that span an opened crack "
+        "between two unloaded nodes, which the average never does.");
       prm.declare_entry("Minimum fragment size",
                         "10",
                         Integer(0),
@@ -117,6 +173,8 @@ namespace perideal
                              "unknown criterion '" + name +
                                "'; allowed: " + criterion_names());
         }
+      with_bond_stretch =
+        prm.get("Bond strain") == "endpoint average with bond stretch";
       const auto seed       = prm.get_integer("Seed");
       minimum_fragment_size = prm.get_integer("Minimum fragment size");
       prm.enter_subsection("Equivalent strain");
@@ -200,6 +258,10 @@ namespace perideal
             {
               strain[i]                 = model.lagrangian_strain(i);
               node_equivalent_strain[i] = equivalent_strain(strain[i]);
+              // With the bond stretch: b_i = E_eq(E_i) + 2/3 |E_i|, so that
+              // E_eq(E_b) <= (b_i + b_j)/2 + 2/3 |s| (below).
+              if (with_bond_stretch)
+                node_equivalent_strain[i] += 2. / 3. * strain[i].norm();
             }
         },
         256);
@@ -211,7 +273,9 @@ namespace perideal
 
       // The equivalent strain is a norm of the deviator, hence convex:
       // E_eq((E_i + E_j)/2) <= (E_eq(E_i) + E_eq(E_j))/2, which lets most
-      // bonds be passed over without forming E_b.
+      // bonds be passed over without forming E_b. With the bond stretch,
+      // E_eq(E_b) <= E_eq(Ebar) + 2/3 |s - n.Ebar.n| and |n.Ebar.n| <=
+      // |Ebar| give the pass-over bound (b_i + b_j)/2 + 2/3 |s|.
       const double eq_floor = use_equivalent ? equivalent.lower_bound() : 0;
       const auto  &X        = nodes.reference_position;
       const auto  &y        = model.current_position;
@@ -230,15 +294,36 @@ namespace perideal
                     continue;
                   const unsigned int j      = bonds.neighbor[b];
                   bool               breaks = false;
-                  if (use_equivalent && 0.5 * (node_equivalent_strain[i] +
-                                               node_equivalent_strain[j]) >
-                                          eq_floor)
+                  if (use_equivalent && with_bond_stretch)
+                    {
+                      const dealii::Tensor<1, 3> xi  = X[j] - X[i];
+                      const dealii::Tensor<1, 3> Y   = y[j] - y[i];
+                      const double               xi2 = xi.norm_square();
+                      const double s = 0.5 * (Y.norm_square() - xi2) / xi2;
+                      if (0.5 * (node_equivalent_strain[i] +
+                                 node_equivalent_strain[j]) +
+                            2. / 3. * std::abs(s) >
+                          eq_floor)
+                        breaks = equivalent_strain_squared_with_stretch(
+                                   strain[i], strain[j], xi, Y) >
+                                 equivalent_crit[b] * equivalent_crit[b];
+                    }
+                  else if (use_equivalent && 0.5 * (node_equivalent_strain[i] +
+                                                    node_equivalent_strain[j]) >
+                                               eq_floor)
                     breaks = equivalent_strain(0.5 * (strain[i] + strain[j])) >
                              equivalent_crit[b];
                   if (!breaks && use_volumetric)
-                    breaks =
-                      volumetric_strain(0.5 * (strain[i] + strain[j]),
-                                        small_strain) > volumetric_crit[b];
+                    {
+                      const SymmetricTensor<2, 3> E =
+                        0.5 * (strain[i] + strain[j]);
+                      breaks =
+                        volumetric_strain(with_bond_stretch ?
+                                            bond_strain_with_stretch(
+                                              E, X[j] - X[i], y[j] - y[i]) :
+                                            E,
+                                          small_strain) > volumetric_crit[b];
+                    }
                   if (!breaks && use_stretch)
                     {
                       const double r = X[i].distance(X[j]);

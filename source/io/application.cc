@@ -141,7 +141,16 @@ namespace perideal
         // Only a fully checked input gets an output directory.
         if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
           {
-            std::filesystem::create_directories(run.output_directory);
+            try
+              {
+                std::filesystem::create_directories(run.output_directory);
+              }
+            catch (const std::filesystem::filesystem_error &e)
+              {
+                throw InputError("Output/Directory",
+                                 "cannot create '" + run.output_directory +
+                                   "': " + e.code().message());
+              }
             std::filesystem::copy_file(
               filename,
               run.output_directory + "/input.prm",

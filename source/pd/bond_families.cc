@@ -9,10 +9,44 @@ namespace perideal
 {
   namespace PD
   {
+    bool
+    segment_crosses_box(const dealii::Point<3>       &a,
+                        const dealii::Point<3>       &b,
+                        const dealii::BoundingBox<3> &box)
+    {
+      // Parameter interval [t0, t1] of a + t (b - a) inside each slab
+      // lo < x_d < hi; the segment crosses the open box if the intersection
+      // of the three intervals and [0, 1] has a positive length.
+      const auto &[lo, hi] = box.get_boundary_points();
+      const double tolerance =
+        1e-12 * std::max(box.side_length(0),
+                         std::max(box.side_length(1), box.side_length(2)));
+      double t0 = 0, t1 = 1;
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          const double from = a[d], step = b[d] - a[d];
+          if (std::abs(step) <= tolerance)
+            {
+              if (from <= lo[d] + tolerance || from >= hi[d] - tolerance)
+                return false;
+              continue;
+            }
+          double s0 = (lo[d] - from) / step, s1 = (hi[d] - from) / step;
+          if (s0 > s1)
+            std::swap(s0, s1);
+          t0 = std::max(t0, s0);
+          t1 = std::min(t1, s1);
+        }
+      return t1 - t0 > 1e-12;
+    }
+
+
+
     BondFamilies
-    find_bond_families(const NodeSet           &nodes,
-                       const double             horizon,
-                       const InfluenceFunction &influence)
+    find_bond_families(const NodeSet                             &nodes,
+                       const double                               horizon,
+                       const InfluenceFunction                   &influence,
+                       const std::vector<dealii::BoundingBox<3>> &voids)
     {
       const unsigned int n_local = nodes.n_local();
       const auto        &X       = nodes.reference_position;
@@ -77,7 +111,14 @@ namespace perideal
                   for (unsigned int k = bin_start[b]; k < bin_start[b + 1]; ++k)
                     {
                       const unsigned int j = bin_nodes[k];
-                      if (j != i && X[i].distance_square(X[j]) <= limit2)
+                      if (j != i && X[i].distance_square(X[j]) <= limit2 &&
+                          std::none_of(voids.begin(),
+                                       voids.end(),
+                                       [&](const dealii::BoundingBox<3> &v) {
+                                         return segment_crosses_box(X[i],
+                                                                    X[j],
+                                                                    v);
+                                       }))
                         family.push_back(j);
                     }
                 }

@@ -25,9 +25,10 @@ namespace perideal
 
 
     CorrespondenceModel::CorrespondenceModel(
-      NodeSet                              nodes_in,
-      const PDParameters                  &pd,
-      const Materials::MaterialParameters &mat)
+      NodeSet                                    nodes_in,
+      const PDParameters                        &pd,
+      const Materials::MaterialParameters       &mat,
+      const std::vector<dealii::BoundingBox<3>> &voids)
       : nodes(std::move(nodes_in))
       , horizon(pd.horizon_for_spacing(nodes.spacing))
       , density(mat.density)
@@ -40,7 +41,8 @@ namespace perideal
       bonds =
         find_bond_families(nodes,
                            horizon,
-                           InfluenceFunction(pd.influence_function, horizon));
+                           InfluenceFunction(pd.influence_function, horizon),
+                           voids);
       const unsigned int n_local = nodes.n_local();
       const unsigned int n_owned = nodes.n_owned;
       displacement.assign(n_local, Tensor<1, 3>());

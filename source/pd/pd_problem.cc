@@ -84,7 +84,8 @@ namespace perideal
       boundary.parse_parameters(prm, nodes.spacing);
       model = std::make_unique<CorrespondenceModel>(std::move(nodes),
                                                     pd_parameters,
-                                                    material);
+                                                    material,
+                                                    scene.get_notches());
       const NodeSet &node_set = model->get_nodes();
       ghosts                  = std::make_unique<GhostExchange>(node_set, comm);
 

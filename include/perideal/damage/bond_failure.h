@@ -40,11 +40,41 @@ namespace perideal
                                           const double horizon);
 
     /**
+     * Bond strain with the bond's own stretch: the endpoint average
+     * Ebar = (E_i + E_j)/2 with its normal component along the bond
+     * direction n = xi/|xi| replaced by the bond's Green strain
+     * s = (|Y|^2 - |xi|^2) / (2 |xi|^2):
+     *   E_b = Ebar + (s - n.Ebar.n) n (x) n.
+     * For an affine motion s = n.E.n, so E_b = Ebar. A bond that spans an
+     * open crack between two nodes that have unloaded has a small Ebar but
+     * a large s; E_b sees the crack.
+     */
+    dealii::SymmetricTensor<2, 3>
+    bond_strain_with_stretch(const dealii::SymmetricTensor<2, 3> &E_average,
+                             const dealii::Tensor<1, 3>          &xi,
+                             const dealii::Tensor<1, 3>          &Y);
+
+    /**
+     * E_eq(E_b)^2 for E_b = bond_strain_with_stretch((E_i + E_j)/2, xi, Y),
+     * in closed form without forming E_b: the per-bond evaluation in the
+     * failure loop, where no bound lets bonds be passed over.
+     */
+    double
+    equivalent_strain_squared_with_stretch(
+      const dealii::SymmetricTensor<2, 3> &E_i,
+      const dealii::SymmetricTensor<2, 3> &E_j,
+      const dealii::Tensor<1, 3>          &xi,
+      const dealii::Tensor<1, 3>          &Y);
+
+    /**
      * Bond failure (subsection "Damage"): any combination of the
      * equivalent-strain, volumetric-strain and critical-stretch criteria,
-     * each with its own per-bond critical values. Criteria use the bond
-     * strain E_b = (E_i + E_j)/2, so both directions of a bond decide alike
-     * and a bond breaks as a whole. Breaking is irreversible.
+     * each with its own per-bond critical values. The strain criteria use
+     * the bond strain E_b = (E_i + E_j)/2 ("Bond strain = endpoint
+     * average", the paper's) or bond_strain_with_stretch() ("endpoint
+     * average with bond stretch"); both are symmetric in i and j, so both
+     * directions of a bond decide alike and a bond breaks as a whole.
+     * Breaking is irreversible.
      */
     class BondFailure
     {
@@ -97,11 +127,12 @@ namespace perideal
       criterion_names();
 
     private:
-      bool                      use_equivalent  = false;
-      bool                      use_volumetric  = false;
-      bool                      use_stretch     = false;
-      bool                      small_strain    = false;
-      double                    fracture_energy = 0;
+      bool                      use_equivalent    = false;
+      bool                      use_volumetric    = false;
+      bool                      use_stretch       = false;
+      bool                      small_strain      = false;
+      bool                      with_bond_stretch = false;
+      double                    fracture_energy   = 0;
       CriticalValueDistribution equivalent, volumetric, stretch;
       std::vector<double>       equivalent_crit, volumetric_crit, stretch_crit;
       unsigned long             n_broken = 0;

@@ -4,6 +4,8 @@
 #include <perideal/pd/influence_function.h>
 #include <perideal/pd/node_set.h>
 
+#include <deal.II/base/bounding_box.h>
+
 #include <cstdint>
 #include <vector>
 
@@ -57,13 +59,29 @@ namespace perideal
     };
 
     /**
+     * Whether the straight segment from @p a to @p b passes through the
+     * open interior of @p box (slab test). A segment that only touches the
+     * box surface, or runs along it, does not.
+     */
+    bool
+    segment_crosses_box(const dealii::Point<3>       &a,
+                        const dealii::Point<3>       &b,
+                        const dealii::BoundingBox<3> &box);
+
+    /**
      * All pairs within @p horizon (|xi| <= horizon (1 + 1e-10)) by a cell
      * list with bins of one horizon: O(N) for a bounded family size.
+     *
+     * Material on the two sides of a void does not interact: a pair whose
+     * connecting segment passes through one of the boxes @p voids (the
+     * scene's notches) is not a bond. Without this, bonds longer than a
+     * notch is wide would bridge it and hold its faces together.
      */
     BondFamilies
-    find_bond_families(const NodeSet           &nodes,
-                       const double             horizon,
-                       const InfluenceFunction &influence);
+    find_bond_families(const NodeSet                             &nodes,
+                       const double                               horizon,
+                       const InfluenceFunction                   &influence,
+                       const std::vector<dealii::BoundingBox<3>> &voids = {});
   } // namespace PD
 } // namespace perideal
 

@@ -30,9 +30,13 @@ namespace perideal
     class CorrespondenceModel
     {
     public:
-      CorrespondenceModel(NodeSet                              nodes,
-                          const PDParameters                  &pd_parameters,
-                          const Materials::MaterialParameters &material);
+      /** The body of @p nodes; pairs across one of the @p voids (the
+       * scene's notches) are not bonds, see find_bond_families(). */
+      CorrespondenceModel(
+        NodeSet                                    nodes,
+        const PDParameters                        &pd_parameters,
+        const Materials::MaterialParameters       &material,
+        const std::vector<dealii::BoundingBox<3>> &voids = {});
 
       /**
        * Shape tensors of all nodes (throws an InputError naming the

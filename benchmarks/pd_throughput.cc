@@ -2,8 +2,11 @@
 // bar lattice (prm/notched_bar.prm, delta = 3.015 x 2.566 mm): 200 steps
 // with 1 and with 2 threads. Prints directed bonds per second (each i->j
 // entry counts once per step), node-steps per second and peak memory per
-// node. Usage: [mpirun -np P] pd_throughput [file.prm] [steps]; with P
-// processes the figures are for all of them together, threads per process.
+// node, each for the two bond strains of the failure check (the endpoint
+// average, and the same with the bond stretch, which no bound lets skip
+// most bonds). Usage: [mpirun -np P] pd_throughput [file.prm] [steps];
+// with P processes the figures are for all of them together, threads per
+// process.
 
 #include <perideal/io/application.h>
 #include <perideal/io/run_parameters.h>
@@ -45,59 +48,74 @@ main(int argc, char **argv)
   const unsigned int n_steps = argc > 2 ? std::stoi(argv[2]) : 200;
 
   for (const unsigned int n_threads : {1u, 2u})
-    {
-      MultithreadInfo::set_thread_limit(n_threads);
-      ParameterHandler prm;
-      IO::declare_all_parameters(prm);
-      IO::read_parameter_file(prm, file);
-      prm.enter_subsection("Output");
-      prm.set("Field formats", "none");
-      prm.set("Directory", "benchmark_output");
-      prm.leave_subsection();
-      IO::RunParameters run;
-      run.parse_parameters(prm);
-      std::ostringstream sink;
-      TimerOutput timer(sink, TimerOutput::never, TimerOutput::wall_times);
-      PD::PeridynamicProblem problem(prm, run, timer);
-      const double           dt = run.time_step;
-      problem.initialize(dt);
+    for (const std::string bond_strain :
+         {"endpoint average", "endpoint average with bond stretch"})
+      {
+        MultithreadInfo::set_thread_limit(n_threads);
+        ParameterHandler prm;
+        IO::declare_all_parameters(prm);
+        IO::read_parameter_file(prm, file);
+        prm.enter_subsection("Damage");
+        prm.set("Bond strain", bond_strain);
+        prm.leave_subsection();
+        prm.enter_subsection("Output");
+        prm.set("Field formats", "none");
+        prm.set("Directory", "benchmark_output");
+        prm.leave_subsection();
+        IO::RunParameters run;
+        run.parse_parameters(prm);
+        std::ostringstream sink;
+        TimerOutput timer(sink, TimerOutput::never, TimerOutput::wall_times);
+        PD::PeridynamicProblem problem(prm, run, timer);
+        const double           dt = run.time_step;
+        problem.initialize(dt);
 
-      MPI_Barrier(MPI_COMM_WORLD);
-      Timer clock;
-      for (unsigned int n = 0; n < n_steps; ++n)
-        problem.advance(n * dt, dt);
-      MPI_Barrier(MPI_COMM_WORLD);
-      const double seconds = clock.wall_time();
+        MPI_Barrier(MPI_COMM_WORLD);
+        Timer clock;
+        for (unsigned int n = 0; n < n_steps; ++n)
+          problem.advance(n * dt, dt);
+        MPI_Barrier(MPI_COMM_WORLD);
+        const double seconds = clock.wall_time();
 
-      // Figures for all processes together.
-      const auto  &model   = problem.get_model();
-      const double n_nodes = model.get_nodes().n_global;
-      const double n_bonds =
-        Utilities::MPI::sum(double(model.get_bonds().n_bonds()),
-                            MPI_COMM_WORLD);
-      const double memory = Utilities::MPI::sum(peak_memory(), MPI_COMM_WORLD);
-      const double pd_memory =
-        Utilities::MPI::sum(double(model.memory_consumption()), MPI_COMM_WORLD);
-      const unsigned long broken = problem.get_bond_failure().n_broken_bonds();
-      if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
-        continue;
-      std::cout << "processes "
-                << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
-                << ", threads per process " << n_threads << ": " << n_nodes
-                << " nodes, " << n_bonds << " directed bonds, " << n_steps
-                << " steps in " << seconds << " s\n"
-                << "  directed bonds per second  "
-                << n_bonds * n_steps / seconds / 1e6 << " million\n"
-                << "  node-steps per second      "
-                << n_nodes * n_steps / seconds / 1e6 << " million\n"
-                << "  broken bonds at the end    " << broken << "\n"
-                << "  peak memory per node       " << memory / n_nodes
-                << " bytes (all processes' peaks " << memory / 1048576.
-                << " MiB, with the deal.II mesh used in set-up and the MPI "
-                   "runtime)\n"
-                << "  PD data per node           " << pd_memory / n_nodes
-                << " bytes (nodes, ghosts, bonds, kinematic and material "
-                   "state; critical values add 8 bytes per bond)"
-                << std::endl;
-    }
+        // Figures for all processes together.
+        const auto  &model   = problem.get_model();
+        const double n_nodes = model.get_nodes().n_global;
+        const double n_bonds =
+          Utilities::MPI::sum(double(model.get_bonds().n_bonds()),
+                              MPI_COMM_WORLD);
+        const double memory =
+          Utilities::MPI::sum(peak_memory(), MPI_COMM_WORLD);
+        const double pd_memory =
+          Utilities::MPI::sum(double(model.memory_consumption()),
+                              MPI_COMM_WORLD);
+        const unsigned long broken =
+          problem.get_bond_failure().n_broken_bonds();
+        const auto sections =
+          timer.get_summary_data(TimerOutput::total_wall_time);
+        const auto failure_time = sections.find("pd: bond failure");
+        if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
+          continue;
+        std::cout << "processes "
+                  << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
+                  << ", threads per process " << n_threads << ": " << n_nodes
+                  << " nodes, " << n_bonds << " directed bonds, " << n_steps
+                  << " steps in " << seconds
+                  << " s; bond strain: " << bond_strain << ", failure check "
+                  << (failure_time == sections.end() ? 0. :
+                                                       failure_time->second)
+                  << " s\n"
+                  << "  directed bonds per second  "
+                  << n_bonds * n_steps / seconds / 1e6 << " million\n"
+                  << "  node-steps per second      "
+                  << n_nodes * n_steps / seconds / 1e6 << " million\n"
+                  << "  broken bonds at the end    " << broken << "\n"
+                  << "  peak memory per node       " << memory / n_nodes
+                  << " bytes (all processes' peaks " << memory / 1048576.
+                  << " MiB, with the deal.II mesh used in set-up and the MPI "
+                     "runtime)\n"
+                  << "  PD data per node           " << pd_memory / n_nodes
+                  << " bytes (nodes, ghosts, bonds, kinematic and material "
+                     "state; critical values add 8 bytes per bond)"
+                  << std::endl;
+      }
 }

@@ -60,33 +60,58 @@ namespace perideal
 
 
 
+    namespace
+    {
+      /**
+       * E_eq(E_b)^2 with the bond stretch on raw data: E_i and E_j as the
+       * six unrolled entries of a SymmetricTensor (00, 11, 22, 01, 02, 12),
+       * xi and Y as components. With Ebar = (E_i + E_j)/2, D = s -
+       * n.Ebar.n and dev(n (x) n) of norm^2 2/3: |dev E_b|^2 = |dev
+       * Ebar|^2 + 2 D (n.Ebar.n - tr/3) + 2/3 D^2, E_eq^2 = 2/3 |dev
+       * E_b|^2. Symmetric in (i, xi, Y) <-> (j, -xi, -Y) in floating point.
+       */
+      inline double
+      equivalent_strain_squared_with_stretch(const double *Ei,
+                                             const double *Ej,
+                                             const double  x0,
+                                             const double  x1,
+                                             const double  x2,
+                                             const double  inv_xi2,
+                                             const double  s)
+      {
+        const double e00 = 0.5 * (Ei[0] + Ej[0]), e11 = 0.5 * (Ei[1] + Ej[1]),
+                     e22 = 0.5 * (Ei[2] + Ej[2]), e01 = 0.5 * (Ei[3] + Ej[3]),
+                     e02 = 0.5 * (Ei[4] + Ej[4]), e12 = 0.5 * (Ei[5] + Ej[5]);
+        const double xiExi =
+          e00 * x0 * x0 + e11 * x1 * x1 + e22 * x2 * x2 +
+          2. * (e01 * x0 * x1 + e02 * x0 * x2 + e12 * x1 * x2);
+        const double EE = e00 * e00 + e11 * e11 + e22 * e22 +
+                          2. * (e01 * e01 + e02 * e02 + e12 * e12);
+        const double tr  = e00 + e11 + e22;
+        const double nEn = xiExi * inv_xi2;
+        const double D   = s - nEn;
+        return 2. / 3. *
+               (EE - tr * tr / 3. + 2. * D * (nEn - tr / 3.) + 2. / 3. * D * D);
+      }
+    } // namespace
+
+
+
     double
     equivalent_strain_squared_with_stretch(const SymmetricTensor<2, 3> &E_i,
                                            const SymmetricTensor<2, 3> &E_j,
                                            const dealii::Tensor<1, 3>  &xi,
                                            const dealii::Tensor<1, 3>  &Y)
     {
-      // With Ebar = (E_i + E_j)/2, D = s - n.Ebar.n and dev(n (x) n) of
-      // norm^2 2/3: |dev E_b|^2 = |dev Ebar|^2 + 2 D (n.Ebar.n - tr/3)
-      // + 2/3 D^2, and E_eq^2 = 2/3 |dev E_b|^2.
-      double e[3][3];
-      for (unsigned int a = 0; a < 3; ++a)
-        for (unsigned int c = a; c < 3; ++c)
-          e[a][c] = e[c][a] = 0.5 * (E_i[a][c] + E_j[a][c]);
-      const double xi2   = xi.norm_square();
-      const double s     = 0.5 * (Y.norm_square() - xi2) / xi2;
-      double       xiExi = 0, EE = 0;
-      for (unsigned int a = 0; a < 3; ++a)
-        for (unsigned int c = 0; c < 3; ++c)
-          {
-            xiExi += xi[a] * e[a][c] * xi[c];
-            EE += e[a][c] * e[a][c];
-          }
-      const double tr       = e[0][0] + e[1][1] + e[2][2];
-      const double nEn      = xiExi / xi2;
-      const double D        = s - nEn;
-      const double dev_norm = EE - tr * tr / 3.;
-      return 2. / 3. * (dev_norm + 2. * D * (nEn - tr / 3.) + 2. / 3. * D * D);
+      double ei[6], ej[6];
+      for (unsigned int k = 0; k < 6; ++k)
+        {
+          ei[k] = E_i.access_raw_entry(k);
+          ej[k] = E_j.access_raw_entry(k);
+        }
+      const double xi2 = xi.norm_square(), inv = 1. / xi2;
+      return equivalent_strain_squared_with_stretch(
+        ei, ej, xi[0], xi[1], xi[2], inv, 0.5 * (Y.norm_square() - xi2) * inv);
     }
 
 
@@ -279,68 +304,126 @@ namespace perideal
       const double eq_floor = use_equivalent ? equivalent.lower_bound() : 0;
       const auto  &X        = nodes.reference_position;
       const auto  &y        = model.current_position;
-      dealii::parallel::apply_to_subranges(
-        0u,
-        n_owned,
-        [&](const unsigned int begin, const unsigned int end) {
-          for (unsigned int i = begin; i < end; ++i)
-            {
-              if (model.detached[i])
-                continue;
-              for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
-                   ++b)
+      // The equivalent strain with the bond stretch alone, on raw arrays:
+      // the general loop below costs twice as much per bond.
+      if (use_equivalent && with_bond_stretch && !use_volumetric &&
+          !use_stretch)
+        {
+          static_assert(sizeof(SymmetricTensor<2, 3>) == 6 * sizeof(double),
+                        "raw access to the six strain entries");
+          const double *E   = &strain[0].access_raw_entry(0);
+          const double *bnd = node_equivalent_strain.data();
+          const auto   *Xp  = X.data();
+          const auto   *yp  = y.data();
+          dealii::parallel::apply_to_subranges(
+            0u,
+            n_owned,
+            [&](const unsigned int begin, const unsigned int end) {
+              for (unsigned int i = begin; i < end; ++i)
                 {
-                  if (!bonds.intact[b])
+                  if (model.detached[i])
                     continue;
-                  const unsigned int j      = bonds.neighbor[b];
-                  bool               breaks = false;
-                  if (use_equivalent && with_bond_stretch)
+                  const double  X0 = Xp[i][0], X1 = Xp[i][1], X2 = Xp[i][2];
+                  const double  y0 = yp[i][0], y1 = yp[i][1], y2 = yp[i][2];
+                  const double *Ei = E + 6 * i;
+                  const double  bi = bnd[i];
+                  for (unsigned int b = bonds.offset[i];
+                       b < bonds.offset[i + 1];
+                       ++b)
                     {
-                      const dealii::Tensor<1, 3> xi  = X[j] - X[i];
-                      const dealii::Tensor<1, 3> Y   = y[j] - y[i];
-                      const double               xi2 = xi.norm_square();
-                      const double s = 0.5 * (Y.norm_square() - xi2) / xi2;
-                      if (0.5 * (node_equivalent_strain[i] +
-                                 node_equivalent_strain[j]) +
-                            2. / 3. * std::abs(s) >
+                      if (!bonds.intact[b])
+                        continue;
+                      const unsigned int j  = bonds.neighbor[b];
+                      const double       x0 = Xp[j][0] - X0, x1 = Xp[j][1] - X1,
+                                   x2 = Xp[j][2] - X2;
+                      const double Y0 = yp[j][0] - y0, Y1 = yp[j][1] - y1,
+                                   Y2  = yp[j][2] - y2;
+                      const double xi2 = x0 * x0 + x1 * x1 + x2 * x2;
+                      const double inv = 1. / xi2;
+                      const double s =
+                        0.5 * (Y0 * Y0 + Y1 * Y1 + Y2 * Y2 - xi2) * inv;
+                      if (0.5 * (bi + bnd[j]) + 2. / 3. * std::abs(s) <=
                           eq_floor)
-                        breaks = equivalent_strain_squared_with_stretch(
-                                   strain[i], strain[j], xi, Y) >
-                                 equivalent_crit[b] * equivalent_crit[b];
-                    }
-                  else if (use_equivalent && 0.5 * (node_equivalent_strain[i] +
-                                                    node_equivalent_strain[j]) >
-                                               eq_floor)
-                    breaks = equivalent_strain(0.5 * (strain[i] + strain[j])) >
-                             equivalent_crit[b];
-                  if (!breaks && use_volumetric)
-                    {
-                      const SymmetricTensor<2, 3> E =
-                        0.5 * (strain[i] + strain[j]);
-                      breaks =
-                        volumetric_strain(with_bond_stretch ?
-                                            bond_strain_with_stretch(
-                                              E, X[j] - X[i], y[j] - y[i]) :
-                                            E,
-                                          small_strain) > volumetric_crit[b];
-                    }
-                  if (!breaks && use_stretch)
-                    {
-                      const double r = X[i].distance(X[j]);
-                      breaks = (y[i].distance(y[j]) - r) / r > stretch_crit[b];
-                    }
-                  if (breaks)
-                    {
-                      // Only this direction: node j decides the reverse
-                      // bond identically (the test is symmetric in i, j).
-                      bonds.intact[b] = 0;
-                      bonds.weight[b] = 0;
-                      lost_bond[i]    = 1;
+                        continue;
+                      const double crit = equivalent_crit[b];
+                      if (equivalent_strain_squared_with_stretch(
+                            Ei, E + 6 * j, x0, x1, x2, inv, s) > crit * crit)
+                        {
+                          bonds.intact[b] = 0;
+                          bonds.weight[b] = 0;
+                          lost_bond[i]    = 1;
+                        }
                     }
                 }
-            }
-        },
-        256);
+            },
+            256);
+        }
+      else
+        dealii::parallel::apply_to_subranges(
+          0u,
+          n_owned,
+          [&](const unsigned int begin, const unsigned int end) {
+            for (unsigned int i = begin; i < end; ++i)
+              {
+                if (model.detached[i])
+                  continue;
+                for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
+                     ++b)
+                  {
+                    if (!bonds.intact[b])
+                      continue;
+                    const unsigned int j      = bonds.neighbor[b];
+                    bool               breaks = false;
+                    if (use_equivalent && with_bond_stretch)
+                      {
+                        const dealii::Tensor<1, 3> xi  = X[j] - X[i];
+                        const dealii::Tensor<1, 3> Y   = y[j] - y[i];
+                        const double               xi2 = xi.norm_square();
+                        const double s = 0.5 * (Y.norm_square() - xi2) / xi2;
+                        if (0.5 * (node_equivalent_strain[i] +
+                                   node_equivalent_strain[j]) +
+                              2. / 3. * std::abs(s) >
+                            eq_floor)
+                          breaks = equivalent_strain_squared_with_stretch(
+                                     strain[i], strain[j], xi, Y) >
+                                   equivalent_crit[b] * equivalent_crit[b];
+                      }
+                    else if (use_equivalent &&
+                             0.5 * (node_equivalent_strain[i] +
+                                    node_equivalent_strain[j]) >
+                               eq_floor)
+                      breaks =
+                        equivalent_strain(0.5 * (strain[i] + strain[j])) >
+                        equivalent_crit[b];
+                    if (!breaks && use_volumetric)
+                      {
+                        const SymmetricTensor<2, 3> E =
+                          0.5 * (strain[i] + strain[j]);
+                        breaks =
+                          volumetric_strain(with_bond_stretch ?
+                                              bond_strain_with_stretch(
+                                                E, X[j] - X[i], y[j] - y[i]) :
+                                              E,
+                                            small_strain) > volumetric_crit[b];
+                      }
+                    if (!breaks && use_stretch)
+                      {
+                        const double r = X[i].distance(X[j]);
+                        breaks =
+                          (y[i].distance(y[j]) - r) / r > stretch_crit[b];
+                      }
+                    if (breaks)
+                      {
+                        // Only this direction: node j decides the reverse
+                        // bond identically (the test is symmetric in i, j).
+                        bonds.intact[b] = 0;
+                        bonds.weight[b] = 0;
+                        lost_bond[i]    = 1;
+                      }
+                  }
+              }
+          },
+          256);
 
       std::vector<unsigned int> changed;
       for (unsigned int i = 0; i < n_owned; ++i)

@@ -46,3 +46,12 @@ if(CLANG_FORMAT_EXECUTABLE)
     COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-format.sh
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endif()
+
+# Application tests on a run's own output files (tables and HDF5 fields),
+# checked by NAME_check.py against properties stated there.
+add_test(NAME app/notched_bar_low_rate
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/check_output.sh
+          $<TARGET_FILE:perideal>
+          ${CMAKE_CURRENT_SOURCE_DIR}/../prm/notched_bar_low_rate.prm
+          ${CMAKE_CURRENT_SOURCE_DIR}/app/notched_bar_low_rate_check.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,69 @@
+"""The notched bar at 0.35 L (prm/notched_bar_low_rate.prm), checked from
+the files the run wrote (statistics.csv and the HDF5 fields):
+
+- no broken bond at t = 0;
+- at 15 us the crack (nodes with damage above 1/2, as on the faces of a
+  through crack) lies within one horizon of the notch plane x = 0, and no
+  node beyond a tenth of the bar length (25.4 mm) has lost a bond;
+- at 25 us statistics.csv counts exactly two fragments, and every node with
+  damage above 1/2 is still within a horizon of the notch plane: the bar is
+  cut there into its two halves, each with one end.
+
+The horizon is 3.015 x 2.566 mm (the prm file); the reference positions are
+the written node positions minus the displacements.
+"""
+import csv
+import re
+import sys
+
+import h5py
+import numpy as np
+
+HORIZON = 3.015 * 2.566e-3
+
+
+def field(directory, time):
+    text = open(directory + "/pd_fields.xdmf").read()
+    grids = re.findall(r'<Time Value="([^"]+)"/>.*?([\w.-]+\.h5):/nodes', text, re.S)
+    t, name = min(grids, key=lambda g: abs(float(g[0]) - time))
+    assert abs(float(t) - time) < 1e-9, "no field frame at t = %g" % time
+    with h5py.File(directory + "/" + name, "r") as h5:
+        x = np.asarray(h5["nodes"]) - np.asarray(h5["displacement"])
+        return x, np.asarray(h5["damage"])[:, 0]
+
+
+def main():
+    directory = sys.argv[1]
+    rows = list(csv.DictReader(open(directory + "/statistics.csv")))
+    at = {round(float(r["time"]) * 1e8): r for r in rows}
+    failures = []
+
+    def check(condition, name, detail):
+        print(("OK     " if condition else "FAILED ") + name + ": " + detail)
+        if not condition:
+            failures.append(name)
+
+    check(int(at[0]["broken_bonds"]) == 0, "no broken bond at t = 0",
+          at[0]["broken_bonds"] + " broken")
+    first = next(r for r in rows if int(r["broken_bonds"]) > 0)
+    print("first broken bonds in the table at t = %s s" % first["time"])
+
+    x, damage = field(directory, 1.5e-5)
+    crack = np.abs(x[damage > 0.5, 0]).max(initial=0)
+    reach = np.abs(x[damage > 0, 0]).max(initial=0)
+    check(0 < crack <= HORIZON, "15 us: crack within a horizon of the notch plane",
+          "damage > 1/2 reaches |x| = %.4g m" % crack)
+    check(reach <= 0.0254, "15 us: no damage beyond a tenth of the bar",
+          "damage > 0 reaches |x| = %.4g m" % reach)
+
+    last = at[2500]
+    x, damage = field(directory, 2.5e-5)
+    crack = np.abs(x[damage > 0.5, 0]).max(initial=0)
+    check(int(last["fragments"]) == 2, "25 us: two fragments",
+          last["fragments"] + " fragments")
+    check(0 < crack <= HORIZON, "25 us: the cut is at the notch plane",
+          "damage > 1/2 reaches |x| = %.4g m" % crack)
+    sys.exit(1 if failures else 0)
+
+
+main()

@@ -63,11 +63,11 @@ namespace perideal
 
 
 
-    unsigned int
-    count_fragments(const PD::NodeSet      &nodes,
-                    const PD::BondFamilies &bonds,
-                    const unsigned int      minimum_size,
-                    const MPI_Comm          comm)
+    Fragments
+    find_fragments(const PD::NodeSet      &nodes,
+                   const PD::BondFamilies &bonds,
+                   const unsigned int      minimum_size,
+                   const MPI_Comm          comm)
     {
       const unsigned int n = nodes.n_global;
       DisjointSets       sets(n);
@@ -91,19 +91,45 @@ namespace perideal
                                   0,
                                   comm);
       AssertThrowMPI(ierr);
+      Fragments result;
       if (!root)
-        return 0;
+        return result;
       DisjointSets merged(n);
       for (unsigned int r = 0; r < n_ranks; ++r)
         for (unsigned int p = 0; p < n; ++p)
           merged.join(p, all[std::size_t(r) * n + p]);
+      // Roots are the smallest position of their component.
       std::vector<unsigned int> size(n, 0);
       for (unsigned int p = 0; p < n; ++p)
         ++size[merged.find(p)];
-      unsigned int count = 0;
-      for (const unsigned int s : size)
-        count += (s > minimum_size);
-      return count;
+      std::vector<unsigned int> counted;
+      for (unsigned int p = 0; p < n; ++p)
+        if (size[p] > minimum_size)
+          counted.push_back(p);
+      std::stable_sort(counted.begin(),
+                       counted.end(),
+                       [&](const unsigned int a, const unsigned int b) {
+                         return size[a] > size[b];
+                       });
+      std::vector<unsigned int> number(n, 0);
+      for (unsigned int k = 0; k < counted.size(); ++k)
+        number[counted[k]] = k + 1;
+      result.n_fragments = counted.size();
+      result.fragment_of_position.resize(n);
+      for (unsigned int p = 0; p < n; ++p)
+        result.fragment_of_position[p] = number[merged.find(p)];
+      return result;
+    }
+
+
+
+    unsigned int
+    count_fragments(const PD::NodeSet      &nodes,
+                    const PD::BondFamilies &bonds,
+                    const unsigned int      minimum_size,
+                    const MPI_Comm          comm)
+    {
+      return find_fragments(nodes, bonds, minimum_size, comm).n_fragments;
     }
 
 

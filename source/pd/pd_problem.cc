@@ -591,10 +591,11 @@ namespace perideal
       row.max_velocity  = dealii::Utilities::MPI::max(max_velocity, comm);
       row.damaged_nodes = dealii::Utilities::MPI::sum(damaged_nodes, comm);
       row.broken_bonds  = failure.n_broken_bonds();
-      row.fragments     = Damage::count_fragments(nodes,
-                                              model->get_bonds(),
-                                              failure.minimum_fragment_size,
-                                              comm);
+      fragments         = Damage::find_fragments(nodes,
+                                         model->get_bonds(),
+                                         failure.minimum_fragment_size,
+                                         comm);
+      row.fragments     = fragments.n_fragments;
       row.wall_time     = wall_time;
 
       const bool fields_now = (run.write_vtu || run.write_hdf5) &&
@@ -676,10 +677,14 @@ namespace perideal
          "stress_zz",      "stress_xy",      "stress_xz",      "stress_yz",
          "von_mises",      "strain_xx",      "strain_yy",      "strain_zz",
          "strain_xy",      "strain_xz",      "strain_yz",      "plastic_strain",
-         "damage"});
+         "damage",         "fragment"});
+      // Position i of the gathered blocks is Morton position i.
       for (unsigned int i = 0; i < nodes.n_global; ++i)
-        for (unsigned int c = 3; c < n_values; ++c)
-          field_output->set(i, c - 3, all[i * n_values + c]);
+        {
+          for (unsigned int c = 3; c < n_values; ++c)
+            field_output->set(i, c - 3, all[i * n_values + c]);
+          field_output->set(i, n_values - 3, fragments.fragment_of_position[i]);
+        }
       field_output->write_frame(time);
     }
   } // namespace PD

@@ -5,12 +5,13 @@ the files the run wrote (statistics.csv and the HDF5 fields):
 - at 15 us the crack (nodes with damage above 1/2, as on the faces of a
   through crack) lies within one horizon of the notch plane x = 0, and no
   node beyond a tenth of the bar length (25.4 mm) has lost a bond;
-- at 25 us statistics.csv counts exactly two fragments, and every node with
-  damage above 1/2 is still within a horizon of the notch plane: the bar is
-  cut there into its two halves, each with one end.
+- at 25 us statistics.csv counts exactly two fragments, every node with
+  damage above 1/2 is still within a horizon of the notch plane, and the
+  field "fragment" puts the nodes of the two end faces in the two different
+  fragments (1 and 2), every end-face node in the fragment of its end.
 
-The horizon is 3.015 x 2.566 mm (the prm file); the reference positions are
-the written node positions minus the displacements.
+The horizon is 3.015 x 2.566 mm (the prm file); the field files give the
+nodes at their reference positions.
 """
 import csv
 import re
@@ -22,14 +23,14 @@ import numpy as np
 HORIZON = 3.015 * 2.566e-3
 
 
-def field(directory, time):
+def field(directory, time, quantity="damage"):
     text = open(directory + "/pd_fields.xdmf").read()
     grids = re.findall(r'<Time Value="([^"]+)"/>.*?([\w.-]+\.h5):/nodes', text, re.S)
     t, name = min(grids, key=lambda g: abs(float(g[0]) - time))
     assert abs(float(t) - time) < 1e-9, "no field frame at t = %g" % time
     with h5py.File(directory + "/" + name, "r") as h5:
-        x = np.asarray(h5["nodes"]) - np.asarray(h5["displacement"])
-        return x, np.asarray(h5["damage"])[:, 0]
+        x = np.asarray(h5["nodes"])
+        return x, np.asarray(h5[quantity])[:, 0]
 
 
 def main():
@@ -63,6 +64,14 @@ def main():
           last["fragments"] + " fragments")
     check(0 < crack <= HORIZON, "25 us: the cut is at the notch plane",
           "damage > 1/2 reaches |x| = %.4g m" % crack)
+    x, fragment = field(directory, 2.5e-5, "fragment")
+    left = fragment[x[:, 0] < x[:, 0].min() + 1e-6]
+    right = fragment[x[:, 0] > x[:, 0].max() - 1e-6]
+    check(len(set(left)) == 1 and len(set(right)) == 1 and
+          {left[0], right[0]} == {1, 2},
+          "25 us: each end in its own fragment",
+          "end faces (%d + %d nodes) in fragments %s and %s" %
+          (len(left), len(right), sorted(set(left)), sorted(set(right))))
     sys.exit(1 if failures else 0)
 
 

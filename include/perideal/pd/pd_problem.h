@@ -2,6 +2,7 @@
 #define perideal_pd_pd_problem_h
 
 #include <perideal/damage/bond_failure.h>
+#include <perideal/damage/fragments.h>
 #include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/scene.h>
 #include <perideal/io/point_output.h>
@@ -134,6 +135,8 @@ namespace perideal
       IO::ProbeTable                   probes;
       IO::StatisticsTable              statistics;
       std::unique_ptr<IO::PointOutput> field_output;
+      /** Fragments at the latest output step (rank 0), for the fields. */
+      Damage::Fragments fragments;
     };
   } // namespace PD
 } // namespace perideal

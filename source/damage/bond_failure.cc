@@ -304,61 +304,11 @@ namespace perideal
       const double eq_floor = use_equivalent ? equivalent.lower_bound() : 0;
       const auto  &X        = nodes.reference_position;
       const auto  &y        = model.current_position;
-      // The equivalent strain with the bond stretch alone, on raw arrays:
-      // the general loop below costs twice as much per bond.
-      if (use_equivalent && with_bond_stretch && !use_volumetric &&
-          !use_stretch)
-        {
-          static_assert(sizeof(SymmetricTensor<2, 3>) == 6 * sizeof(double),
-                        "raw access to the six strain entries");
-          const double *E   = &strain[0].access_raw_entry(0);
-          const double *bnd = node_equivalent_strain.data();
-          const auto   *Xp  = X.data();
-          const auto   *yp  = y.data();
-          dealii::parallel::apply_to_subranges(
-            0u,
-            n_owned,
-            [&](const unsigned int begin, const unsigned int end) {
-              for (unsigned int i = begin; i < end; ++i)
-                {
-                  if (model.detached[i])
-                    continue;
-                  const double  X0 = Xp[i][0], X1 = Xp[i][1], X2 = Xp[i][2];
-                  const double  y0 = yp[i][0], y1 = yp[i][1], y2 = yp[i][2];
-                  const double *Ei = E + 6 * i;
-                  const double  bi = bnd[i];
-                  for (unsigned int b = bonds.offset[i];
-                       b < bonds.offset[i + 1];
-                       ++b)
-                    {
-                      if (!bonds.intact[b])
-                        continue;
-                      const unsigned int j  = bonds.neighbor[b];
-                      const double       x0 = Xp[j][0] - X0, x1 = Xp[j][1] - X1,
-                                   x2 = Xp[j][2] - X2;
-                      const double Y0 = yp[j][0] - y0, Y1 = yp[j][1] - y1,
-                                   Y2  = yp[j][2] - y2;
-                      const double xi2 = x0 * x0 + x1 * x1 + x2 * x2;
-                      const double inv = 1. / xi2;
-                      const double s =
-                        0.5 * (Y0 * Y0 + Y1 * Y1 + Y2 * Y2 - xi2) * inv;
-                      if (0.5 * (bi + bnd[j]) + 2. / 3. * std::abs(s) <=
-                          eq_floor)
-                        continue;
-                      const double crit = equivalent_crit[b];
-                      if (equivalent_strain_squared_with_stretch(
-                            Ei, E + 6 * j, x0, x1, x2, inv, s) > crit * crit)
-                        {
-                          bonds.intact[b] = 0;
-                          bonds.weight[b] = 0;
-                          lost_bond[i]    = 1;
-                        }
-                    }
-                }
-            },
-            256);
-        }
-      else
+      // Every intact bond of an attached owned node, in parallel: break it
+      // (this direction only; node j decides the reverse bond identically,
+      // as every test is symmetric in i and j) if test(j, b) says so, where
+      // test = test_for(i) holds what the bonds of node i share.
+      auto break_bonds_where = [&](const auto &test_for) {
         dealii::parallel::apply_to_subranges(
           0u,
           n_owned,
@@ -367,63 +317,92 @@ namespace perideal
               {
                 if (model.detached[i])
                   continue;
+                const auto test = test_for(i);
                 for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
                      ++b)
-                  {
-                    if (!bonds.intact[b])
-                      continue;
-                    const unsigned int j      = bonds.neighbor[b];
-                    bool               breaks = false;
-                    if (use_equivalent && with_bond_stretch)
-                      {
-                        const dealii::Tensor<1, 3> xi  = X[j] - X[i];
-                        const dealii::Tensor<1, 3> Y   = y[j] - y[i];
-                        const double               xi2 = xi.norm_square();
-                        const double s = 0.5 * (Y.norm_square() - xi2) / xi2;
-                        if (0.5 * (node_equivalent_strain[i] +
-                                   node_equivalent_strain[j]) +
-                              2. / 3. * std::abs(s) >
-                            eq_floor)
-                          breaks = equivalent_strain_squared_with_stretch(
-                                     strain[i], strain[j], xi, Y) >
-                                   equivalent_crit[b] * equivalent_crit[b];
-                      }
-                    else if (use_equivalent &&
-                             0.5 * (node_equivalent_strain[i] +
-                                    node_equivalent_strain[j]) >
-                               eq_floor)
-                      breaks =
-                        equivalent_strain(0.5 * (strain[i] + strain[j])) >
-                        equivalent_crit[b];
-                    if (!breaks && use_volumetric)
-                      {
-                        const SymmetricTensor<2, 3> E =
-                          0.5 * (strain[i] + strain[j]);
-                        breaks =
-                          volumetric_strain(with_bond_stretch ?
-                                              bond_strain_with_stretch(
-                                                E, X[j] - X[i], y[j] - y[i]) :
-                                              E,
-                                            small_strain) > volumetric_crit[b];
-                      }
-                    if (!breaks && use_stretch)
-                      {
-                        const double r = X[i].distance(X[j]);
-                        breaks =
-                          (y[i].distance(y[j]) - r) / r > stretch_crit[b];
-                      }
-                    if (breaks)
-                      {
-                        // Only this direction: node j decides the reverse
-                        // bond identically (the test is symmetric in i, j).
-                        bonds.intact[b] = 0;
-                        bonds.weight[b] = 0;
-                        lost_bond[i]    = 1;
-                      }
-                  }
+                  if (bonds.intact[b] && test(bonds.neighbor[b], b))
+                    {
+                      bonds.intact[b] = 0;
+                      bonds.weight[b] = 0;
+                      lost_bond[i]    = 1;
+                    }
               }
           },
           256);
+      };
+
+      // The equivalent strain with the bond stretch on raw arrays (twice as
+      // fast as through the tensor classes).
+      static_assert(sizeof(SymmetricTensor<2, 3>) == 6 * sizeof(double),
+                    "raw access to the six strain entries");
+      const double           *E        = &strain[0].access_raw_entry(0);
+      const double           *bnd      = node_equivalent_strain.data();
+      const double           *crit     = equivalent_crit.data();
+      const dealii::Point<3> *Xp       = X.data();
+      const dealii::Point<3> *yp       = y.data();
+      auto equivalent_with_stretch_for = [=](const unsigned int i) {
+        const double  X0 = Xp[i][0], X1 = Xp[i][1], X2 = Xp[i][2];
+        const double  y0 = yp[i][0], y1 = yp[i][1], y2 = yp[i][2];
+        const double *Ei = E + 6 * i;
+        const double  bi = bnd[i];
+        return [=](const unsigned int j, const unsigned int b) {
+          const double x0 = Xp[j][0] - X0, x1 = Xp[j][1] - X1,
+                       x2 = Xp[j][2] - X2;
+          const double Y0 = yp[j][0] - y0, Y1 = yp[j][1] - y1,
+                       Y2  = yp[j][2] - y2;
+          const double xi2 = x0 * x0 + x1 * x1 + x2 * x2;
+          const double inv = 1. / xi2;
+          const double s   = 0.5 * (Y0 * Y0 + Y1 * Y1 + Y2 * Y2 - xi2) * inv;
+          if (0.5 * (bi + bnd[j]) + 2. / 3. * std::abs(s) <= eq_floor)
+            return false;
+          return equivalent_strain_squared_with_stretch(
+                   Ei, E + 6 * j, x0, x1, x2, inv, s) > crit[b] * crit[b];
+        };
+      };
+      auto equivalent_for = [&](const unsigned int i) {
+        return [&, i](const unsigned int j, const unsigned int b) {
+          return 0.5 * (node_equivalent_strain[i] + node_equivalent_strain[j]) >
+                   eq_floor &&
+                 equivalent_strain(0.5 * (strain[i] + strain[j])) >
+                   equivalent_crit[b];
+        };
+      };
+
+      // One criterion alone (the common case) gets a loop of its own.
+      if (use_equivalent && !use_volumetric && !use_stretch)
+        {
+          if (with_bond_stretch)
+            break_bonds_where(equivalent_with_stretch_for);
+          else
+            break_bonds_where(equivalent_for);
+        }
+      else
+        break_bonds_where([&](const unsigned int i) {
+          return [&, i](const unsigned int j, const unsigned int b) {
+            if (use_equivalent &&
+                (with_bond_stretch ? equivalent_with_stretch_for(i)(j, b) :
+                                     equivalent_for(i)(j, b)))
+              return true;
+            if (use_volumetric)
+              {
+                const SymmetricTensor<2, 3> E_b =
+                  with_bond_stretch ?
+                    bond_strain_with_stretch(0.5 * (strain[i] + strain[j]),
+                                             X[j] - X[i],
+                                             y[j] - y[i]) :
+                    0.5 * (strain[i] + strain[j]);
+                if (volumetric_strain(E_b, small_strain) > volumetric_crit[b])
+                  return true;
+              }
+            if (use_stretch)
+              {
+                const double r = X[i].distance(X[j]);
+                if ((y[i].distance(y[j]) - r) / r > stretch_crit[b])
+                  return true;
+              }
+            return false;
+          };
+        });
 
       std::vector<unsigned int> changed;
       for (unsigned int i = 0; i < n_owned; ++i)

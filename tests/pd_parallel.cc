@@ -5,20 +5,30 @@
 // critical values depend on global identities only, so probes.csv must be
 // identical digit for digit, and statistics.csv too but for the energies,
 // which are sums over processes added in another order (1e-12 relative).
+// The fragments at 10 us, found where the nodes are (labels exchanged
+// between the processes), must give every node the same fragment number on
+// 1 and 2 processes, and their count must equal that of a plain union-find
+// over the whole body on one process (Damage::count_fragments).
+
+#include <perideal/damage/fragments.h>
 
 #include <deal.II/base/mpi.h>
 
 #include "tests.h"
 
+#include <cstdint>
 #include <fstream>
+#include <map>
 
 using namespace dealii;
 using namespace perideal;
 
 namespace
 {
-  void
-  run(const MPI_Comm comm, const std::string &directory)
+  /** Runs the scene; returns, on rank 0 of @p comm, the fragment number
+   * of every node by global id at the end, and the union-find count. */
+  std::map<std::uint64_t, unsigned int>
+  run(const MPI_Comm comm, const std::string &directory, unsigned int &count)
   {
     ParameterHandler prm;
     IO::declare_all_parameters(prm);
@@ -38,6 +48,19 @@ namespace
         if (n % 10 == 0)
           problem.write_output(n, n * dt, dt, 0);
       }
+    const auto &nodes = problem.get_model().get_nodes();
+    std::vector<std::pair<std::uint64_t, unsigned int>> mine;
+    for (unsigned int i = 0; i < nodes.n_owned; ++i)
+      mine.emplace_back(nodes.global_id[i],
+                        problem.get_fragments().fragment_of_node[i]);
+    count =
+      Damage::count_fragments(problem.get_model().get_bonds(),
+                              nodes.n_owned,
+                              problem.get_bond_failure().minimum_fragment_size);
+    std::map<std::uint64_t, unsigned int> all;
+    for (const auto &list : Utilities::MPI::gather(comm, mine, 0))
+      all.insert(list.begin(), list.end());
+    return all;
   }
 
   std::string
@@ -55,12 +78,14 @@ main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const bool root = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  std::map<std::uint64_t, unsigned int> one_fragments;
+  unsigned int                          union_find_count = 0, unused = 0;
   if (root)
     {
       perideal_tests::initlog();
-      run(MPI_COMM_SELF, "one_process");
+      one_fragments = run(MPI_COMM_SELF, "one_process", union_find_count);
     }
-  run(MPI_COMM_WORLD, "two_processes");
+  const auto two_fragments = run(MPI_COMM_WORLD, "two_processes", unused);
   if (!root)
     return 0;
   perideal_tests::check(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 2,
@@ -87,4 +112,12 @@ main(int argc, char **argv)
             << ", fragments " << rows.back().at("fragments") << std::endl;
   perideal_tests::check(rows.back().at("broken_bonds") > 1000,
                         "bonds broke during the run");
+  perideal_tests::check(rows.back().at("fragments") == union_find_count &&
+                          union_find_count > 1,
+                        "fragment count equals a union-find over the body",
+                        std::to_string(union_find_count));
+  perideal_tests::check(one_fragments.size() == 16770 &&
+                          one_fragments == two_fragments,
+                        "every node in the same fragment on 1 and 2 "
+                        "processes");
 }

@@ -1,6 +1,11 @@
 #include <perideal/damage/fragments.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <map>
 #include <numeric>
 
 namespace perideal
@@ -64,72 +69,93 @@ namespace perideal
 
 
     Fragments
-    find_fragments(const PD::NodeSet      &nodes,
-                   const PD::BondFamilies &bonds,
-                   const unsigned int      minimum_size,
-                   const MPI_Comm          comm)
+    find_fragments(const PD::NodeSet       &nodes,
+                   const PD::BondFamilies  &bonds,
+                   const unsigned int       minimum_size,
+                   const PD::GhostExchange *ghosts)
     {
-      const unsigned int n = nodes.n_global;
-      DisjointSets       sets(n);
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-          if (bonds.intact[b])
-            sets.join(nodes.position(i), nodes.position(bonds.neighbor[b]));
-      for (unsigned int p = 0; p < n; ++p)
-        sets.parent[p] = sets.find(p);
-
+      const unsigned int n_local = nodes.n_local(), n_owned = nodes.n_owned;
+      const MPI_Comm comm = ghosts ? ghosts->get_communicator() : MPI_COMM_SELF;
       const unsigned int n_ranks =
         dealii::Utilities::MPI::n_mpi_processes(comm);
-      const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
-      std::vector<unsigned int> all(root ? std::size_t(n) * n_ranks : 0);
-      const int                 ierr = MPI_Gather(sets.parent.data(),
-                                  n,
-                                  MPI_UNSIGNED,
-                                  all.data(),
-                                  n,
-                                  MPI_UNSIGNED,
-                                  0,
-                                  comm);
-      AssertThrowMPI(ierr);
+
+      // Components of the local graph (owned nodes, their intact bonds,
+      // ghosts as ends); they do not change below.
+      DisjointSets sets(n_local);
+      for (unsigned int i = 0; i < n_owned; ++i)
+        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+          if (bonds.intact[b])
+            sets.join(i, bonds.neighbor[b]);
+      std::vector<unsigned int> root(n_local);
+      for (unsigned int l = 0; l < n_local; ++l)
+        root[l] = sets.find(l);
+
+      // Labels fall to the smallest global id of the component: each pass
+      // takes the minimum over the local components, the exchange carries
+      // owned labels to their ghost copies. At a fixed point a label is
+      // the same across every intact bond, hence on the whole component.
+      std::vector<std::uint64_t> label(nodes.global_id.begin(),
+                                       nodes.global_id.begin() + n_local);
+      std::vector<std::uint64_t> lowest(n_local);
+      for (;;)
+        {
+          std::fill(lowest.begin(),
+                    lowest.end(),
+                    std::numeric_limits<std::uint64_t>::max());
+          for (unsigned int l = 0; l < n_local; ++l)
+            lowest[root[l]] = std::min(lowest[root[l]], label[l]);
+          bool changed = false;
+          for (unsigned int l = 0; l < n_local; ++l)
+            {
+              changed |= (l < n_owned && lowest[root[l]] < label[l]);
+              label[l] = lowest[root[l]];
+            }
+          if (n_ranks == 1 ||
+              !dealii::Utilities::MPI::logical_or(changed, comm))
+            break;
+          ghosts->update(label);
+        }
+
+      // Sizes: owned nodes per label, summed on the label's home process,
+      // which reports the components large enough to count to rank 0.
+      std::map<std::uint64_t, unsigned long> local_size;
+      for (unsigned int i = 0; i < n_owned; ++i)
+        ++local_size[label[i]];
+      std::map<unsigned int,
+               std::vector<std::pair<std::uint64_t, unsigned long>>>
+        to_home;
+      for (const auto &[l, n] : local_size)
+        to_home[l % n_ranks].emplace_back(l, n);
+      std::map<std::uint64_t, unsigned long> home_size;
+      for (const auto &[rank, list] :
+           dealii::Utilities::MPI::some_to_some(comm, to_home))
+        for (const auto &[l, n] : list)
+          home_size[l] += n;
+      std::vector<std::pair<std::uint64_t, unsigned long>> large;
+      for (const auto &[l, n] : home_size)
+        if (n > minimum_size)
+          large.emplace_back(l, n);
+      std::vector<std::pair<std::uint64_t, unsigned long>> counted;
+      for (const auto &list : dealii::Utilities::MPI::gather(comm, large, 0))
+        counted.insert(counted.end(), list.begin(), list.end());
+      std::sort(counted.begin(),
+                counted.end(),
+                [](const auto &a, const auto &b) {
+                  return a.second != b.second ? a.second > b.second :
+                                                a.first < b.first;
+                });
+      counted = dealii::Utilities::MPI::broadcast(comm, counted, 0);
+
       Fragments result;
-      if (!root)
-        return result;
-      DisjointSets merged(n);
-      for (unsigned int r = 0; r < n_ranks; ++r)
-        for (unsigned int p = 0; p < n; ++p)
-          merged.join(p, all[std::size_t(r) * n + p]);
-      // Roots are the smallest position of their component.
-      std::vector<unsigned int> size(n, 0);
-      for (unsigned int p = 0; p < n; ++p)
-        ++size[merged.find(p)];
-      std::vector<unsigned int> counted;
-      for (unsigned int p = 0; p < n; ++p)
-        if (size[p] > minimum_size)
-          counted.push_back(p);
-      std::stable_sort(counted.begin(),
-                       counted.end(),
-                       [&](const unsigned int a, const unsigned int b) {
-                         return size[a] > size[b];
-                       });
-      std::vector<unsigned int> number(n, 0);
-      for (unsigned int k = 0; k < counted.size(); ++k)
-        number[counted[k]] = k + 1;
       result.n_fragments = counted.size();
-      result.fragment_of_position.resize(n);
-      for (unsigned int p = 0; p < n; ++p)
-        result.fragment_of_position[p] = number[merged.find(p)];
+      std::map<std::uint64_t, unsigned int> number;
+      for (unsigned int k = 0; k < counted.size(); ++k)
+        number[counted[k].first] = k + 1;
+      result.fragment_of_node.assign(n_owned, 0);
+      for (unsigned int i = 0; i < n_owned; ++i)
+        if (const auto it = number.find(label[i]); it != number.end())
+          result.fragment_of_node[i] = it->second;
       return result;
-    }
-
-
-
-    unsigned int
-    count_fragments(const PD::NodeSet      &nodes,
-                    const PD::BondFamilies &bonds,
-                    const unsigned int      minimum_size,
-                    const MPI_Comm          comm)
-    {
-      return find_fragments(nodes, bonds, minimum_size, comm).n_fragments;
     }
 
 

@@ -594,7 +594,7 @@ namespace perideal
       fragments         = Damage::find_fragments(nodes,
                                          model->get_bonds(),
                                          failure.minimum_fragment_size,
-                                         comm);
+                                         ghosts.get());
       row.fragments     = fragments.n_fragments;
       row.wall_time     = wall_time;
 
@@ -619,7 +619,7 @@ namespace perideal
     PeridynamicProblem::write_fields(const double time)
     {
       const NodeSet      &nodes    = model->get_nodes();
-      const unsigned int  n_values = 24; // 3 coordinates, 21 field values
+      const unsigned int  n_values = 25; // 3 coordinates, 22 field values
       std::vector<double> local(nodes.n_owned * n_values);
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
@@ -641,6 +641,9 @@ namespace perideal
             v[c++] = s.strain[p[0]][p[1]];
           v[c++] = model->material_state[i].equivalent_plastic_strain;
           v[c++] = s.damage;
+          v[c++] = i < fragments.fragment_of_node.size() ?
+                     fragments.fragment_of_node[i] :
+                     0;
         }
       // Rank 0 receives the blocks in rank order, which is Morton order.
       const unsigned int n_ranks =
@@ -678,13 +681,9 @@ namespace perideal
          "von_mises",      "strain_xx",      "strain_yy",      "strain_zz",
          "strain_xy",      "strain_xz",      "strain_yz",      "plastic_strain",
          "damage",         "fragment"});
-      // Position i of the gathered blocks is Morton position i.
       for (unsigned int i = 0; i < nodes.n_global; ++i)
-        {
-          for (unsigned int c = 3; c < n_values; ++c)
-            field_output->set(i, c - 3, all[i * n_values + c]);
-          field_output->set(i, n_values - 3, fragments.fragment_of_position[i]);
-        }
+        for (unsigned int c = 3; c < n_values; ++c)
+          field_output->set(i, c - 3, all[i * n_values + c]);
       field_output->write_frame(time);
     }
   } // namespace PD

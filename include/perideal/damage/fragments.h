@@ -2,6 +2,7 @@
 #define perideal_damage_fragments_h
 
 #include <perideal/pd/bond_families.h>
+#include <perideal/pd/ghost_exchange.h>
 #include <perideal/pd/node_set.h>
 
 #include <deal.II/base/mpi.h>
@@ -27,34 +28,30 @@ namespace perideal
      */
     struct Fragments
     {
-      /** Number of fragments. */
+      /** Number of fragments (on every process). */
       unsigned int n_fragments = 0;
       /**
-       * Per global (Morton) position: the fragment number, 1 for the
-       * largest, 2 for the next (ties: the one with the smaller first
-       * position first), 0 for nodes in pieces too small to count.
-       * Independent of the partition.
+       * Per owned node: the fragment number, 1 for the largest, 2 for the
+       * next (ties: the one with the smaller global node id first), 0 for
+       * nodes in pieces too small to count. Independent of the partition.
        */
-      std::vector<unsigned int> fragment_of_position;
+      std::vector<unsigned int> fragment_of_node;
     };
 
     /**
-     * The fragments with more than @p minimum_size nodes, over all
-     * processes of @p comm (each contributes the bonds of its owned nodes;
-     * rank 0 merges). The result is valid on rank 0 only.
+     * The fragments with more than @p minimum_size nodes, computed where
+     * the nodes are: every component is labelled by the smallest global id
+     * in it, found by alternating a union-find over each process's owned
+     * and ghost nodes with a ghost exchange of the labels until no label
+     * changes; the sizes are summed on a home process per label. Memory
+     * and messages scale with the nodes of a process, not of the body.
+     * Collective over the processes of @p ghosts (nullptr: one process).
      */
     Fragments
-    find_fragments(const PD::NodeSet      &nodes,
-                   const PD::BondFamilies &bonds,
-                   const unsigned int      minimum_size,
-                   const MPI_Comm          comm);
-
-    /** find_fragments().n_fragments. */
-    unsigned int
-    count_fragments(const PD::NodeSet      &nodes,
-                    const PD::BondFamilies &bonds,
-                    const unsigned int      minimum_size,
-                    const MPI_Comm          comm);
+    find_fragments(const PD::NodeSet       &nodes,
+                   const PD::BondFamilies  &bonds,
+                   const unsigned int       minimum_size,
+                   const PD::GhostExchange *ghosts);
 
     /** Number of components with more than @p minimum_size nodes. */
     unsigned int

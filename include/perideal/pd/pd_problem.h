@@ -73,6 +73,12 @@ namespace perideal
       {
         return failure;
       }
+      /** The fragments found at the latest output step. */
+      const Damage::Fragments &
+      get_fragments() const
+      {
+        return fragments;
+      }
       /** Probe sample of node @p i. */
       IO::ProbeSample
       sample(const unsigned int i) const;

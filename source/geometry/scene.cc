@@ -49,7 +49,11 @@ namespace perideal
                         Anything(),
                         "Boxes removed from the body, separated by ';', each "
                         "x0,y0,z0,x1,y1,z1 [m]: every cell whose centre lies "
-                        "inside one is removed.");
+                        "inside one is removed, and no peridynamic bond "
+                        "crosses one. A gap that is already in a mesh file "
+                        "is not seen by the bonds: declare a box over it "
+                        "here too, or bonds longer than the gap is wide "
+                        "bridge it.");
       prm.declare_entry("Global refinements",
                         "0",
                         Integer(0, 8),

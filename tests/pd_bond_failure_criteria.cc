@@ -98,11 +98,12 @@ main()
 {
   perideal_tests::initlog();
   unsigned long n_axial;
+  // Stretch e along x with Green strain a: (1 + e)^2 = 1 + 2a.
+  auto e_for = [](const double a) { return std::sqrt(1 + 2 * a) - 1; };
 
   // Equivalent strain 2a/3 = crit  <=>  a = 1.5 crit.
   {
-    const double crit = 0.0042, a = 1.5 * crit;
-    auto e_for = [](const double a) { return std::sqrt(1 + 2 * a) - 1; };
+    const double        crit = 0.0042, a = 1.5 * crit;
     const unsigned long below =
       broken_at("equivalent strain", crit, e_for(a * (1 - 1e-6)), n_axial);
     const unsigned long above =
@@ -201,8 +202,7 @@ main()
   }
   // Volumetric strain I1 + I2 + I3 = a.
   {
-    const double crit = 0.003;
-    auto e_for        = [](const double a) { return std::sqrt(1 + 2 * a) - 1; };
+    const double        crit = 0.003;
     const unsigned long below =
       broken_at("volumetric strain", crit, e_for(crit * (1 - 1e-6)), n_axial);
     const unsigned long above =

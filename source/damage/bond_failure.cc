@@ -272,7 +272,7 @@ namespace perideal
       const auto        &nodes   = model.get_nodes();
       const unsigned int n_owned = nodes.n_owned;
       strain.resize(nodes.n_local());
-      node_equivalent_strain.resize(nodes.n_local());
+      node_bound.resize(nodes.n_local());
       lost_bond.assign(n_owned, 0);
 
       dealii::parallel::apply_to_subranges(
@@ -281,19 +281,19 @@ namespace perideal
         [&](const unsigned int begin, const unsigned int end) {
           for (unsigned int i = begin; i < end; ++i)
             {
-              strain[i]                 = model.lagrangian_strain(i);
-              node_equivalent_strain[i] = equivalent_strain(strain[i]);
+              strain[i]     = model.lagrangian_strain(i);
+              node_bound[i] = equivalent_strain(strain[i]);
               // With the bond stretch: b_i = E_eq(E_i) + 2/3 |E_i|, so that
               // E_eq(E_b) <= (b_i + b_j)/2 + 2/3 |s| (below).
               if (with_bond_stretch)
-                node_equivalent_strain[i] += 2. / 3. * strain[i].norm();
+                node_bound[i] += 2. / 3. * strain[i].norm();
             }
         },
         256);
       if (ghosts)
         {
           ghosts->update(strain);
-          ghosts->update(node_equivalent_strain);
+          ghosts->update(node_bound);
         }
 
       // The equivalent strain is a norm of the deviator, hence convex:
@@ -335,8 +335,9 @@ namespace perideal
       // fast as through the tensor classes).
       static_assert(sizeof(SymmetricTensor<2, 3>) == 6 * sizeof(double),
                     "raw access to the six strain entries");
-      const double           *E        = &strain[0].access_raw_entry(0);
-      const double           *bnd      = node_equivalent_strain.data();
+      const double *E =
+        strain.empty() ? nullptr : &strain[0].access_raw_entry(0);
+      const double           *bnd      = node_bound.data();
       const double           *crit     = equivalent_crit.data();
       const dealii::Point<3> *Xp       = X.data();
       const dealii::Point<3> *yp       = y.data();
@@ -361,8 +362,7 @@ namespace perideal
       };
       auto equivalent_for = [&](const unsigned int i) {
         return [&, i](const unsigned int j, const unsigned int b) {
-          return 0.5 * (node_equivalent_strain[i] + node_equivalent_strain[j]) >
-                   eq_floor &&
+          return 0.5 * (node_bound[i] + node_bound[j]) > eq_floor &&
                  equivalent_strain(0.5 * (strain[i] + strain[j])) >
                    equivalent_crit[b];
         };
@@ -378,10 +378,14 @@ namespace perideal
         }
       else
         break_bonds_where([&](const unsigned int i) {
-          return [&, i](const unsigned int j, const unsigned int b) {
+          return [&,
+                  i,
+                  equivalent_with_stretch = equivalent_with_stretch_for(i),
+                  equivalent = equivalent_for(i)](const unsigned int j,
+                                                  const unsigned int b) {
             if (use_equivalent &&
-                (with_bond_stretch ? equivalent_with_stretch_for(i)(j, b) :
-                                     equivalent_for(i)(j, b)))
+                (with_bond_stretch ? equivalent_with_stretch(j, b) :
+                                     equivalent(j, b)))
               return true;
             if (use_volumetric)
               {

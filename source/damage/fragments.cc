@@ -12,35 +12,9 @@ namespace perideal
 {
   namespace Damage
   {
-    std::vector<unsigned int>
-    fragment_labels(const PD::BondFamilies &bonds, const unsigned int n_owned)
-    {
-      // Union-find with path halving; the root is the smallest index.
-      std::vector<unsigned int> parent(n_owned);
-      std::iota(parent.begin(), parent.end(), 0u);
-      auto find = [&](unsigned int a) {
-        while (parent[a] != a)
-          a = parent[a] = parent[parent[a]];
-        return a;
-      };
-      for (unsigned int i = 0; i < n_owned; ++i)
-        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-          if (bonds.intact[b] && bonds.neighbor[b] < n_owned)
-            {
-              const unsigned int a = find(i), c = find(bonds.neighbor[b]);
-              if (a != c)
-                parent[std::max(a, c)] = std::min(a, c);
-            }
-      for (unsigned int i = 0; i < n_owned; ++i)
-        parent[i] = find(i);
-      return parent;
-    }
-
-
-
     namespace
     {
-      /** Union-find over Morton positions with path halving. */
+      /** Union-find with path halving; the root is the smallest index. */
       struct DisjointSets
       {
         explicit DisjointSets(const unsigned int n)
@@ -65,6 +39,21 @@ namespace perideal
         std::vector<unsigned int> parent;
       };
     } // namespace
+
+
+
+    std::vector<unsigned int>
+    fragment_labels(const PD::BondFamilies &bonds, const unsigned int n_owned)
+    {
+      DisjointSets sets(n_owned);
+      for (unsigned int i = 0; i < n_owned; ++i)
+        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+          if (bonds.intact[b] && bonds.neighbor[b] < n_owned)
+            sets.join(i, bonds.neighbor[b]);
+      for (unsigned int i = 0; i < n_owned; ++i)
+        sets.parent[i] = sets.find(i);
+      return sets.parent;
+    }
 
 
 

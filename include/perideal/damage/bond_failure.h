@@ -139,8 +139,10 @@ namespace perideal
 
       // Work arrays, one entry per local node.
       std::vector<dealii::SymmetricTensor<2, 3>> strain;
-      std::vector<double>                        node_equivalent_strain;
-      std::vector<std::uint8_t>                  lost_bond;
+      /** Per node, the pass-over bound of the failure loop: E_eq(E_i),
+       * plus 2/3 |E_i| with the bond stretch. */
+      std::vector<double>       node_bound;
+      std::vector<std::uint8_t> lost_bond;
     };
   } // namespace Damage
 } // namespace perideal

@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.13.4)
+cmake_minimum_required(VERSION 3.14)
 
 find_package(deal.II 9.4 REQUIRED
   HINTS ${DEAL_II_DIR} ../ ../../ $ENV{DEAL_II_DIR})
@@ -28,14 +28,44 @@ endif()
 configure_file(${CMAKE_SOURCE_DIR}/include/perideal/version.h.in
                ${CMAKE_BINARY_DIR}/include/perideal/version.h)
 
-file(GLOB_RECURSE PERIDEAL_LIBRARY_SOURCES
-  ${CMAKE_SOURCE_DIR}/source/*/*.cc)
+# One static library per module, each compiled against an include tree
+# that holds only the modules it may use, so that a forbidden include does
+# not build. The graph (README, "Modules"): base at the bottom; geometry,
+# materials, damage and time_integration on base; pd and fem on those (never
+# on each other); io on time_integration's region interface; app on all.
+set(PERIDEAL_MODULES base geometry materials damage time_integration pd fem io app)
+set(PERIDEAL_DEPENDS_base "")
+set(PERIDEAL_DEPENDS_geometry base)
+set(PERIDEAL_DEPENDS_materials base)
+set(PERIDEAL_DEPENDS_damage base)
+set(PERIDEAL_DEPENDS_time_integration base)
+set(PERIDEAL_DEPENDS_pd base geometry materials damage time_integration)
+set(PERIDEAL_DEPENDS_fem base geometry materials time_integration)
+set(PERIDEAL_DEPENDS_io base time_integration)
+set(PERIDEAL_DEPENDS_app base geometry materials damage time_integration pd fem io)
 
-add_library(perideal_lib STATIC ${PERIDEAL_LIBRARY_SOURCES})
-target_include_directories(perideal_lib PUBLIC
-  ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/include)
-target_link_libraries(perideal_lib Eigen3::Eigen)
-deal_ii_setup_target(perideal_lib)
+foreach(_module ${PERIDEAL_MODULES})
+  set(_view ${CMAKE_BINARY_DIR}/module_includes/${_module})
+  file(REMOVE_RECURSE ${_view})
+  file(MAKE_DIRECTORY ${_view}/perideal)
+  foreach(_visible ${_module} ${PERIDEAL_DEPENDS_${_module}})
+    file(CREATE_LINK ${CMAKE_SOURCE_DIR}/include/perideal/${_visible}
+         ${_view}/perideal/${_visible} SYMBOLIC)
+  endforeach()
+  file(GLOB _sources ${CMAKE_SOURCE_DIR}/source/${_module}/*.cc)
+  add_library(perideal_${_module} STATIC ${_sources})
+  target_include_directories(perideal_${_module} PUBLIC ${_view})
+  foreach(_dependency ${PERIDEAL_DEPENDS_${_module}})
+    target_link_libraries(perideal_${_module} perideal_${_dependency})
+  endforeach()
+  target_link_libraries(perideal_${_module} Eigen3::Eigen)
+  deal_ii_setup_target(perideal_${_module})
+endforeach()
+target_include_directories(perideal_app PUBLIC ${CMAKE_BINARY_DIR}/include)
+
+# Everything together, for the executable, tests and benchmarks.
+add_library(perideal_lib INTERFACE)
+target_link_libraries(perideal_lib INTERFACE perideal_app)
 
 add_executable(perideal ${CMAKE_SOURCE_DIR}/source/main.cc)
 deal_ii_setup_target(perideal)

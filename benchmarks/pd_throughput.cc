@@ -8,9 +8,10 @@
 // with P processes the figures are for all of them together, threads per
 // process.
 
-#include <perideal/io/application.h>
-#include <perideal/io/run_parameters.h>
-#include <perideal/pd/pd_problem.h>
+#include <perideal/app/application.h>
+#include <perideal/pd/pd_region.h>
+#include <perideal/time_integration/integrator.h>
+#include <perideal/time_integration/time_loop.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
@@ -53,8 +54,8 @@ main(int argc, char **argv)
       {
         MultithreadInfo::set_thread_limit(n_threads);
         ParameterHandler prm;
-        IO::declare_all_parameters(prm);
-        IO::read_parameter_file(prm, file);
+        App::declare_all_parameters(prm);
+        App::read_parameter_file(prm, file);
         prm.enter_subsection("Damage");
         prm.set("Bond strain", bond_strain);
         prm.leave_subsection();
@@ -62,23 +63,24 @@ main(int argc, char **argv)
         prm.set("Field formats", "none");
         prm.set("Directory", "benchmark_output");
         prm.leave_subsection();
-        IO::RunParameters run;
+        TimeIntegration::TimeLoopParameters run;
         run.parse_parameters(prm);
         std::ostringstream sink;
         TimerOutput timer(sink, TimerOutput::never, TimerOutput::wall_times);
-        PD::PeridynamicProblem problem(prm, run, timer);
-        const double           dt = run.time_step;
-        problem.initialize(dt);
+        PD::PeridynamicRegion       region(prm, timer);
+        TimeIntegration::Integrator integrator({&region});
+        const double                dt = run.time_step;
+        integrator.initialize(dt);
 
         MPI_Barrier(MPI_COMM_WORLD);
         Timer clock;
         for (unsigned int n = 0; n < n_steps; ++n)
-          problem.advance(n * dt, dt);
+          integrator.advance(n * dt, dt);
         MPI_Barrier(MPI_COMM_WORLD);
         const double seconds = clock.wall_time();
 
         // Figures for all processes together.
-        const auto  &model   = problem.get_model();
+        const auto  &model   = region.get_model();
         const double n_nodes = model.get_nodes().n_global;
         const double n_bonds =
           Utilities::MPI::sum(double(model.get_bonds().n_bonds()),
@@ -88,9 +90,8 @@ main(int argc, char **argv)
         const double pd_memory =
           Utilities::MPI::sum(double(model.memory_consumption()),
                               MPI_COMM_WORLD);
-        const unsigned long broken =
-          problem.get_bond_failure().n_broken_bonds();
-        const auto sections =
+        const unsigned long broken = region.n_broken_bonds();
+        const auto          sections =
           timer.get_summary_data(TimerOutput::total_wall_time);
         const auto failure_time = sections.find("pd: bond failure");
         if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)

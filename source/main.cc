@@ -1,7 +1,7 @@
-#include <perideal/io/application.h>
+#include <perideal/app/application.h>
 
 int
 main(int argc, char **argv)
 {
-  return perideal::IO::main(argc, argv);
+  return perideal::App::main(argc, argv);
 }

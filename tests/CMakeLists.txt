@@ -55,3 +55,19 @@ add_test(NAME app/notched_bar_low_rate
           ${CMAKE_CURRENT_SOURCE_DIR}/../prm/notched_bar_low_rate.prm
           ${CMAKE_CURRENT_SOURCE_DIR}/app/notched_bar_low_rate_check.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Regression of the shipped scenes: probes.csv and statistics.csv of every
+# prm/ file against the tables of the code before the restructure.
+include(${CMAKE_CURRENT_SOURCE_DIR}/regression/regression.cmake)
+
+# The module graph: include lines checked against the table, and the build
+# trees that make a forbidden include fail to compile.
+add_test(NAME modules/include_lines
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules/check_includes.sh ${CMAKE_SOURCE_DIR})
+set(_include_flags)
+foreach(_dir ${DEAL_II_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+  list(APPEND _include_flags -I${_dir})
+endforeach()
+add_test(NAME modules/forbidden_include_fails_to_build
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules/forbidden_include.sh
+          ${CMAKE_CXX_COMPILER} ${CMAKE_BINARY_DIR}/module_includes ${_include_flags})

@@ -1,15 +1,16 @@
 #ifndef perideal_tests_fem_bar_common_h
 #define perideal_tests_fem_bar_common_h
 
-// Helpers of the finite element bar tests: build a FiniteElementProblem
+// Helpers of the finite element bar tests: build a finite element region
 // from parameter text and step it by hand, keeping the probe histories.
 
-#include <perideal/fem/fe_problem.h>
-#include <perideal/io/application.h>
-#include <perideal/io/run_parameters.h>
+#include <perideal/app/application.h>
+#include <perideal/time_integration/region.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
+
+#include "tests.h"
 
 #include <cmath>
 #include <filesystem>
@@ -20,7 +21,8 @@
 namespace perideal_tests
 {
   /** Probe samples at each step (index = step). */
-  using History = std::vector<std::vector<perideal::IO::ProbeSample>>;
+  using History =
+    std::vector<std::vector<perideal::TimeIntegration::ProbeSample>>;
 
   /** Parameters: the declarations of the executable, then @p text. */
   inline void
@@ -28,7 +30,7 @@ namespace perideal_tests
                   const std::string        &text,
                   const std::string        &file = "")
   {
-    perideal::IO::declare_all_parameters(prm);
+    perideal::App::declare_all_parameters(prm);
     if (!file.empty())
       prm.parse_input(file);
     prm.parse_input_from_string(text);
@@ -44,15 +46,15 @@ namespace perideal_tests
               unsigned int              n_steps = 0,
               double                    dt      = 0)
   {
-    perideal::IO::RunParameters run;
+    perideal_tests::RunParameters run;
     run.parse_parameters(prm);
     if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
       std::filesystem::create_directories(run.output_directory);
-    dealii::TimerOutput                 timer(comm,
+    dealii::TimerOutput       timer(comm,
                               std::cout,
                               dealii::TimerOutput::never,
                               dealii::TimerOutput::wall_times);
-    perideal::FEM::FiniteElementProblem problem(prm, run, timer, comm);
+    perideal_tests::FEProblem problem(prm, timer, comm);
     if (dt == 0)
       dt = run.time_step;
     if (n_steps == 0)

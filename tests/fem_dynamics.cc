@@ -54,16 +54,16 @@ namespace
                       "\nend\nsubsection Initial conditions\n"
                       " set Displacement = 1e-5*cos(pi*x/0.06); 0; 0\n"
                       " set Function constants = pi=3.141592653589793\nend\n");
-    perideal::IO::RunParameters run;
+    perideal_tests::RunParameters run;
     run.parse_parameters(prm);
     std::filesystem::create_directories(run.output_directory);
-    dealii::TimerOutput                 timer(MPI_COMM_WORLD,
+    dealii::TimerOutput        timer(MPI_COMM_WORLD,
                               std::cout,
                               dealii::TimerOutput::never,
                               dealii::TimerOutput::wall_times);
-    perideal::FEM::FiniteElementProblem problem(prm, run, timer);
-    dealii::ConditionalOStream          quiet(std::cout, false);
-    const double dt = 0.9 * problem.stable_time_step(quiet);
+    perideal_tests::FEProblem  problem(prm, timer);
+    dealii::ConditionalOStream quiet(std::cout, false);
+    const double               dt = 0.9 * problem.stable_time_step(quiet);
     problem.initialize(dt);
     const double e0    = problem.kinetic_energy(dt) + problem.strain_energy();
     double       drift = 0;
@@ -91,20 +91,20 @@ namespace
                     base + "subsection Initial conditions\n"
                            " set Velocity = sin(3e4*x + 1e4*y); "
                            "cos(2e4*x*y + 3e4*z); sin(5e4*z*x)\nend\n");
-    perideal::IO::RunParameters run;
+    perideal_tests::RunParameters run;
     run.parse_parameters(prm);
     std::filesystem::create_directories(run.output_directory);
-    dealii::TimerOutput                 timer(MPI_COMM_WORLD,
+    dealii::TimerOutput        timer(MPI_COMM_WORLD,
                               std::cout,
                               dealii::TimerOutput::never,
                               dealii::TimerOutput::wall_times);
-    perideal::FEM::FiniteElementProblem problem(prm, run, timer);
-    dealii::ConditionalOStream          quiet(std::cout, false);
+    perideal_tests::FEProblem  problem(prm, timer);
+    dealii::ConditionalOStream quiet(std::cout, false);
     stable              = problem.stable_time_step(quiet);
     run.time_step       = fraction * stable;
     run.end_time        = 3000 * run.time_step;
     run.output_interval = 100 * run.time_step;
-    return perideal::TimeIntegration::run_time_loop(problem, run, quiet);
+    return perideal_tests::run_time_loop(problem, run, quiet);
   }
 } // namespace
 
@@ -130,15 +130,15 @@ main(int argc, char **argv)
                            " subsection Traction 2\n"
                            "  set Region = plane 0,0,0, 1,0,0\n"
                            "  set Function = -1e6; 0; 0\n end\nend\n");
-    perideal::IO::RunParameters run;
+    perideal_tests::RunParameters run;
     run.parse_parameters(prm);
-    dealii::TimerOutput                 timer(MPI_COMM_WORLD,
+    dealii::TimerOutput        timer(MPI_COMM_WORLD,
                               std::cout,
                               dealii::TimerOutput::never,
                               dealii::TimerOutput::wall_times);
-    perideal::FEM::FiniteElementProblem problem(prm, run, timer);
-    dealii::ConditionalOStream          quiet(std::cout, false);
-    const double dt = 0.5 * problem.stable_time_step(quiet);
+    perideal_tests::FEProblem  problem(prm, timer);
+    dealii::ConditionalOStream quiet(std::cout, false);
+    const double               dt = 0.5 * problem.stable_time_step(quiet);
     problem.initialize(dt);
     for (unsigned int step = 1; step <= 2000; ++step)
       problem.advance((step - 1) * dt, dt);

@@ -3,8 +3,6 @@
 // and the stress stay zero, and the modified central difference gives
 // exactly u^n = g dt^2 n (n + 1) / 2 at every node (sum of v^k = k g dt).
 
-#include <perideal/io/run_parameters.h>
-#include <perideal/pd/pd_problem.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -32,7 +30,7 @@ main(int argc, char **argv)
       set Field formats = none
     end)");
   perideal_tests::QuietProblem quiet_problem(prm);
-  PD::PeridynamicProblem      &problem = *quiet_problem.problem;
+  perideal_tests::PDProblem   &problem = *quiet_problem.problem;
   const double                 dt      = 1e-7;
   problem.initialize(dt);
   const unsigned int n = 200;

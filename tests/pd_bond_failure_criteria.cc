@@ -18,6 +18,7 @@
 
 #include <perideal/damage/bond_failure.h>
 #include <perideal/geometry/scene.h>
+#include <perideal/pd/bond_breaking.h>
 #include <perideal/pd/correspondence_model.h>
 
 #include "tests.h"
@@ -63,7 +64,7 @@ namespace
     Materials::MaterialParameters material;
     PD::CorrespondenceModel       model(PD::create_nodes(tria), pd, material);
     model.initialize();
-    failure.initialize(model, material.bulk_modulus());
+    PD::initialize_critical_values(failure, model, material.bulk_modulus());
     const PD::NodeSet &nodes = model.get_nodes();
     n_axial                  = 0;
     for (unsigned int i = 0; i < nodes.n_owned; ++i)
@@ -85,7 +86,7 @@ namespace
     if (gap > 0)
       for (auto &F : model.deformation_gradient)
         F = unit_symmetric_tensor<3>();
-    failure.break_bonds(model);
+    PD::BondBreaking().apply(failure, model);
     unsigned long broken = 0;
     for (const auto mu : model.get_bonds().intact)
       broken += (mu == 0);

@@ -9,6 +9,7 @@
 
 #include <perideal/damage/bond_failure.h>
 #include <perideal/geometry/scene.h>
+#include <perideal/pd/bond_breaking.h>
 #include <perideal/pd/correspondence_model.h>
 
 #include "tests.h"
@@ -50,7 +51,7 @@ namespace
     PD::CorrespondenceModel       model(PD::create_nodes(tria, reverse),
                                   pd,
                                   material);
-    failure.initialize(model, material.bulk_modulus());
+    PD::initialize_critical_values(failure, model, material.bulk_modulus());
     const auto &values = failure.critical_values("equivalent strain");
     const auto &bonds  = model.get_bonds();
     const auto &gid    = model.get_nodes().global_id;

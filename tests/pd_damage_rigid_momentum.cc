@@ -9,8 +9,6 @@
 // whole (both directions) and every intact bond force is antisymmetric.
 
 #include <perideal/damage/bond_failure.h>
-#include <perideal/io/run_parameters.h>
-#include <perideal/pd/pd_problem.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -42,7 +40,7 @@ main(int argc, char **argv)
     ParameterHandler prm;
     perideal_tests::parse_from_string(prm, scene);
     perideal_tests::QuietProblem quiet_problem(prm);
-    PD::PeridynamicProblem      &problem = *quiet_problem.problem;
+    perideal_tests::PDProblem   &problem = *quiet_problem.problem;
     auto                        &model   = problem.get_model();
     const PD::NodeSet           &nodes   = model.get_nodes();
     auto                        &bonds   = model.get_bonds();
@@ -109,7 +107,7 @@ main(int argc, char **argv)
         end
       end)");
     perideal_tests::QuietProblem quiet_problem(prm);
-    PD::PeridynamicProblem      &problem = *quiet_problem.problem;
+    perideal_tests::PDProblem   &problem = *quiet_problem.problem;
     std::ostringstream           sink;
     ConditionalOStream           quiet(sink, false);
     const double                 dt = 0.5 * problem.stable_time_step(quiet);
@@ -137,7 +135,7 @@ main(int argc, char **argv)
     for (unsigned int n = 0; n < 300; ++n)
       problem.advance(n * dt, dt);
     const Tensor<1, 3> p1     = momentum(scale);
-    const auto         broken = problem.get_bond_failure().n_broken_bonds();
+    const auto         broken = problem.n_broken_bonds();
     std::cout << "random motion: " << broken
               << " bonds broken, relative change of momentum "
               << (p1 - p0).norm() / scale << std::endl;

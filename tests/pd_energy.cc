@@ -8,7 +8,7 @@
 // (1e-3 here): the total must stay within 1e-6 of its initial value, while
 // energy moves between its kinetic and strain parts.
 
-#include <perideal/io/application.h>
+#include <perideal/app/application.h>
 
 #include <deal.II/base/mpi.h>
 

@@ -6,8 +6,6 @@
 // sum m y x v (y^{n+1} x v^{n+1} = y^n x v^{n+1}, the invariant of the
 // scheme) are conserved up to round-off.
 
-#include <perideal/io/run_parameters.h>
-#include <perideal/pd/pd_problem.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -41,7 +39,7 @@ main(int argc, char **argv)
     end
   )");
   perideal_tests::QuietProblem quiet_problem(prm);
-  PD::PeridynamicProblem      &problem = *quiet_problem.problem;
+  perideal_tests::PDProblem   &problem = *quiet_problem.problem;
   std::ostringstream           sink;
   ConditionalOStream           quiet(sink, false);
   const double                 dt = 0.5 * problem.stable_time_step(quiet);

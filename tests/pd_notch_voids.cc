@@ -10,9 +10,7 @@
 //    counted here);
 //  - no broken bond and zero damage at t = 0, also on the notch faces.
 
-#include <perideal/io/application.h>
-#include <perideal/io/run_parameters.h>
-#include <perideal/pd/pd_problem.h>
+#include <perideal/app/application.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -58,13 +56,13 @@ main(int argc, char **argv)
   }
 
   ParameterHandler prm;
-  IO::declare_all_parameters(prm);
-  IO::read_parameter_file(prm,
-                          std::string(SOURCE_DIR) + "/../prm/notched_bar.prm");
+  App::declare_all_parameters(prm);
+  App::read_parameter_file(prm,
+                           std::string(SOURCE_DIR) + "/../prm/notched_bar.prm");
   perideal_tests::set_parameter(prm, "Output/Directory", "voids");
   perideal_tests::set_parameter(prm, "Output/Field formats", "none");
   perideal_tests::QuietProblem quiet(prm);
-  PD::PeridynamicProblem      &problem = *quiet.problem;
+  perideal_tests::PDProblem   &problem = *quiet.problem;
   problem.initialize(quiet.run.time_step);
   const auto          &model = problem.get_model();
   const PD::NodeSet   &nodes = model.get_nodes();
@@ -118,7 +116,6 @@ main(int argc, char **argv)
   double max_damage = 0;
   for (unsigned int i = 0; i < nodes.n_owned; ++i)
     max_damage = std::max(max_damage, model.damage(i));
-  perideal_tests::check(problem.get_bond_failure().n_broken_bonds() == 0 &&
-                          max_damage == 0,
+  perideal_tests::check(problem.n_broken_bonds() == 0 && max_damage == 0,
                         "no broken bond and zero damage at t = 0");
 }

@@ -24,10 +24,8 @@
 // horizon of the notch plane and no damage beyond a tenth of the bar; at 25 us
 // exactly two fragments, each with one end, and the interior probe intact.
 
-#include <perideal/damage/fragments.h>
-#include <perideal/io/application.h>
-#include <perideal/io/run_parameters.h>
-#include <perideal/pd/pd_problem.h>
+#include <perideal/app/application.h>
+#include <perideal/pd/fragments.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -69,20 +67,20 @@ main(int argc, char **argv)
       const bool       failure_on = (run_case != 1);
       const bool       low_rate   = (run_case == 2);
       ParameterHandler prm;
-      IO::declare_all_parameters(prm);
-      IO::read_parameter_file(prm,
-                              dir + (low_rate ? "notched_bar_low_rate.prm" :
-                                                "notched_bar.prm"));
+      App::declare_all_parameters(prm);
+      App::read_parameter_file(prm,
+                               dir + (low_rate ? "notched_bar_low_rate.prm" :
+                                                 "notched_bar.prm"));
       perideal_tests::set_parameter(prm,
                                     "Output/Directory",
                                     std::to_string(run_case));
       perideal_tests::set_parameter(prm, "Output/Field formats", "none");
       if (!failure_on)
         perideal_tests::set_parameter(prm, "Damage/Failure criteria", "");
-      perideal_tests::QuietProblem quiet_problem(prm);
-      PD::PeridynamicProblem      &problem = *quiet_problem.problem;
-      const IO::RunParameters     &run     = quiet_problem.run;
-      const double                 dt      = run.time_step;
+      perideal_tests::QuietProblem         quiet_problem(prm);
+      perideal_tests::PDProblem           &problem = *quiet_problem.problem;
+      const perideal_tests::RunParameters &run     = quiet_problem.run;
+      const double                         dt      = run.time_step;
       problem.initialize(dt);
       auto              &model   = problem.get_model();
       const PD::NodeSet &nodes   = model.get_nodes();
@@ -96,7 +94,7 @@ main(int argc, char **argv)
           perideal_tests::check(nodes.n_owned == 16770,
                                 "16,770 nodes",
                                 std::to_string(nodes.n_owned));
-          perideal_tests::check(failure.n_broken_bonds() == 0,
+          perideal_tests::check(problem.n_broken_bonds() == 0,
                                 "no broken bond at t = 0");
         }
       const auto   probe = PD::nearest_node(nodes, Point<3>(0.06, 0, 0)).first;
@@ -109,7 +107,7 @@ main(int argc, char **argv)
         {
           problem.advance((n - 1) * dt, dt);
           const double t = n * dt;
-          if (t_first < 0 && failure.n_broken_bonds() > 0)
+          if (t_first < 0 && problem.n_broken_bonds() > 0)
             {
               t_first = t;
               for (unsigned int i = 0; i < nodes.n_owned; ++i)
@@ -123,7 +121,7 @@ main(int argc, char **argv)
           if (t_separated < 0 && t_first > 0 && n % 5 == 0)
             {
               const auto l =
-                Damage::fragment_labels(model.get_bonds(), nodes.n_owned);
+                PD::fragment_labels(model.get_bonds(), nodes.n_owned);
               if (l[left] != l[right])
                 t_separated = t;
             }
@@ -177,16 +175,16 @@ main(int argc, char **argv)
             }
         }
       const std::vector<unsigned int> label =
-        Damage::fragment_labels(model.get_bonds(), nodes.n_owned);
+        PD::fragment_labels(model.get_bonds(), nodes.n_owned);
       const unsigned int n_fragments =
-        Damage::count_fragments(model.get_bonds(),
-                                nodes.n_owned,
-                                failure.minimum_fragment_size);
+        PD::count_fragments(model.get_bonds(),
+                            nodes.n_owned,
+                            failure.minimum_fragment_size);
       std::cout
         << tag << ": first broken bond at " << t_first << " s, at most "
         << first_max_distance
         << " m from a notch tip; interior probe breaks at " << t_probe << " s; "
-        << failure.n_broken_bonds() << " broken bonds, " << n_fragments
+        << problem.n_broken_bonds() << " broken bonds, " << n_fragments
         << " fragments at 25 us; the ends are apart (checked every 5 steps) from "
         << t_separated << " s" << std::endl;
       if (failure_on)
@@ -214,7 +212,7 @@ main(int argc, char **argv)
         }
       else
         {
-          perideal_tests::check(failure.n_broken_bonds() == 0 &&
+          perideal_tests::check(problem.n_broken_bonds() == 0 &&
                                   n_fragments == 1 &&
                                   label[left] == label[right],
                                 "25 us: one piece, no broken bond" + tag);

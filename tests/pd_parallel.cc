@@ -8,9 +8,9 @@
 // The fragments at 10 us, found where the nodes are (labels exchanged
 // between the processes), must give every node the same fragment number on
 // 1 and 2 processes, and their count must equal that of a plain union-find
-// over the whole body on one process (Damage::count_fragments).
+// over the whole body on one process (PD::count_fragments).
 
-#include <perideal/damage/fragments.h>
+#include <perideal/pd/fragments.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -31,10 +31,10 @@ namespace
   run(const MPI_Comm comm, const std::string &directory, unsigned int &count)
   {
     ParameterHandler prm;
-    IO::declare_all_parameters(prm);
-    IO::read_parameter_file(prm,
-                            std::string(SOURCE_DIR) +
-                              "/../prm/notched_bar.prm");
+    App::declare_all_parameters(prm);
+    App::read_parameter_file(prm,
+                             std::string(SOURCE_DIR) +
+                               "/../prm/notched_bar.prm");
     perideal_tests::set_parameter(prm, "Output/Directory", directory);
     perideal_tests::set_parameter(prm, "Output/Field formats", "none");
     perideal_tests::QuietProblem quiet(prm, comm);
@@ -54,9 +54,9 @@ namespace
       mine.emplace_back(nodes.global_id[i],
                         problem.get_fragments().fragment_of_node[i]);
     count =
-      Damage::count_fragments(problem.get_model().get_bonds(),
-                              nodes.n_owned,
-                              problem.get_bond_failure().minimum_fragment_size);
+      PD::count_fragments(problem.get_model().get_bonds(),
+                          nodes.n_owned,
+                          problem.get_bond_failure().minimum_fragment_size);
     std::map<std::uint64_t, unsigned int> all;
     for (const auto &list : Utilities::MPI::gather(comm, mine, 0))
       all.insert(list.begin(), list.end());

@@ -6,9 +6,7 @@
 // (formula below). Checked: no bond breaks before t_h, and at least 99% of
 // the bonds are broken by 1.75 us (the paper's Fig. 8).
 
-#include <perideal/io/application.h>
-#include <perideal/io/run_parameters.h>
-#include <perideal/pd/pd_problem.h>
+#include <perideal/app/application.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -26,15 +24,16 @@ main(int argc, char **argv)
   const double t_h = (-A + std::sqrt(A * A + 4 * B * 0.0063)) / (2 * B);
 
   ParameterHandler prm;
-  IO::declare_all_parameters(prm);
-  IO::read_parameter_file(prm,
-                          std::string(SOURCE_DIR) + "/../prm/pristine_bar.prm");
+  App::declare_all_parameters(prm);
+  App::read_parameter_file(prm,
+                           std::string(SOURCE_DIR) +
+                             "/../prm/pristine_bar.prm");
   perideal_tests::set_parameter(prm, "Output/Directory", "pristine");
   perideal_tests::set_parameter(prm, "Output/Field formats", "none");
-  perideal_tests::QuietProblem quiet_problem(prm);
-  PD::PeridynamicProblem      &problem = *quiet_problem.problem;
-  const IO::RunParameters     &run     = quiet_problem.run;
-  const double                 dt      = run.time_step;
+  perideal_tests::QuietProblem         quiet_problem(prm);
+  perideal_tests::PDProblem           &problem = *quiet_problem.problem;
+  const perideal_tests::RunParameters &run     = quiet_problem.run;
+  const double                         dt      = run.time_step;
   problem.initialize(dt);
   const double n_bonds = problem.get_model().get_bonds().n_bonds() / 2.;
 
@@ -44,7 +43,7 @@ main(int argc, char **argv)
     {
       problem.advance((n - 1) * dt, dt);
       const double t      = n * dt;
-      const auto   broken = problem.get_bond_failure().n_broken_bonds();
+      const auto   broken = problem.n_broken_bonds();
       if (t < t_h)
         broken_before = broken;
       if (t_first < 0 && broken > 0)

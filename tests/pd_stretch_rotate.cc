@@ -6,7 +6,7 @@
 // Mises stress is invariant. Tolerance 0.5%: relative for components above
 // 1 MPa, else of 269.2 MPa. Run with 10, 100 and 1000 steps per 90 degrees.
 
-#include <perideal/io/application.h>
+#include <perideal/app/application.h>
 
 #include <deal.II/base/mpi.h>
 

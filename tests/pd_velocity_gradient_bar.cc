@@ -8,7 +8,7 @@
 // sigma_xx against E_xx is E within 2% and |sigma_yy|, |sigma_zz| stay below
 // 2% of max |sigma_xx|.
 
-#include <perideal/io/application.h>
+#include <perideal/app/application.h>
 
 #include <deal.II/base/mpi.h>
 

@@ -1,23 +1,25 @@
 #ifndef perideal_tests_h
-#  define perideal_tests_h
+#define perideal_tests_h
 
 // The project's small equivalent of deal.II's tests/tests.h (which Debian
 // does not install): deallog goes to the file "output" that the test
 // driver compares with the NAME.output file through numdiff.
 
-#  include <deal.II/base/logstream.h>
-#  include <deal.II/base/multithread_info.h>
-#  include <deal.II/base/parameter_handler.h>
-#  include <deal.II/base/utilities.h>
+#include <deal.II/base/logstream.h>
+#include <deal.II/base/multithread_info.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
 
-#  include <cmath>
-#  include <cstdlib>
-#  include <fstream>
-#  include <iomanip>
-#  include <map>
-#  include <sstream>
-#  include <string>
-#  include <vector>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <vector>
 
 namespace perideal_tests
 {
@@ -124,22 +126,25 @@ namespace perideal_tests
   }
 } // namespace perideal_tests
 
-#endif
 
-#include <perideal/io/application.h>
+#include <perideal/app/application.h>
 
 namespace perideal_tests
 {
   inline void
   parse_from_string(dealii::ParameterHandler &prm, const std::string &text)
   {
-    perideal::IO::declare_all_parameters(prm);
+    perideal::App::declare_all_parameters(prm);
     prm.parse_input_from_string(text);
   }
 } // namespace perideal_tests
 
-#include <perideal/io/run_parameters.h>
-#include <perideal/pd/pd_problem.h>
+#include <perideal/app/simulation.h>
+#include <perideal/fem/fe_region.h>
+#include <perideal/io/output_parameters.h>
+#include <perideal/pd/pd_region.h>
+#include <perideal/time_integration/integrator.h>
+#include <perideal/time_integration/time_loop.h>
 
 #include <deal.II/base/timer.h>
 
@@ -148,6 +153,162 @@ namespace perideal_tests
 
 namespace perideal_tests
 {
+  /** The time loop's parameters and the output directory of a scene. */
+  struct RunParameters : perideal::TimeIntegration::TimeLoopParameters
+  {
+    std::string output_directory;
+
+    void
+    parse_parameters(dealii::ParameterHandler &prm)
+    {
+      TimeLoopParameters::parse_parameters(prm);
+      perideal::IO::OutputParameters output;
+      output.parse_parameters(prm);
+      output_directory = output.directory;
+    }
+  };
+
+  /**
+   * The executable's simulation (App::Simulation) of one region of type
+   * RegionType, peridynamic or finite element, whatever "Simulation/Model"
+   * says: the regions, the integrator and the writers, for tests that step
+   * a scene by hand and inspect it. initialize() creates the output
+   * directory and opens the tables, as a run does.
+   */
+  template <typename RegionType>
+  class Problem
+  {
+  public:
+    Problem(dealii::ParameterHandler &prm,
+            dealii::TimerOutput      &timer,
+            const MPI_Comm            comm = MPI_COMM_WORLD)
+      : comm(comm)
+    {
+      set_parameter(
+        prm,
+        "Simulation/Model",
+        std::is_same_v<RegionType, perideal::PD::PeridynamicRegion> ? "pd" :
+                                                                      "fem");
+      output.parse_parameters(prm);
+      simulation =
+        std::make_unique<perideal::App::Simulation>(prm, timer, comm);
+      if constexpr (std::is_same_v<RegionType, perideal::PD::PeridynamicRegion>)
+        region = simulation->pd_region();
+      else
+        region = simulation->fe_region();
+    }
+
+    void
+    initialize(const double dt)
+    {
+      if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+        std::filesystem::create_directories(output.directory);
+      simulation->open_output(output);
+      integrator().initialize(dt);
+    }
+    perideal::TimeIntegration::StabilityReport
+    advance(const double time, const double dt)
+    {
+      return integrator().advance(time, dt);
+    }
+    /** Probes, statistics and fields of the current step. */
+    void
+    write_output(const unsigned int step,
+                 const double       time,
+                 const double       dt,
+                 const double       wall_time)
+    {
+      simulation->write_output(step, time, dt, wall_time, true);
+    }
+    double
+    stable_time_step(dealii::ConditionalOStream &out) const
+    {
+      return region->stable_time_step(out);
+    }
+    double
+    kinetic_energy(const double dt)
+    {
+      return integrator().kinetic_energy(*region, dt);
+    }
+    double
+    strain_energy() const
+    {
+      return region->strain_energy();
+    }
+    double
+    external_work() const
+    {
+      return simulation->get_integrator().external_work(*region);
+    }
+    std::vector<perideal::TimeIntegration::ProbeSample>
+    probe_samples() const
+    {
+      return region->probe_samples();
+    }
+    perideal::TimeIntegration::Integrator &
+    integrator()
+    {
+      return simulation->get_integrator();
+    }
+
+    // Peridynamic regions only.
+    perideal::PD::CorrespondenceModel &
+    get_model()
+    {
+      return region->get_model();
+    }
+    const perideal::Damage::BondFailure &
+    get_bond_failure() const
+    {
+      return region->get_bond_failure();
+    }
+    unsigned long
+    n_broken_bonds() const
+    {
+      return region->n_broken_bonds();
+    }
+    const perideal::PD::Fragments &
+    get_fragments() const
+    {
+      return region->get_fragments();
+    }
+
+  private:
+    MPI_Comm                                   comm;
+    perideal::IO::OutputParameters             output;
+    std::unique_ptr<perideal::App::Simulation> simulation;
+    RegionType                                *region = nullptr;
+  };
+
+  using PDProblem = Problem<perideal::PD::PeridynamicRegion>;
+  using FEProblem = Problem<perideal::FEM::FiniteElementRegion>;
+
+  /** Receives the output steps and writes nothing. */
+  struct NoOutput : perideal::TimeIntegration::Observer
+  {
+    void
+    write_output(const unsigned int,
+                 const double,
+                 const double,
+                 const double,
+                 const bool) override
+    {}
+  };
+
+  /** The executable's time loop on @p problem, without output. */
+  template <typename RegionType>
+  perideal::TimeIntegration::RunSummary
+  run_time_loop(Problem<RegionType>        &problem,
+                const RunParameters        &run,
+                dealii::ConditionalOStream &out)
+  {
+    NoOutput none;
+    return perideal::TimeIntegration::run_time_loop(problem.integrator(),
+                                                    run,
+                                                    none,
+                                                    out);
+  }
+
   /** A peridynamic problem built from @p prm, its timer silenced. */
   struct QuietProblem
   {
@@ -156,16 +317,13 @@ namespace perideal_tests
       : timer(sink, dealii::TimerOutput::never, dealii::TimerOutput::wall_times)
     {
       run.parse_parameters(prm);
-      problem = std::make_unique<perideal::PD::PeridynamicProblem>(prm,
-                                                                   run,
-                                                                   timer,
-                                                                   comm);
+      problem = std::make_unique<PDProblem>(prm, timer, comm);
     }
 
-    perideal::IO::RunParameters                       run;
-    std::ostringstream                                sink;
-    dealii::TimerOutput                               timer;
-    std::unique_ptr<perideal::PD::PeridynamicProblem> problem;
+    RunParameters              run;
+    std::ostringstream         sink;
+    dealii::TimerOutput        timer;
+    std::unique_ptr<PDProblem> problem;
   };
 
   /**
@@ -179,8 +337,8 @@ namespace perideal_tests
     const std::vector<std::pair<std::string, std::string>> &overrides)
   {
     dealii::ParameterHandler prm;
-    perideal::IO::declare_all_parameters(prm);
-    perideal::IO::read_parameter_file(prm, file);
+    perideal::App::declare_all_parameters(prm);
+    perideal::App::read_parameter_file(prm, file);
     set_parameter(prm, "Output/Field formats", "none");
     set_parameter(prm, "Output/Progress interval", "0");
     set_parameter(prm, "Output/Print timing summary", "false");
@@ -188,8 +346,10 @@ namespace perideal_tests
       set_parameter(prm, o.first, o.second);
     std::ostringstream silent;
     auto              *old  = std::cout.rdbuf(silent.rdbuf());
-    const int          code = perideal::IO::run_scene(prm, file);
+    const int          code = perideal::App::run_scene(prm, file);
     std::cout.rdbuf(old);
     return code;
   }
 } // namespace perideal_tests
+
+#endif

@@ -1,7 +1,6 @@
+#include <perideal/base/input_error.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/damage/bond_failure.h>
-#include <perideal/io/input_error.h>
-#include <perideal/pd/correspondence_model.h>
-#include <perideal/pd/ghost_exchange.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parallel.h>
@@ -128,9 +127,17 @@ namespace perideal
     BondFailure::declare_parameters(dealii::ParameterHandler &prm)
     {
       using namespace dealii::Patterns;
+      const BondFailure defaults;
+      std::string       criteria;
+      for (const auto &[name, used] :
+           {std::make_pair("equivalent strain", defaults.use_equivalent),
+            std::make_pair("volumetric strain", defaults.use_volumetric),
+            std::make_pair("critical stretch", defaults.use_stretch)})
+        if (used)
+          criteria += (criteria.empty() ? "" : ", ") + std::string(name);
       prm.enter_subsection("Damage");
       prm.declare_entry("Failure criteria",
-                        "",
+                        criteria,
                         Anything(),
                         "Comma-separated list of bond failure criteria, any "
                         "of: " +
@@ -138,12 +145,13 @@ namespace perideal
                           ". A bond breaks when any of them exceeds its "
                           "critical value. Empty: no failure.");
       prm.declare_entry("Seed",
-                        "1",
+                        std::to_string(defaults.equivalent.seed),
                         Integer(0),
                         "Seed of the per-bond critical values.");
       prm.declare_entry(
         "Bond strain",
-        "endpoint average",
+        defaults.with_bond_stretch ? "endpoint average with bond stretch" :
+                                     "endpoint average",
         Selection("endpoint average|endpoint average with bond stretch"),
         "Strain tensor of a bond for the equivalent- and volumetric-strain "
         "criteria. 'endpoint average': (E_i + E_j)/2 (Warren et al. 2009). "
@@ -152,24 +160,24 @@ namespace perideal
         "affine motion, but it also breaks bonds that span an opened crack "
         "between two unloaded nodes, which the average never does.");
       prm.declare_entry("Minimum fragment size",
-                        "10",
+                        std::to_string(defaults.minimum_fragment_size),
                         Integer(0),
                         "A fragment (connected set of nodes joined by intact "
                         "bonds) is counted if it has more nodes than this.");
       prm.enter_subsection("Equivalent strain");
-      CriticalValueDistribution::declare_parameters(prm, "0.01");
+      CriticalValueDistribution::declare_parameters(prm);
       prm.leave_subsection();
       prm.enter_subsection("Volumetric strain");
-      CriticalValueDistribution::declare_parameters(prm, "0.01");
+      CriticalValueDistribution::declare_parameters(prm);
       prm.declare_entry("Small strain",
-                        "false",
+                        defaults.small_strain ? "true" : "false",
                         Bool(),
                         "Use I1 alone instead of I1 + I2 + I3.");
       prm.leave_subsection();
       prm.enter_subsection("Critical stretch");
-      CriticalValueDistribution::declare_parameters(prm, "0.01");
+      CriticalValueDistribution::declare_parameters(prm);
       prm.declare_entry("Fracture energy",
-                        "0",
+                        Base::to_string(defaults.fracture_energy),
                         Double(0),
                         "If > 0, the critical stretch (the mean or scale of "
                         "its distribution) is sqrt(5 G_c / (9 K delta)) "
@@ -223,20 +231,19 @@ namespace perideal
 
 
     void
-    BondFailure::initialize(const PD::CorrespondenceModel &model,
-                            const double                   bulk_modulus)
+    BondFailure::initialize(const BondView                   &bonds,
+                            const std::vector<std::uint64_t> &gid,
+                            const double                      horizon,
+                            const double                      bulk_modulus)
     {
       if (use_stretch && fracture_energy > 0)
-        stretch.mean =
-          critical_stretch_from_fracture_energy(fracture_energy,
-                                                bulk_modulus,
-                                                model.get_horizon());
-      const auto &bonds = model.get_bonds();
-      const auto &gid   = model.get_nodes().global_id;
-      auto        draw  = [&](const CriticalValueDistribution &dist,
+        stretch.mean = critical_stretch_from_fracture_energy(fracture_energy,
+                                                             bulk_modulus,
+                                                             horizon);
+      auto draw = [&](const CriticalValueDistribution &dist,
                       std::vector<double>             &values) {
-        values.resize(bonds.n_bonds());
-        for (unsigned int i = 0; i < model.get_nodes().n_owned; ++i)
+        values.resize(bonds.n_bonds);
+        for (unsigned int i = 0; i < bonds.n_owned; ++i)
           for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
             values[b] = dist.value(gid[i], gid[bonds.neighbor[b]]);
       };
@@ -262,26 +269,25 @@ namespace perideal
 
 
 
-    unsigned long
-    BondFailure::break_bonds(PD::CorrespondenceModel &model,
-                             const PD::GhostExchange *ghosts)
+    bool
+    BondFailure::find_broken_bonds(
+      const BondView                           &bonds,
+      const std::vector<SymmetricTensor<2, 3>> &strain,
+      std::vector<std::uint8_t>                &lost_bond)
     {
       if (!active())
-        return 0;
-      auto              &bonds   = model.get_bonds();
-      const auto        &nodes   = model.get_nodes();
-      const unsigned int n_owned = nodes.n_owned;
-      strain.resize(nodes.n_local());
-      node_bound.resize(nodes.n_local());
+        return false;
+      const unsigned int n_owned = bonds.n_owned;
+      const unsigned int n_local = strain.size();
+      node_bound.resize(n_local);
       lost_bond.assign(n_owned, 0);
 
       dealii::parallel::apply_to_subranges(
         0u,
-        n_owned,
+        n_local,
         [&](const unsigned int begin, const unsigned int end) {
           for (unsigned int i = begin; i < end; ++i)
             {
-              strain[i]     = model.lagrangian_strain(i);
               node_bound[i] = equivalent_strain(strain[i]);
               // With the bond stretch: b_i = E_eq(E_i) + 2/3 |E_i|, so that
               // E_eq(E_b) <= (b_i + b_j)/2 + 2/3 |s| (below).
@@ -290,20 +296,15 @@ namespace perideal
             }
         },
         256);
-      if (ghosts)
-        {
-          ghosts->update(strain);
-          ghosts->update(node_bound);
-        }
 
       // The equivalent strain is a norm of the deviator, hence convex:
       // E_eq((E_i + E_j)/2) <= (E_eq(E_i) + E_eq(E_j))/2, which lets most
       // bonds be passed over without forming E_b. With the bond stretch,
       // E_eq(E_b) <= E_eq(Ebar) + 2/3 |s - n.Ebar.n| and |n.Ebar.n| <=
       // |Ebar| give the pass-over bound (b_i + b_j)/2 + 2/3 |s|.
-      const double eq_floor = use_equivalent ? equivalent.lower_bound() : 0;
-      const auto  &X        = nodes.reference_position;
-      const auto  &y        = model.current_position;
+      const double eq_floor     = use_equivalent ? equivalent.lower_bound() : 0;
+      const dealii::Point<3> *X = bonds.reference_position;
+      const dealii::Point<3> *y = bonds.current_position;
       // Every intact bond of an attached owned node, in parallel: break it
       // (this direction only; node j decides the reverse bond identically,
       // as every test is symmetric in i and j) if test(j, b) says so, where
@@ -315,7 +316,7 @@ namespace perideal
           [&](const unsigned int begin, const unsigned int end) {
             for (unsigned int i = begin; i < end; ++i)
               {
-                if (model.detached[i])
+                if (bonds.detached[i])
                   continue;
                 const auto test = test_for(i);
                 for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
@@ -323,7 +324,6 @@ namespace perideal
                   if (bonds.intact[b] && test(bonds.neighbor[b], b))
                     {
                       bonds.intact[b] = 0;
-                      bonds.weight[b] = 0;
                       lost_bond[i]    = 1;
                     }
               }
@@ -339,8 +339,8 @@ namespace perideal
         strain.empty() ? nullptr : &strain[0].access_raw_entry(0);
       const double           *bnd      = node_bound.data();
       const double           *crit     = equivalent_crit.data();
-      const dealii::Point<3> *Xp       = X.data();
-      const dealii::Point<3> *yp       = y.data();
+      const dealii::Point<3> *Xp       = X;
+      const dealii::Point<3> *yp       = y;
       auto equivalent_with_stretch_for = [=](const unsigned int i) {
         const double  X0 = Xp[i][0], X1 = Xp[i][1], X2 = Xp[i][2];
         const double  y0 = yp[i][0], y1 = yp[i][1], y2 = yp[i][2];
@@ -408,49 +408,10 @@ namespace perideal
           };
         });
 
-      std::vector<unsigned int> changed;
       for (unsigned int i = 0; i < n_owned; ++i)
         if (lost_bond[i])
-          changed.push_back(i);
-      const MPI_Comm comm = ghosts ? ghosts->get_communicator() : MPI_COMM_SELF;
-      if (!dealii::Utilities::MPI::logical_or(!changed.empty(), comm))
-        return 0;
-      model.update_after_bond_breaking(changed);
-
-      // A node detached on another process took its bonds with it there;
-      // the bonds to it break here too, which may detach more nodes.
-      if (ghosts && ghosts->n_processes() > 1)
-        for (bool more = true; more;)
-          {
-            ghosts->update(model.detached);
-            std::vector<unsigned int> hit;
-            for (unsigned int i = 0; i < n_owned; ++i)
-              {
-                bool lost = false;
-                for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
-                     ++b)
-                  if (bonds.intact[b] && bonds.neighbor[b] >= n_owned &&
-                      model.detached[bonds.neighbor[b]])
-                    {
-                      bonds.intact[b] = 0;
-                      bonds.weight[b] = 0;
-                      lost            = true;
-                    }
-                if (lost)
-                  hit.push_back(i);
-              }
-            if (!hit.empty())
-              model.update_after_bond_breaking(hit);
-            more = dealii::Utilities::MPI::logical_or(!hit.empty(), comm);
-          }
-
-      unsigned long n_broken_directed = 0;
-      for (unsigned int b = 0; b < bonds.n_bonds(); ++b)
-        n_broken_directed += (bonds.intact[b] == 0);
-      n_broken_directed = dealii::Utilities::MPI::sum(n_broken_directed, comm);
-      const unsigned long previous = n_broken;
-      n_broken                     = n_broken_directed / 2;
-      return n_broken - previous;
+          return true;
+      return false;
     }
   } // namespace Damage
 } // namespace perideal

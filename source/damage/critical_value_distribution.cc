@@ -1,5 +1,6 @@
+#include <perideal/base/input_error.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/damage/critical_value_distribution.h>
-#include <perideal/io/input_error.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,34 +25,33 @@ namespace perideal
 
 
     void
-    CriticalValueDistribution::declare_parameters(
-      dealii::ParameterHandler &prm,
-      const std::string        &default_value)
+    CriticalValueDistribution::declare_parameters(dealii::ParameterHandler &prm)
     {
       using namespace dealii::Patterns;
+      const CriticalValueDistribution defaults;
       prm.declare_entry("Distribution",
-                        "constant",
+                        defaults.kind,
                         Selection("constant|normal|weibull"),
                         "Per-bond critical values: constant; normal (mean, "
                         "coefficient of variation, truncated below at "
                         "Minimum); weibull (Critical value is the scale, "
                         "Weibull modulus the shape).");
       prm.declare_entry("Critical value",
-                        default_value,
+                        Base::to_string(defaults.mean),
                         Double(),
                         "Constant value, normal mean, or Weibull scale; > 0.");
       prm.declare_entry("Coefficient of variation",
-                        "0.1",
+                        Base::to_string(defaults.coefficient_of_variation),
                         Double(),
                         "Standard deviation over mean (normal), >= 0.");
       prm.declare_entry("Minimum",
-                        "0",
+                        Base::to_string(defaults.minimum),
                         Double(),
                         "Truncation of the normal distribution: values are "
                         "drawn again until above it; 0 means 1e-3 of the "
                         "mean.");
       prm.declare_entry("Weibull modulus",
-                        "10",
+                        Base::to_string(defaults.weibull_modulus),
                         Double(),
                         "Shape parameter k of the Weibull distribution, > 0.");
     }

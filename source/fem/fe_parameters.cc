@@ -1,7 +1,7 @@
+#include <perideal/base/input_error.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/fem/fe_parameters.h>
 #include <perideal/geometry/boundary_conditions.h>
-#include <perideal/io/input_error.h>
-#include <perideal/io/parameter_tools.h>
 
 #include <string>
 
@@ -13,18 +13,22 @@ namespace perideal
     FEParameters::declare_parameters(dealii::ParameterHandler &prm)
     {
       using namespace dealii::Patterns;
+      const FEParameters      defaults;
+      const TractionCondition traction_defaults;
       prm.enter_subsection("Finite elements");
       // Integer() without bounds: the range is checked in parse_parameters()
       // so that the message says what is supported.
       prm.declare_entry("Polynomial degree",
-                        "1",
+                        std::to_string(defaults.degree),
                         Integer(),
                         "Degree p of the Lagrange elements FE_Q(p) for each "
                         "displacement component, 1 ... 4. The mass is lumped "
                         "by row sums (p = 1) or Gauss-Lobatto nodal "
                         "quadrature (p >= 2).");
       prm.declare_entry("Material law",
-                        "linear elastic",
+                        defaults.law == Law::st_venant_kirchhoff ?
+                          "St Venant-Kirchhoff" :
+                          "linear elastic",
                         Selection("linear elastic|St Venant-Kirchhoff"),
                         "linear elastic: small strain, sigma = lambda tr(eps) "
                         "I + 2 mu eps. St Venant-Kirchhoff: total Lagrangian, "
@@ -33,30 +37,30 @@ namespace perideal
                         "subsection's density, Young's modulus and Poisson's "
                         "ratio.");
       prm.declare_entry("Refinement boxes",
-                        "",
+                        Base::to_string(defaults.refinement_boxes),
                         Anything(),
                         "Boxes 'x0,y0,z0,x1,y1,z1' separated by ';' [m]: "
                         "cells whose centre lies inside one are refined "
                         "Box refinements times (hanging nodes are "
                         "constrained).");
       prm.declare_entry("Box refinements",
-                        "0",
+                        std::to_string(defaults.box_refinements),
                         Integer(0, 6),
                         "How many times the cells in the refinement boxes "
                         "are refined.");
       prm.declare_entry("Stiffness damping",
-                        "0",
+                        Base::to_string(defaults.stiffness_damping),
                         Double(0),
                         "Stiffness-proportional damping beta [s]: the "
                         "stress gets beta C : sym(grad v). 0: off. It lowers "
                         "the stable step (not included in the estimate).");
       prm.declare_entry("Bulk viscosity linear",
-                        "0",
+                        Base::to_string(defaults.bulk_viscosity_linear),
                         Double(0),
                         "Linear bulk viscosity coefficient (typ. 0.06): "
                         "pressure rho h c b1 |tr D| in compression. 0: off.");
       prm.declare_entry("Bulk viscosity quadratic",
-                        "0",
+                        Base::to_string(defaults.bulk_viscosity_quadratic),
                         Double(0),
                         "Quadratic bulk viscosity coefficient (typ. 1.5): "
                         "pressure rho h^2 b2 (tr D)^2 in compression. 0: off.");
@@ -64,19 +68,19 @@ namespace perideal
         {
           prm.enter_subsection("Traction " + std::to_string(c));
           prm.declare_entry("Boundary id",
-                            "-1",
+                            std::to_string(traction_defaults.boundary_id),
                             Integer(-1),
                             "Faces with this boundary id get the traction; "
                             "-1: the faces whose centre lies in Region. For a "
                             "box the ids are 0/1 at x min/max, 2/3 at y, 4/5 "
                             "at z, 6 on notch faces.");
           prm.declare_entry("Region",
-                            "none",
+                            TractionCondition::default_region,
                             Anything(),
                             "'none', 'all', 'box ...' or 'plane ...' (see "
                             "Boundary condition N) when Boundary id = -1.");
           prm.declare_entry("Function",
-                            "0; 0; 0",
+                            TractionCondition::default_function,
                             Anything(),
                             "Traction [Pa] per reference area: three "
                             "expressions in x, y, z, t separated by ';'.");
@@ -87,24 +91,6 @@ namespace perideal
           prm.leave_subsection();
         }
       prm.leave_subsection();
-
-      // The shared boundary conditions select nodes by region; the finite
-      // element side can also select the faces of a boundary id.
-      for (unsigned int c = 1;
-           c <= Geometry::BoundaryConditionParameters::max_conditions;
-           ++c)
-        {
-          prm.enter_subsection("Boundary condition " + std::to_string(c));
-          prm.declare_entry("Boundary id",
-                            "-1",
-                            Integer(-1),
-                            "Finite elements only: prescribe the nodes on "
-                            "the faces with this boundary id instead of "
-                            "those in Region; -1: use Region. For a box the "
-                            "ids are 0/1 at x min/max, 2/3 at y, 4/5 at z, 6 "
-                            "on notch faces.");
-          prm.leave_subsection();
-        }
     }
 
 
@@ -121,24 +107,13 @@ namespace perideal
       law                   = prm.get("Material law") == "St Venant-Kirchhoff" ?
                                 Law::st_venant_kirchhoff :
                                 Law::linear_elastic;
-      refinement_boxes      = IO::parse_boxes(prm.get("Refinement boxes"),
-                                         "Finite elements/Refinement boxes");
+      refinement_boxes      = Base::parse_boxes(prm.get("Refinement boxes"),
+                                           "Finite elements/Refinement boxes");
       box_refinements       = prm.get_integer("Box refinements");
       stiffness_damping     = prm.get_double("Stiffness damping");
       bulk_viscosity_linear = prm.get_double("Bulk viscosity linear");
       bulk_viscosity_quadratic = prm.get_double("Bulk viscosity quadratic");
       prm.leave_subsection();
-
-      condition_boundary_ids.clear();
-      for (unsigned int c = 1;
-           c <= Geometry::BoundaryConditionParameters::max_conditions;
-           ++c)
-        {
-          prm.enter_subsection("Boundary condition " + std::to_string(c));
-          if (prm.get("Type") != "none")
-            condition_boundary_ids.push_back(prm.get_integer("Boundary id"));
-          prm.leave_subsection();
-        }
     }
 
 
@@ -163,10 +138,10 @@ namespace perideal
               if (t.boundary_id < 0)
                 t.region =
                   Geometry::Region::parse(r, tolerance, name + "/Region");
-              t.function = IO::make_function(
+              t.function = Base::make_function(
                 prm.get("Function"),
-                IO::parse_constants(prm.get("Function constants"),
-                                    name + "/Function constants"),
+                Base::parse_constants(prm.get("Function constants"),
+                                      name + "/Function constants"),
                 3,
                 name + "/Function");
               tractions.push_back(std::move(t));

@@ -1,7 +1,13 @@
+#include <perideal/base/input_error.h>
 #include <perideal/fem/lumped_mass.h>
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
+
+#include <algorithm>
+#include <sstream>
+#include <string>
 
 namespace perideal
 {
@@ -45,6 +51,50 @@ namespace perideal
             constraints.distribute_local_to_global(cell_mass, dofs, mass);
           }
       mass.compress(dealii::VectorOperation::add);
+    }
+
+
+
+    void
+    check_positive_masses(const VectorType                &mass,
+                          const std::vector<std::uint8_t> &constrained,
+                          const dealii::DoFHandler<3>     &dof_handler,
+                          const MPI_Comm                   comm)
+    {
+      // The first offending dof of this process, then of all processes.
+      std::string error;
+      for (unsigned int l = 0; l < mass.locally_owned_size() && error.empty();
+           ++l)
+        if (!constrained[l] && !(mass.local_element(l) > 0))
+          {
+            const dealii::types::global_dof_index g =
+              mass.get_partitioner()->local_to_global(l);
+            std::vector<dealii::types::global_dof_index> dofs(
+              dof_handler.get_fe().n_dofs_per_cell());
+            std::ostringstream msg;
+            msg << "the lumped mass of degree of freedom " << g << " is "
+                << mass.local_element(l);
+            for (const auto &cell : dof_handler.active_cell_iterators())
+              if (cell->is_locally_owned())
+                {
+                  cell->get_dof_indices(dofs);
+                  if (std::find(dofs.begin(), dofs.end(), g) != dofs.end())
+                    {
+                      msg << " (cell " << cell->id() << " with centre ("
+                          << cell->center() << ") and volume "
+                          << cell->measure() << " m^3)";
+                      break;
+                    }
+                }
+            msg << "; every unconstrained lumped mass must be positive: a "
+                   "cell of zero or negative volume (inverted, degenerate) or "
+                   "a density that is not positive";
+            error = msg.str();
+          }
+      for (const std::string &e :
+           dealii::Utilities::MPI::all_gather(comm, error))
+        if (!e.empty())
+          throw InputError("Geometry/Mesh file", e);
     }
   } // namespace FEM
 } // namespace perideal

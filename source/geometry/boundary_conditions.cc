@@ -1,6 +1,6 @@
+#include <perideal/base/input_error.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/geometry/boundary_conditions.h>
-#include <perideal/io/input_error.h>
-#include <perideal/io/parameter_tools.h>
 
 #include <deal.II/base/utilities.h>
 
@@ -13,16 +13,22 @@ namespace perideal
       dealii::ParameterHandler &prm)
     {
       using namespace dealii::Patterns;
+      const BoundaryCondition defaults;
+      std::string             components;
+      for (unsigned int d = 0; d < 3; ++d)
+        if (defaults.components[d])
+          components +=
+            (components.empty() ? "" : ", ") + std::string(1, "xyz"[d]);
       for (unsigned int c = 1; c <= max_conditions; ++c)
         {
           prm.enter_subsection("Boundary condition " + std::to_string(c));
           prm.declare_entry("Type",
-                            "none",
+                            BoundaryCondition::default_type,
                             Selection("none|displacement|velocity"),
                             "What is prescribed on the region: nothing, the "
                             "displacement [m] or the velocity [m/s].");
           prm.declare_entry("Region",
-                            "all",
+                            BoundaryCondition::default_region,
                             Anything(),
                             "'all', 'box x0,y0,z0,x1,y1,z1' or 'plane "
                             "px,py,pz,nx,ny,nz' (reference coordinates [m]).");
@@ -33,11 +39,11 @@ namespace perideal
                             "within which a node belongs to a plane; 0: half "
                             "the node spacing.");
           prm.declare_entry("Components",
-                            "x, y, z",
+                            components,
                             MultipleSelection("x|y|z"),
                             "Components that are prescribed.");
           prm.declare_entry("Function",
-                            "0; 0; 0",
+                            BoundaryCondition::default_function,
                             Anything(),
                             "Three expressions in x, y, z (reference "
                             "position) and t, separated by ';'.");
@@ -45,6 +51,14 @@ namespace perideal
                             "",
                             Anything(),
                             "Constants for Function: 'name=value, ...'.");
+          prm.declare_entry("Boundary id",
+                            std::to_string(defaults.boundary_id),
+                            Integer(-1),
+                            "Finite elements only: prescribe the nodes on "
+                            "the faces with this boundary id instead of "
+                            "those in Region; -1: use Region. For a box the "
+                            "ids are 0/1 at x min/max, 2/3 at y, 4/5 at z, 6 "
+                            "on notch faces.");
           prm.leave_subsection();
         }
     }
@@ -76,12 +90,13 @@ namespace perideal
               for (unsigned int d = 0; d < 3; ++d)
                 bc.components[d] =
                   comp.find(std::string(1, "xyz"[d])) != std::string::npos;
-              bc.function = IO::make_function(
+              bc.function = Base::make_function(
                 prm.get("Function"),
-                IO::parse_constants(prm.get("Function constants"),
-                                    section + "/Function constants"),
+                Base::parse_constants(prm.get("Function constants"),
+                                      section + "/Function constants"),
                 3,
                 section + "/Function");
+              bc.boundary_id = prm.get_integer("Boundary id");
               conditions.push_back(std::move(bc));
             }
           prm.leave_subsection();
@@ -97,12 +112,12 @@ namespace perideal
       using namespace dealii::Patterns;
       prm.enter_subsection("Initial conditions");
       prm.declare_entry("Displacement",
-                        "0; 0; 0",
+                        default_initial_function,
                         Anything(),
                         "u at t = 0 [m]: three expressions in x, y, z "
                         "separated by ';'.");
       prm.declare_entry("Velocity",
-                        "0; 0; 0",
+                        default_initial_function,
                         Anything(),
                         "v at t = 0 [m/s], e.g. '394*x; -130*y; -130*z'.");
       prm.declare_entry("Function constants",
@@ -112,7 +127,7 @@ namespace perideal
       prm.leave_subsection();
       prm.enter_subsection("Body force");
       prm.declare_entry("Acceleration",
-                        "0; 0; 0",
+                        default_body_acceleration,
                         Anything(),
                         "Body force per unit mass [m/s^2] in x, y, z, t.");
       prm.declare_entry("Function constants", "", Anything(), "");
@@ -126,30 +141,30 @@ namespace perideal
     {
       prm.enter_subsection("Initial conditions");
       const auto constants =
-        IO::parse_constants(prm.get("Function constants"),
-                            "Initial conditions/Function constants");
-      displacement = IO::make_function(prm.get("Displacement"),
-                                       constants,
-                                       3,
-                                       "Initial conditions/Displacement",
-                                       false);
-      velocity     = IO::make_function(prm.get("Velocity"),
-                                   constants,
-                                   3,
-                                   "Initial conditions/Velocity",
-                                   false);
+        Base::parse_constants(prm.get("Function constants"),
+                              "Initial conditions/Function constants");
+      displacement = Base::make_function(prm.get("Displacement"),
+                                         constants,
+                                         3,
+                                         "Initial conditions/Displacement",
+                                         false);
+      velocity     = Base::make_function(prm.get("Velocity"),
+                                     constants,
+                                     3,
+                                     "Initial conditions/Velocity",
+                                     false);
       prm.leave_subsection();
       prm.enter_subsection("Body force");
       has_body_force = false;
       for (const std::string &c :
            dealii::Utilities::split_string_list(prm.get("Acceleration"), ';'))
         has_body_force |= (c != "0");
-      body_acceleration =
-        IO::make_function(prm.get("Acceleration"),
-                          IO::parse_constants(prm.get("Function constants"),
-                                              "Body force/Function constants"),
-                          3,
-                          "Body force/Acceleration");
+      body_acceleration = Base::make_function(
+        prm.get("Acceleration"),
+        Base::parse_constants(prm.get("Function constants"),
+                              "Body force/Function constants"),
+        3,
+        "Body force/Acceleration");
       prm.leave_subsection();
     }
   } // namespace Geometry

@@ -1,6 +1,6 @@
+#include <perideal/base/input_error.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/geometry/region.h>
-#include <perideal/io/input_error.h>
-#include <perideal/io/parameter_tools.h>
 
 #include <deal.II/base/utilities.h>
 
@@ -27,7 +27,7 @@ namespace perideal
               "'" + text + "' is not a region; " + allowed);
       const std::string         kind = text.substr(0, space);
       const std::vector<double> v =
-        IO::parse_doubles(text.substr(space + 1), parameter_name, 6);
+        Base::parse_doubles(text.substr(space + 1), parameter_name, 6);
       if (kind == "box")
         {
           region.kind = Kind::box;

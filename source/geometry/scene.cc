@@ -1,13 +1,15 @@
+#include <perideal/base/input_error.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/geometry/scene.h>
-#include <perideal/io/input_error.h>
-#include <perideal/io/parameter_tools.h>
 
 #include <deal.II/distributed/tria.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
+#include <string>
 
 namespace perideal
 {
@@ -19,33 +21,36 @@ namespace perideal
       using dealii::Patterns::Anything;
       using dealii::Patterns::Integer;
       using dealii::Patterns::Selection;
+      const Scene defaults;
       prm.enter_subsection("Geometry");
       prm.declare_entry("Mesh source",
-                        "box",
+                        defaults.mesh_source,
                         Selection("box|file"),
                         "Where the body comes from: a subdivided box or a "
                         "mesh file read with deal.II's GridIn.");
       prm.declare_entry("Mesh file",
-                        "",
+                        defaults.mesh_file,
                         Anything(),
                         "Mesh file (.msh, .inp, .ucd, .vtk) when Mesh source "
                         "= file; a relative path is taken from the directory "
                         "the program runs in.");
       prm.declare_entry("Box lower corner",
-                        "0, 0, 0",
+                        Base::to_string(defaults.lower_corner),
                         Anything(),
                         "Lower corner x, y, z of the box [m].");
       prm.declare_entry("Box upper corner",
-                        "1, 1, 1",
+                        Base::to_string(defaults.upper_corner),
                         Anything(),
                         "Upper corner x, y, z of the box [m].");
       prm.declare_entry("Subdivisions",
-                        "1, 1, 1",
+                        std::to_string(defaults.subdivisions[0]) + ", " +
+                          std::to_string(defaults.subdivisions[1]) + ", " +
+                          std::to_string(defaults.subdivisions[2]),
                         Anything(),
                         "Number of cells along x, y, z of the box. A "
                         "peridynamic node sits at each cell centre.");
       prm.declare_entry("Notches",
-                        "",
+                        Base::to_string(defaults.notches),
                         Anything(),
                         "Boxes removed from the body, separated by ';', each "
                         "x0,y0,z0,x1,y1,z1 [m]: every cell whose centre lies "
@@ -55,7 +60,7 @@ namespace perideal
                         "here too, or bonds longer than the gap is wide "
                         "bridge it.");
       prm.declare_entry("Global refinements",
-                        "0",
+                        std::to_string(defaults.n_global_refinements),
                         Integer(0, 8),
                         "Uniform refinements of the mesh after the notches "
                         "are cut.");
@@ -70,12 +75,13 @@ namespace perideal
       prm.enter_subsection("Geometry");
       mesh_source  = prm.get("Mesh source");
       mesh_file    = prm.get("Mesh file");
-      lower_corner = IO::parse_point(prm.get("Box lower corner"),
-                                     "Geometry/Box lower corner");
-      upper_corner = IO::parse_point(prm.get("Box upper corner"),
-                                     "Geometry/Box upper corner");
-      const std::vector<double> n =
-        IO::parse_doubles(prm.get("Subdivisions"), "Geometry/Subdivisions", 3);
+      lower_corner = Base::parse_point(prm.get("Box lower corner"),
+                                       "Geometry/Box lower corner");
+      upper_corner = Base::parse_point(prm.get("Box upper corner"),
+                                       "Geometry/Box upper corner");
+      const std::vector<double> n = Base::parse_doubles(prm.get("Subdivisions"),
+                                                        "Geometry/Subdivisions",
+                                                        3);
       subdivisions.resize(3);
       for (unsigned int d = 0; d < 3; ++d)
         {
@@ -87,7 +93,7 @@ namespace perideal
                   "Geometry/Box upper corner",
                   "must exceed Box lower corner in every coordinate");
         }
-      notches = IO::parse_boxes(prm.get("Notches"), "Geometry/Notches");
+      notches = Base::parse_boxes(prm.get("Notches"), "Geometry/Notches");
       n_global_refinements = prm.get_integer("Global refinements");
       if (mesh_source == "file")
         {
@@ -165,6 +171,30 @@ namespace perideal
         dealii::GridGenerator::create_triangulation_with_removed_cells(full,
                                                                        removed,
                                                                        tria);
+
+      for (const auto &cell : tria.active_cell_iterators())
+        cell->set_material_id(static_cast<dealii::types::material_id>(zone));
+
+      // A box gets GridGenerator's colorize numbering of its faces (2d on
+      // the lower, 2d + 1 on the upper face normal to axis d), notch faces
+      // get 6; refinement inherits them. A mesh file keeps its own ids.
+      if (mesh_source == "box")
+        {
+          const double tol = 1e-8 * (upper_corner - lower_corner).norm();
+          for (const auto &cell : tria.active_cell_iterators())
+            for (const unsigned int f : cell->face_indices())
+              if (cell->face(f)->at_boundary())
+                {
+                  const dealii::Point<3>     c  = cell->face(f)->center();
+                  dealii::types::boundary_id id = notch_boundary_id;
+                  for (unsigned int d = 0; d < 3; ++d)
+                    if (std::abs(c[d] - lower_corner[d]) < tol)
+                      id = 2 * d;
+                    else if (std::abs(c[d] - upper_corner[d]) < tol)
+                      id = 2 * d + 1;
+                  cell->face(f)->set_boundary_id(id);
+                }
+        }
     }
 
 

@@ -1,5 +1,5 @@
+#include <perideal/base/input_error.h>
 #include <perideal/io/csv_file.h>
-#include <perideal/io/input_error.h>
 
 #include <cmath>
 #include <cstdio>

@@ -16,9 +16,9 @@ namespace perideal
 
 
     void
-    ProbeTable::write(const double       time,
-                      const unsigned int probe,
-                      const ProbeSample &s)
+    ProbeTable::write(const double                        time,
+                      const unsigned int                  probe,
+                      const TimeIntegration::ProbeSample &s)
     {
       const auto &S = s.stress;
       const auto &E = s.strain;
@@ -52,12 +52,18 @@ namespace perideal
 
 
     void
-    StatisticsTable::open(const std::string &directory)
+    StatisticsTable::open(const std::string              &directory,
+                          const std::vector<std::string> &region_names)
     {
-      file.open(directory + "/statistics.csv",
-                "step,time,dt,kinetic_energy,strain_energy,external_work,"
-                "total_energy,max_velocity,broken_bonds,damaged_nodes,"
-                "wall_time,fragments");
+      std::string header =
+        "step,time,dt,kinetic_energy,strain_energy,external_work,"
+        "total_energy,max_velocity,broken_bonds,damaged_nodes,"
+        "wall_time,fragments";
+      n_region_columns = region_names.size() > 1 ? region_names.size() : 0;
+      if (n_region_columns > 0)
+        for (const std::string &name : region_names)
+          header += "," + name + "_kinetic_energy," + name + "_strain_energy";
+      file.open(directory + "/statistics.csv", header);
     }
 
 
@@ -65,57 +71,25 @@ namespace perideal
     void
     StatisticsTable::write(const StatisticsRow &r)
     {
-      file.write_row({static_cast<double>(r.step),
-                      r.time,
-                      r.time_step,
-                      r.kinetic_energy,
-                      r.strain_energy,
-                      r.external_work,
-                      r.kinetic_energy + r.strain_energy - r.external_work,
-                      r.max_velocity,
-                      static_cast<double>(r.broken_bonds),
-                      static_cast<double>(r.damaged_nodes),
-                      r.wall_time,
-                      static_cast<double>(r.fragments)});
-    }
-  } // namespace IO
-} // namespace perideal
-
-#include <perideal/io/parameter_tools.h>
-
-#include <deal.II/base/utilities.h>
-
-namespace perideal
-{
-  namespace IO
-  {
-    void
-    declare_probe_parameters(dealii::ParameterHandler &prm)
-    {
-      prm.enter_subsection("Probes");
-      prm.declare_entry("Points",
-                        "",
-                        dealii::Patterns::Anything(),
-                        "Probe points 'x,y,z; x,y,z; ...' [m]. A peridynamic "
-                        "probe reports the node nearest to the point (which "
-                        "must lie within one spacing of a node); probes.csv "
-                        "gives that node's reference position.");
-      prm.leave_subsection();
-    }
-
-
-
-    std::vector<dealii::Point<3>>
-    parse_probe_points(dealii::ParameterHandler &prm)
-    {
-      prm.enter_subsection("Probes");
-      std::vector<dealii::Point<3>> points;
-      for (const std::string &p :
-           dealii::Utilities::split_string_list(prm.get("Points"), ';'))
-        if (!p.empty())
-          points.push_back(parse_point(p, "Probes/Points"));
-      prm.leave_subsection();
-      return points;
+      std::vector<double> values = {static_cast<double>(r.step),
+                                    r.time,
+                                    r.time_step,
+                                    r.kinetic_energy,
+                                    r.strain_energy,
+                                    r.external_work,
+                                    r.kinetic_energy + r.strain_energy -
+                                      r.external_work,
+                                    r.max_velocity,
+                                    static_cast<double>(r.broken_bonds),
+                                    static_cast<double>(r.damaged_nodes),
+                                    r.wall_time,
+                                    static_cast<double>(r.fragments)};
+      for (unsigned int k = 0; k < n_region_columns; ++k)
+        {
+          values.push_back(r.regions[k].kinetic_energy);
+          values.push_back(r.regions[k].strain_energy);
+        }
+      file.write_row(values);
     }
   } // namespace IO
 } // namespace perideal

@@ -1,4 +1,5 @@
-#include <perideal/io/input_error.h>
+#include <perideal/base/input_error.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/materials/linear_elastic.h>
 #include <perideal/materials/material_parameters.h>
 #include <perideal/materials/von_mises_plasticity.h>
@@ -13,25 +14,32 @@ namespace perideal
     MaterialParameters::declare_parameters(dealii::ParameterHandler &prm)
     {
       using namespace dealii::Patterns;
+      const MaterialParameters defaults;
       prm.enter_subsection("Material");
       prm.declare_entry("Model",
-                        "elastic",
+                        defaults.model,
                         Selection("elastic|von Mises"),
                         "elastic: isotropic hypoelastic; von Mises: "
                         "elastic-plastic with linear isotropic hardening.");
       prm.declare_entry("Density",
-                        "7800",
+                        Base::to_string(defaults.density),
                         Double(),
                         "Mass density [kg/m^3], > 0.");
-      prm.declare_entry("Young's modulus", "200e9", Double(), "[Pa], > 0.");
-      prm.declare_entry("Poisson's ratio", "0.3", Double(), "In (-1, 0.5).");
+      prm.declare_entry("Young's modulus",
+                        Base::to_string(defaults.youngs_modulus),
+                        Double(),
+                        "[Pa], > 0.");
+      prm.declare_entry("Poisson's ratio",
+                        Base::to_string(defaults.poissons_ratio),
+                        Double(),
+                        "In (-1, 0.5).");
       prm.declare_entry("Yield strength",
-                        "1e300",
+                        Base::to_string(defaults.yield_strength),
                         Double(),
                         "Initial yield stress in uniaxial tension [Pa], > 0 "
                         "(von Mises model only).");
       prm.declare_entry("Hardening modulus",
-                        "0",
+                        Base::to_string(defaults.hardening_modulus),
                         Double(),
                         "Plastic modulus H [Pa], >= 0: the yield stress grows "
                         "as Yield strength + H * (equivalent plastic strain); "

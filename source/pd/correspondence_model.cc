@@ -1,4 +1,4 @@
-#include <perideal/io/input_error.h>
+#include <perideal/base/input_error.h>
 #include <perideal/materials/flanagan_taylor.h>
 #include <perideal/pd/correspondence_model.h>
 

@@ -1,4 +1,4 @@
-#include <perideal/io/input_error.h>
+#include <perideal/base/input_error.h>
 #include <perideal/pd/influence_function.h>
 
 #include <cmath>

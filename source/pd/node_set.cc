@@ -39,6 +39,7 @@ namespace perideal
       const unsigned int            n = tria.n_active_cells();
       std::vector<dealii::Point<3>> centre(n);
       std::vector<double>           measure(n);
+      std::vector<std::uint8_t>     zone(n);
       dealii::Point<3>              lo(std::numeric_limits<double>::max(),
                           std::numeric_limits<double>::max(),
                           std::numeric_limits<double>::max());
@@ -48,6 +49,7 @@ namespace perideal
           const unsigned int c = cell->active_cell_index();
           centre[c]            = cell->center();
           measure[c]           = cell->measure();
+          zone[c]              = static_cast<std::uint8_t>(cell->material_id());
           min_volume           = std::min(min_volume, measure[c]);
           for (unsigned int d = 0; d < 3; ++d)
             lo[d] = std::min(lo[d], centre[c][d]);
@@ -78,11 +80,13 @@ namespace perideal
       nodes.reference_position.resize(n);
       nodes.volume.resize(n);
       nodes.global_id.resize(n);
+      nodes.zone.resize(n);
       for (unsigned int i = 0; i < n; ++i)
         {
           nodes.reference_position[i] = centre[order[i]];
           nodes.volume[i]             = measure[order[i]];
           nodes.global_id[i]          = order[i];
+          nodes.zone[i]               = zone[order[i]];
         }
       return nodes;
     }
@@ -141,8 +145,21 @@ namespace perideal
           nodes.reference_position.push_back(all.reference_position[p]);
           nodes.volume.push_back(all.volume[p]);
           nodes.global_id.push_back(all.global_id[p]);
+          nodes.zone.push_back(all.zone[p]);
         }
       return nodes;
+    }
+
+
+
+    std::vector<unsigned int>
+    nodes_in_zone(const NodeSet &nodes, const Geometry::Zone zone)
+    {
+      std::vector<unsigned int> selected;
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        if (nodes.zone[i] == static_cast<std::uint8_t>(zone))
+          selected.push_back(i);
+      return selected;
     }
 
 

@@ -1,4 +1,5 @@
-#include <perideal/io/input_error.h>
+#include <perideal/base/input_error.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/pd/influence_function.h>
 #include <perideal/pd/pd_parameters.h>
 
@@ -10,31 +11,32 @@ namespace perideal
     PDParameters::declare_parameters(dealii::ParameterHandler &prm)
     {
       using namespace dealii::Patterns;
+      const PDParameters defaults;
       prm.enter_subsection("Peridynamics");
       prm.declare_entry("Horizon",
-                        "0",
+                        Base::to_string(defaults.horizon),
                         Double(),
                         "Horizon delta [m]. 0: Horizon factor times the "
                         "lattice spacing.");
       prm.declare_entry("Horizon factor",
-                        "3.015",
+                        Base::to_string(defaults.horizon_factor),
                         Double(),
                         "m in delta = m dx when Horizon = 0, > 0.");
       prm.declare_entry("Influence function",
-                        "constant",
+                        defaults.influence_function,
                         Selection(InfluenceFunction::names()),
                         "w(|xi|): constant 1 (the paper's), conical "
                         "1 - r/delta, inverse distance delta/r, gaussian "
                         "exp(-(2r/delta)^2).");
       prm.declare_entry("Stabilization coefficient",
-                        "0.05",
+                        Base::to_string(defaults.stabilization_coefficient),
                         Double(),
                         "C_s >= 0 of the zero-energy-mode control T += mu w "
                         "C_s (c/delta) (Y - F xi) with the bond stiffness "
                         "c = 18 K/(pi delta^4). It vanishes for affine "
                         "motion. 0 switches it off.");
       prm.declare_entry("Maximum shape tensor condition number",
-                        "1e4",
+                        Base::to_string(defaults.max_shape_tensor_condition),
                         Double(),
                         "A node whose shape tensor K has a larger condition "
                         "number (or is singular) is detached once bonds "

@@ -1,7 +1,10 @@
+#include <perideal/base/input_error.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/time_integration/time_loop.h>
 
 #include <deal.II/base/timer.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -19,55 +22,177 @@ namespace perideal
         out << std::fixed << std::setprecision(s < 10 ? 2 : 1) << s << " s";
         return out.str();
       }
+
+      /** Steps of dt to the end time: the last one shortened if dt does
+       * not divide it (beyond round-off). */
+      struct Schedule
+      {
+        unsigned int n_steps = 0;
+        double       dt      = 0;
+        double       last_dt = 0;
+
+        Schedule(const double end_time, const double step)
+          : dt(step)
+        {
+          n_steps =
+            static_cast<unsigned int>(std::ceil(end_time / dt * (1 - 1e-12)));
+          last_dt = end_time - (n_steps - 1) * dt;
+          if (last_dt >= dt * (1 - 1e-9))
+            last_dt = dt;
+        }
+
+        double
+        step_size(const unsigned int step) const
+        {
+          return step == n_steps ? last_dt : dt;
+        }
+
+        /** Time after @p step steps: the end time exactly after the last. */
+        double
+        time(const unsigned int step, const double end_time) const
+        {
+          return (step == n_steps && last_dt != dt) ? end_time : step * dt;
+        }
+      };
     } // namespace
 
 
 
+    void
+    TimeLoopParameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii::Patterns;
+      const TimeLoopParameters defaults;
+      prm.enter_subsection("Simulation");
+      prm.declare_entry("End time",
+                        Base::to_string(defaults.end_time),
+                        Double(),
+                        "End time [s], > 0. The last step is shortened so "
+                        "that the run ends exactly there.");
+      prm.declare_entry("Time step",
+                        Base::to_string(defaults.time_step),
+                        Double(),
+                        "Time step [s]. 0 chooses Time step safety factor "
+                        "times the stable estimate printed at start-up; a "
+                        "negative value is an error.");
+      prm.declare_entry("Time step safety factor",
+                        Base::to_string(defaults.time_step_safety_factor),
+                        Double(),
+                        "Fraction (0, 1] of the stable step used when Time "
+                        "step = 0.");
+      prm.leave_subsection();
+
+      prm.enter_subsection("Output");
+      prm.declare_entry("Interval",
+                        Base::to_string(defaults.output_interval),
+                        Double(0),
+                        "Simulated time between output steps [s] (probes, "
+                        "statistics, fields). 0: every step.");
+      prm.declare_entry("Field interval",
+                        Base::to_string(defaults.field_output_interval),
+                        Double(0),
+                        "Simulated time between field outputs [s]; fields "
+                        "are written at the first output step at or after "
+                        "each multiple. 0: at every output step.");
+      prm.declare_entry("Progress interval",
+                        Base::to_string(defaults.progress_interval),
+                        Integer(0),
+                        "Steps between progress lines on screen; 0: none.");
+      prm.leave_subsection();
+    }
+
+
+
+    void
+    TimeLoopParameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Simulation");
+      end_time                = prm.get_double("End time");
+      time_step               = prm.get_double("Time step");
+      time_step_safety_factor = prm.get_double("Time step safety factor");
+      prm.leave_subsection();
+      require(end_time > 0, "Simulation/End time", "must be positive");
+      require(time_step >= 0,
+              "Simulation/Time step",
+              "must be positive, or 0 for the automatic choice");
+      require(time_step_safety_factor > 0 && time_step_safety_factor <= 1,
+              "Simulation/Time step safety factor",
+              "must lie in (0, 1]");
+
+      prm.enter_subsection("Output");
+      output_interval       = prm.get_double("Interval");
+      field_output_interval = prm.get_double("Field interval");
+      progress_interval     = prm.get_integer("Progress interval");
+      prm.leave_subsection();
+    }
+
+
+
     RunSummary
-    run_time_loop(ExplicitProblem            &problem,
-                  const IO::RunParameters    &run,
+    run_time_loop(Integrator                 &integrator,
+                  const TimeLoopParameters   &parameters,
+                  Observer                   &observer,
                   dealii::ConditionalOStream &pcout)
     {
       RunSummary summary;
 
-      const double stable = problem.stable_time_step(pcout);
-      const double dt     = run.time_step > 0 ?
-                              run.time_step :
-                              run.time_step_safety_factor * stable;
+      double stable = std::numeric_limits<double>::max();
+      for (Region *region : integrator.get_regions())
+        stable = std::min(stable, region->stable_time_step(pcout));
+      const double dt = parameters.time_step > 0 ?
+                          parameters.time_step :
+                          parameters.time_step_safety_factor * stable;
       pcout << "  time step              " << dt << " s ("
             << std::setprecision(3) << 100. * dt / stable
             << std::setprecision(6) << "% of the stable estimate"
-            << (run.time_step > 0 ? ", from the input file" : "") << ")\n";
+            << (parameters.time_step > 0 ? ", from the input file" : "")
+            << ")\n";
       if (dt > stable)
         pcout << "  warning: the time step exceeds the stable estimate; the "
                  "run will stop if it becomes unstable\n";
 
-      const unsigned int n_steps =
-        static_cast<unsigned int>(std::ceil(run.end_time / dt * (1 - 1e-12)));
-      pcout << "  steps                  " << n_steps
-            << " to t = " << n_steps * dt << " s\n"
-            << std::endl;
+      const double   end_time = parameters.end_time;
+      const Schedule schedule(end_time, dt);
+      pcout << "  steps                  " << schedule.n_steps
+            << " to t = " << end_time << " s";
+      if (schedule.last_dt != dt)
+        pcout << " (the last one shortened to " << schedule.last_dt << " s)";
+      pcout << "\n" << std::endl;
       summary.time_step = dt;
 
+      // Output steps: the first, the first at or after every multiple of
+      // the interval, and the last; fields likewise at their own interval.
+      double next_output = parameters.output_interval;
+      double next_fields = 0;
+      auto   output      = [&](const unsigned int step,
+                        const double       time,
+                        const double       step_dt,
+                        const double       wall_time) {
+        const bool fields = time >= next_fields - 1e-9 * step_dt;
+        observer.write_output(step, time, step_dt, wall_time, fields);
+        if (fields)
+          while (next_fields <= time + 1e-9 * step_dt)
+            next_fields += std::max(parameters.field_output_interval, step_dt);
+      };
+
       dealii::Timer wall;
-      problem.initialize(dt);
-      problem.write_output(0, 0., dt, wall.wall_time());
-      double next_output = run.output_interval;
+      integrator.initialize(dt);
+      output(0, 0., dt, wall.wall_time());
 
       double time = 0;
-      for (unsigned int step = 1; step <= n_steps; ++step)
+      for (unsigned int step = 1; step <= schedule.n_steps; ++step)
         {
-          problem.advance(time, dt);
-          time = step * dt;
+          const double          step_dt = schedule.step_size(step);
+          const StabilityReport report  = integrator.advance(time, step_dt);
+          time                          = schedule.time(step, end_time);
 
-          const StabilityReport report = problem.check_stability();
-          const bool output_now        = step == n_steps || !report.stable ||
-                                  time >= next_output - 1e-9 * dt;
+          const bool output_now = step == schedule.n_steps || !report.stable ||
+                                  time >= next_output - 1e-9 * step_dt;
           if (output_now)
             {
-              problem.write_output(step, time, dt, wall.wall_time());
-              while (next_output <= time + 1e-9 * dt)
-                next_output += std::max(run.output_interval, dt);
+              output(step, time, step_dt, wall.wall_time());
+              while (next_output <= time + 1e-9 * step_dt)
+                next_output += std::max(parameters.output_interval, step_dt);
             }
           summary.n_steps = step;
           summary.time    = time;
@@ -85,23 +210,23 @@ namespace perideal
               break;
             }
 
-          if (run.progress_interval > 0 &&
-              (step % run.progress_interval == 0 || step == n_steps))
+          if (parameters.progress_interval > 0 &&
+              (step % parameters.progress_interval == 0 ||
+               step == schedule.n_steps))
             {
               const double elapsed = wall.wall_time();
-              const double left    = elapsed / step * (n_steps - step);
+              const double left    = elapsed / step * (schedule.n_steps - step);
               pcout << "step " << std::setw(7) << step
                     << "  t = " << std::scientific << std::setprecision(4)
-                    << time << " s  dt = " << std::setprecision(3) << dt
+                    << time << " s  dt = " << std::setprecision(3) << step_dt
                     << std::defaultfloat << std::setprecision(6) << " s  "
                     << std::fixed << std::setprecision(1) << std::setw(5)
-                    << 100. * step / n_steps << "%" << std::defaultfloat
-                    << std::setprecision(6) << "  elapsed "
+                    << 100. * step / schedule.n_steps << "%"
+                    << std::defaultfloat << std::setprecision(6) << "  elapsed "
                     << format_seconds(elapsed) << "  left "
                     << format_seconds(left) << std::endl;
             }
         }
-      problem.finalize();
       return summary;
     }
   } // namespace TimeIntegration

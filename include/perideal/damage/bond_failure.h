@@ -6,19 +6,34 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/symmetric_tensor.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace perideal
 {
-  namespace PD
-  {
-    class CorrespondenceModel;
-    class GhostExchange;
-  } // namespace PD
-
   namespace Damage
   {
+    /**
+     * The bonds as the failure criteria see them, in compressed rows: the
+     * bonds of owned node i are b in [offset[i], offset[i + 1]), bond b
+     * joins i to local node neighbor[b] (owned or ghost). Positions cover
+     * all local nodes. The view points into the peridynamic region's
+     * arrays; only intact is written.
+     */
+    struct BondView
+    {
+      unsigned int            n_owned            = 0;
+      unsigned int            n_bonds            = 0;
+      const unsigned int     *offset             = nullptr;
+      const unsigned int     *neighbor           = nullptr;
+      std::uint8_t           *intact             = nullptr;
+      const dealii::Point<3> *reference_position = nullptr;
+      const dealii::Point<3> *current_position   = nullptr;
+      /** Nodes whose bonds are all gone: nothing to test. */
+      const std::uint8_t *detached = nullptr;
+    };
+
     /** Equivalent (distortional) strain sqrt(2/3 E':E'), E' = dev E
      * (Warren et al. 2009 eq. 28). */
     double
@@ -91,29 +106,32 @@ namespace perideal
         return use_equivalent || use_volumetric || use_stretch;
       }
 
-      /** Draw the critical values of every bond of @p model. */
+      /**
+       * Draw the critical values of every bond of @p bonds, from the
+       * global ids of its two nodes (so that they do not depend on the
+       * partition or the local order); @p horizon and @p bulk_modulus give
+       * the critical stretch of a fracture energy.
+       */
       void
-      initialize(const PD::CorrespondenceModel &model,
-                 const double                   bulk_modulus);
+      initialize(const BondView                   &bonds,
+                 const std::vector<std::uint64_t> &global_id,
+                 const double                      horizon,
+                 const double                      bulk_modulus);
 
       /**
-       * Break every intact bond of @p model whose criterion value exceeds
-       * its critical value, then let the model recompute K (and detach
-       * nodes) where bonds broke. Returns the number of bonds (undirected)
-       * broken by this call, detachment included. With @p ghosts the call
-       * is collective: ghost strains and detachments are exchanged and the
-       * counts are over all processes.
+       * Mark broken (intact = 0) every intact bond of an attached owned
+       * node whose criterion value exceeds its critical value, with the
+       * Lagrangian strain E of every local node (ghosts included) in
+       * @p strain, and set lost_bond[i] = 1 for each owned node i that lost
+       * one. Returns whether any bond broke here. Both directions of a bond
+       * decide alike (every test is symmetric in i and j), so a bond
+       * breaks as a whole.
        */
-      unsigned long
-      break_bonds(PD::CorrespondenceModel &model,
-                  const PD::GhostExchange *ghosts = nullptr);
-
-      /** Broken bonds (undirected) so far. */
-      unsigned long
-      n_broken_bonds() const
-      {
-        return n_broken;
-      }
+      bool
+      find_broken_bonds(
+        const BondView                                   &bonds,
+        const std::vector<dealii::SymmetricTensor<2, 3>> &strain,
+        std::vector<std::uint8_t>                        &lost_bond);
 
       /** Critical values of a criterion, per directed bond (tests). */
       const std::vector<double> &
@@ -135,14 +153,10 @@ namespace perideal
       double                    fracture_energy   = 0;
       CriticalValueDistribution equivalent, volumetric, stretch;
       std::vector<double>       equivalent_crit, volumetric_crit, stretch_crit;
-      unsigned long             n_broken = 0;
 
-      // Work arrays, one entry per local node.
-      std::vector<dealii::SymmetricTensor<2, 3>> strain;
-      /** Per node, the pass-over bound of the failure loop: E_eq(E_i),
-       * plus 2/3 |E_i| with the bond stretch. */
-      std::vector<double>       node_bound;
-      std::vector<std::uint8_t> lost_bond;
+      /** Per local node, the pass-over bound of the failure loop:
+       * E_eq(E_i), plus 2/3 |E_i| with the bond stretch (a work array). */
+      std::vector<double> node_bound;
     };
   } // namespace Damage
 } // namespace perideal

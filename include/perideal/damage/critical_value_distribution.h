@@ -22,8 +22,7 @@ namespace perideal
     public:
       /** Declare the distribution entries in the current subsection. */
       static void
-      declare_parameters(dealii::ParameterHandler &prm,
-                         const std::string        &default_value);
+      declare_parameters(dealii::ParameterHandler &prm);
 
       /** Read them; @p path names the subsection in error messages. */
       void
@@ -41,12 +40,14 @@ namespace perideal
       double
       requested_mean() const;
 
-      std::string   kind                     = "constant";
-      double        mean                     = 1;
-      double        coefficient_of_variation = 0;
-      double        minimum                  = 0;
-      double        weibull_modulus          = 1;
-      std::uint64_t seed                     = 1;
+      std::string kind = "constant";
+      /** Critical value: a strain or stretch of 1 % for every criterion. */
+      double mean                     = 0.01;
+      double coefficient_of_variation = 0.1;
+      /** Normal truncation; 0 asks for 1e-3 of the mean (set when parsed). */
+      double        minimum         = 0;
+      double        weibull_modulus = 10;
+      std::uint64_t seed            = 1;
       /** Distinguishes the draws of different criteria. */
       std::uint64_t stream = 0;
 

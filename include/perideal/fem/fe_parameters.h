@@ -22,22 +22,26 @@ namespace perideal
       int boundary_id = -1;
       /** Faces whose centre lies in this region (if boundary_id < 0). */
       Geometry::Region region;
+      /** The declared Region: "none" leaves the subsection unused (a Region
+       * has no "none", so the text is kept here). */
+      static constexpr const char *default_region = "none";
       /** t(x, y, z, t) [Pa], three components. */
       std::shared_ptr<dealii::FunctionParser<3>> function;
+      /** The declared Function: no traction. */
+      static constexpr const char *default_function = "0; 0; 0";
       /** The subsection it came from, for messages. */
       std::string name;
     };
 
     /**
-     * The subsection "Finite elements" (discretisation, material law,
-     * refinement, damping, tractions) and the finite element option
-     * "Boundary id" of the shared subsections "Boundary condition N".
+     * The subsection "Finite elements": discretisation, material law,
+     * refinement, damping, tractions.
      */
     struct FEParameters
     {
       static constexpr unsigned int max_tractions = 3;
 
-      /** Declare "Finite elements" and "Boundary condition N/Boundary id". */
+      /** Declare "Finite elements". */
       static void
       declare_parameters(dealii::ParameterHandler &prm);
 
@@ -74,10 +78,6 @@ namespace perideal
        * Richtmyer / Wilkins), applied in compression only. */
       double bulk_viscosity_linear    = 0;
       double bulk_viscosity_quadratic = 0;
-
-      /** Per "Boundary condition N" that is not "none" (in order), the
-       * boundary id it acts on, or -1 for its Region. */
-      std::vector<int> condition_boundary_ids;
 
       std::vector<TractionCondition> tractions;
     };

@@ -52,12 +52,6 @@ namespace perideal
                2. * mu * strain;
       }
 
-      FEParameters::Law
-      get_law() const
-      {
-        return law;
-      }
-
     private:
       FEParameters::Law law;
       double            lambda, mu;

@@ -7,6 +7,9 @@
 #include <deal.II/fe/mapping.h>
 #include <deal.II/lac/affine_constraints.h>
 
+#include <cstdint>
+#include <vector>
+
 namespace perideal
 {
   namespace FEM
@@ -33,6 +36,17 @@ namespace perideal
                         const dealii::AffineConstraints<double> &constraints,
                         const double                             density,
                         VectorType                              &mass);
+
+    /**
+     * Throw an InputError naming the dof and its cell if a lumped mass of
+     * an unconstrained dof (@p constrained[l] = 0) is not positive
+     * (collective).
+     */
+    void
+    check_positive_masses(const VectorType                &mass,
+                          const std::vector<std::uint8_t> &constrained,
+                          const dealii::DoFHandler<3>     &dof_handler,
+                          const MPI_Comm                   comm);
   } // namespace FEM
 } // namespace perideal
 

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace perideal
@@ -22,10 +23,23 @@ namespace perideal
         displacement,
         velocity
       };
+      /**
+       * The declared defaults of the texts parsed into type, region and
+       * function. Type none: the subsection prescribes nothing (so no
+       * condition, and no Type value, exists for it); a default Region has
+       * no text.
+       */
+      static constexpr const char *default_type     = "none";
+      static constexpr const char *default_region   = "all";
+      static constexpr const char *default_function = "0; 0; 0";
+
       Type                                       type = Type::displacement;
       Region                                     region;
       std::array<bool, 3>                        components{{true, true, true}};
       std::shared_ptr<dealii::FunctionParser<3>> function;
+      /** Faces with this boundary id (finite elements), or -1 to select
+       * by region. */
+      int boundary_id = -1;
       /** The subsection it came from, for messages. */
       std::string name;
     };
@@ -62,8 +76,12 @@ namespace perideal
       std::shared_ptr<dealii::FunctionParser<3>> displacement;
       /** v(x, y, z) at t = 0 [m/s]. */
       std::shared_ptr<dealii::FunctionParser<3>> velocity;
+      /** The declared Displacement and Velocity: undeformed, at rest. */
+      static constexpr const char *default_initial_function = "0; 0; 0";
       /** Body force per unit mass (an acceleration) b(x, y, z, t) [m/s^2]. */
       std::shared_ptr<dealii::FunctionParser<3>> body_acceleration;
+      /** The declared Acceleration: no body force. */
+      static constexpr const char *default_body_acceleration = "0; 0; 0";
       /** False if every component of the body force is the literal 0. */
       bool has_body_force = false;
     };

@@ -1,6 +1,8 @@
 #ifndef perideal_geometry_scene_h
 #define perideal_geometry_scene_h
 
+#include <perideal/geometry/zone.h>
+
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
@@ -16,7 +18,10 @@ namespace perideal
     /**
      * The body: a subdivided box or a mesh file, with any number of boxes
      * (notches) removed. One description serves the peridynamic side (one
-     * node per cell) and the finite element side (the mesh itself).
+     * node per cell) and the finite element side (the mesh itself). Every
+     * cell carries its zone (Zone) as its material id, and the boundary
+     * faces of a box carry the ids 0 ... 5 (2d and 2d + 1 on the lower and
+     * upper face normal to axis d) and notch_boundary_id on notch faces.
      *
      * Parameters live in the subsection "Geometry".
      */
@@ -47,6 +52,16 @@ namespace perideal
               const std::vector<unsigned int>           &subdivisions,
               const std::vector<dealii::BoundingBox<3>> &notches = {});
 
+      /** The boundary id of the faces a notch leaves in a box. */
+      static constexpr dealii::types::boundary_id notch_boundary_id = 6;
+
+      /** Put every cell in @p zone (pd unless set). */
+      void
+      set_zone(const Zone zone)
+      {
+        this->zone = zone;
+      }
+
       /** Boxes removed from the body. */
       const std::vector<dealii::BoundingBox<3>> &
       get_notches() const
@@ -59,13 +74,14 @@ namespace perideal
       void
       create_coarse_mesh(dealii::Triangulation<3> &tria) const;
 
-      std::string                         mesh_source = "box";
-      std::string                         mesh_file;
-      dealii::Point<3>                    lower_corner;
-      dealii::Point<3>                    upper_corner;
-      std::vector<unsigned int>           subdivisions = {1, 1, 1};
+      std::string               mesh_source = "box";
+      std::string               mesh_file;
+      dealii::Point<3>          lower_corner = dealii::Point<3>(0, 0, 0);
+      dealii::Point<3>          upper_corner = dealii::Point<3>(1, 1, 1);
+      std::vector<unsigned int> subdivisions = {1, 1, 1};
       std::vector<dealii::BoundingBox<3>> notches;
       unsigned int                        n_global_refinements = 0;
+      Zone                                zone                 = Zone::pd;
     };
   } // namespace Geometry
 } // namespace perideal

@@ -2,11 +2,7 @@
 #define perideal_io_result_tables_h
 
 #include <perideal/io/csv_file.h>
-
-#include <deal.II/base/parameter_handler.h>
-#include <deal.II/base/point.h>
-#include <deal.II/base/symmetric_tensor.h>
-#include <deal.II/base/tensor.h>
+#include <perideal/time_integration/region.h>
 
 #include <string>
 #include <vector>
@@ -15,19 +11,6 @@ namespace perideal
 {
   namespace IO
   {
-    /** What a probe reports at one output time (SI units, global frame). */
-    struct ProbeSample
-    {
-      /** Reference position of the node (PD) or the requested point (FE). */
-      dealii::Point<3>              position;
-      dealii::Tensor<1, 3>          displacement;
-      dealii::Tensor<1, 3>          velocity;
-      dealii::SymmetricTensor<2, 3> stress; ///< Cauchy stress
-      dealii::SymmetricTensor<2, 3> strain; ///< Lagrangian (Green) strain
-      double                        von_mises = 0;
-      double                        damage    = 0;
-    };
-
     /** probes.csv: one row per probe and output time. */
     class ProbeTable
     {
@@ -35,10 +18,19 @@ namespace perideal
       void
       open(const std::string &directory);
       void
-      write(const double time, const unsigned int probe, const ProbeSample &s);
+      write(const double                        time,
+            const unsigned int                  probe,
+            const TimeIntegration::ProbeSample &s);
 
     private:
       CsvFile file;
+    };
+
+    /** The energies of one region at an output step. */
+    struct RegionEnergies
+    {
+      double kinetic_energy = 0;
+      double strain_energy  = 0;
     };
 
     /** One row of statistics.csv. */
@@ -55,35 +47,29 @@ namespace perideal
       unsigned long damaged_nodes  = 0;
       unsigned long fragments      = 0;
       double        wall_time      = 0;
+      /** Per region (in the order given to open()), when there are
+       * several. */
+      std::vector<RegionEnergies> regions;
     };
 
-    /** statistics.csv: one row per output step. */
+    /**
+     * statistics.csv: one row per output step, the totals of all regions,
+     * and with more than one region their energies in columns
+     * NAME_kinetic_energy, NAME_strain_energy.
+     */
     class StatisticsTable
     {
     public:
       void
-      open(const std::string &directory);
+      open(const std::string              &directory,
+           const std::vector<std::string> &region_names = {});
       void
       write(const StatisticsRow &row);
 
     private:
-      CsvFile file;
+      CsvFile      file;
+      unsigned int n_region_columns = 0;
     };
-  } // namespace IO
-} // namespace perideal
-
-
-namespace perideal
-{
-  namespace IO
-  {
-    /** Declare the subsection "Probes". */
-    void
-    declare_probe_parameters(dealii::ParameterHandler &prm);
-
-    /** The probe points of the subsection "Probes". */
-    std::vector<dealii::Point<3>>
-    parse_probe_points(dealii::ParameterHandler &prm);
   } // namespace IO
 } // namespace perideal
 

@@ -92,13 +92,6 @@ namespace perideal
       double
       damage(const unsigned int i) const;
 
-      /** Bond stiffness c = 18 K / (pi delta^4) of the stabilisation. */
-      double
-      bond_stiffness() const
-      {
-        return micromodulus;
-      }
-
       /**
        * Stable step bound of Silling & Askari (2005):
        * min_i sqrt(2 rho / sum_j V_j c / |xi_ij|).

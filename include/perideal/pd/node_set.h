@@ -1,6 +1,8 @@
 #ifndef perideal_pd_node_set_h
 #define perideal_pd_node_set_h
 
+#include <perideal/geometry/zone.h>
+
 #include <deal.II/base/point.h>
 #include <deal.II/grid/tria.h>
 
@@ -31,6 +33,8 @@ namespace perideal
       std::vector<dealii::Point<3>> reference_position;
       std::vector<double>           volume;
       std::vector<std::uint64_t>    global_id;
+      /** The scene's zone of the node's cell (a Geometry::Zone). */
+      std::vector<std::uint8_t> zone;
 
       /** Lattice spacing: cube root of the smallest node volume [m]. */
       double spacing = 0;
@@ -84,6 +88,10 @@ namespace perideal
       return static_cast<unsigned int>(
         (static_cast<unsigned long long>(n) * rank) / n_ranks);
     }
+
+    /** The owned nodes of @p nodes in @p zone, in local order. */
+    std::vector<unsigned int>
+    nodes_in_zone(const NodeSet &nodes, const Geometry::Zone zone);
 
     /** Index of the local node nearest to @p p, and its distance. */
     std::pair<unsigned int, double>

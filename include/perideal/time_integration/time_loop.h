@@ -1,16 +1,59 @@
 #ifndef perideal_time_integration_time_loop_h
 #define perideal_time_integration_time_loop_h
 
-#include <perideal/io/run_parameters.h>
-#include <perideal/time_integration/explicit_problem.h>
+#include <perideal/time_integration/integrator.h>
 
 #include <deal.II/base/conditional_ostream.h>
-#include <deal.II/base/timer.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
 
 namespace perideal
 {
   namespace TimeIntegration
   {
+    /**
+     * How long and with which step the loop runs, and when it reports:
+     * "Simulation/End time", "Time step", "Time step safety factor" and
+     * "Output/Interval", "Field interval", "Progress interval".
+     */
+    struct TimeLoopParameters
+    {
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
+
+      /** End time [s]. */
+      double end_time = 1e-6;
+      /** Time step [s]; 0 means safety factor times the stable estimate. */
+      double time_step = 0;
+      /** Fraction of the stable step used when Time step = 0. */
+      double time_step_safety_factor = 0.5;
+      /** Simulated time between output steps [s]; 0 means every step. */
+      double output_interval = 0;
+      /** Simulated time between field outputs [s]; 0: every output step. */
+      double field_output_interval = 0;
+      /** Steps between progress lines on screen; 0 switches them off. */
+      unsigned int progress_interval = 100;
+    };
+
+    /** What receives the output steps the loop schedules. */
+    class Observer
+    {
+    public:
+      virtual ~Observer() = default;
+
+      /** Probes and statistics at an output step, and the fields if
+       * @p fields (collective). */
+      virtual void
+      write_output(const unsigned int step,
+                   const double       time,
+                   const double       dt,
+                   const double       wall_time,
+                   const bool         fields) = 0;
+    };
+
     /** What the loop did. */
     struct RunSummary
     {
@@ -22,15 +65,18 @@ namespace perideal
     };
 
     /**
-     * The one explicit time loop: chooses dt, prints the header items,
-     * steps from 0 to the end time, writes output at the output interval
-     * (and at the first and last step), prints progress, and stops with a
-     * message if the problem reports an instability (after writing the
-     * state it reached).
+     * The one explicit time loop: chooses dt (the smallest estimate of all
+     * regions times the safety factor, or the input step), prints it,
+     * steps from 0 to exactly the end time (the last step shortened if dt
+     * does not divide it), hands the output steps (the first, every output
+     * interval, the last) to @p observer with the field times marked,
+     * prints progress, and stops with a message when the state becomes
+     * unstable, after writing the state it reached.
      */
     RunSummary
-    run_time_loop(ExplicitProblem            &problem,
-                  const IO::RunParameters    &run,
+    run_time_loop(Integrator                 &integrator,
+                  const TimeLoopParameters   &parameters,
+                  Observer                   &observer,
                   dealii::ConditionalOStream &pcout);
   } // namespace TimeIntegration
 } // namespace perideal

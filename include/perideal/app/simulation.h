@@ -1,0 +1,108 @@
+#ifndef perideal_app_simulation_h
+#define perideal_app_simulation_h
+
+#include <perideal/fem/fe_region.h>
+#include <perideal/io/field_writer.h>
+#include <perideal/io/output_parameters.h>
+#include <perideal/io/result_tables.h>
+#include <perideal/pd/pd_region.h>
+#include <perideal/time_integration/integrator.h>
+#include <perideal/time_integration/time_loop.h>
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace perideal
+{
+  namespace App
+  {
+    /**
+     * One scene put together: the regions that "Simulation/Model" asks for,
+     * the integrator that advances them, and the writers of probes.csv,
+     * statistics.csv and the field series, which the time loop calls at
+     * its output steps.
+     */
+    class Simulation : public TimeIntegration::Observer
+    {
+    public:
+      /** Declare "Simulation/Model". */
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+
+      /** Read the model and build its regions (all input checks). */
+      Simulation(dealii::ParameterHandler &prm,
+                 dealii::TimerOutput      &timer,
+                 const MPI_Comm            comm = MPI_COMM_WORLD);
+
+      /** "pd" or "fem". */
+      const std::string &
+      model() const
+      {
+        return model_name;
+      }
+
+      /** The regions' lines for the header. */
+      std::string
+      size_summary() const;
+
+      /** Open the tables and field series in @p output's directory (which
+       * must exist). */
+      void
+      open_output(const IO::OutputParameters &output);
+
+      void
+      write_output(const unsigned int step,
+                   const double       time,
+                   const double       dt,
+                   const double       wall_time,
+                   const bool         fields) override;
+
+      /** The statistics row of the current step (collective). */
+      IO::StatisticsRow
+      statistics_row(const unsigned int step,
+                     const double       time,
+                     const double       dt,
+                     const double       wall_time);
+
+      TimeIntegration::Integrator &
+      get_integrator()
+      {
+        return *integrator;
+      }
+
+      /** The peridynamic region, or nullptr. */
+      PD::PeridynamicRegion *
+      pd_region()
+      {
+        return pd.get();
+      }
+
+      /** The finite element region, or nullptr. */
+      FEM::FiniteElementRegion *
+      fe_region()
+      {
+        return fe.get();
+      }
+
+    private:
+      MPI_Comm                                     comm;
+      dealii::TimerOutput                         &timer;
+      std::string                                  model_name;
+      std::unique_ptr<PD::PeridynamicRegion>       pd;
+      std::unique_ptr<FEM::FiniteElementRegion>    fe;
+      std::vector<TimeIntegration::Region *>       regions;
+      std::unique_ptr<TimeIntegration::Integrator> integrator;
+
+      bool                                          output_open = false;
+      IO::ProbeTable                                probes;
+      IO::StatisticsTable                           statistics;
+      std::vector<std::unique_ptr<IO::FieldWriter>> field_writers;
+    };
+  } // namespace App
+} // namespace perideal
+
+#endif

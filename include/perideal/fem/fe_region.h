@@ -1,0 +1,170 @@
+#ifndef perideal_fem_fe_region_h
+#define perideal_fem_fe_region_h
+
+#include <perideal/fem/fe_parameters.h>
+#include <perideal/fem/internal_force.h>
+#include <perideal/geometry/boundary_conditions.h>
+#include <perideal/geometry/scene.h>
+#include <perideal/materials/material_parameters.h>
+#include <perideal/time_integration/region.h>
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/lac/affine_constraints.h>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace perideal
+{
+  namespace FEM
+  {
+    /**
+     * The finite element part of the body: explicit elastodynamics with
+     * deal.II on a parallel::distributed::Triangulation,
+     * FESystem(FE_Q(p), 3), lumped mass, internal forces by a cell loop,
+     * Dirichlet conditions from the shared "Boundary condition N"
+     * subsections (by region or boundary id), tractions and probes. Its
+     * unknowns are the locally owned dofs with their assembled forces and
+     * lumped masses; hanging nodes follow their masters. The results do
+     * not depend on the number of ranks (up to round-off in the order of
+     * summation).
+     */
+    class FiniteElementRegion : public TimeIntegration::Region
+    {
+    public:
+      /** Declare the subsections only this region reads. */
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+
+      /** Read the parameters, build mesh, dofs, constraints, mass and the
+       * boundary/probe sets. All input errors are raised here. */
+      FiniteElementRegion(dealii::ParameterHandler &prm,
+                          dealii::TimerOutput      &timer,
+                          const MPI_Comm            comm = MPI_COMM_WORLD);
+
+      /** The smallest-element estimate h_min / (c_d k(p)) [s]. */
+      double
+      element_time_step() const;
+
+      /** @name What the integrator and the loop see (TimeIntegration::Region)
+       */
+      /** @{ */
+      std::string
+      name() const override
+      {
+        return "fe";
+      }
+      std::string
+      size_summary() const override;
+      /** The element estimate and 2 / omega_max of M^-1 K by power
+       * iteration; returns the latter. */
+      double
+      stable_time_step(dealii::ConditionalOStream &out) const override;
+      double
+      wave_speed() const override;
+      /** The locally owned dofs with their assembled forces and lumped
+       * masses; nodes are the three dofs of a support point. */
+      TimeIntegration::StateView
+      state() override;
+      /** Internal plus traction forces at the current state and time t. */
+      void
+      compute_forces(const double t) override;
+      /** Hanging nodes from their masters, ghost values. */
+      void
+      update_configuration() override;
+      /** The displacement conditions keep the initial velocity (the
+       * finite element side has always done so). */
+      bool
+      consistent_initial_velocity() const override
+      {
+        return false;
+      }
+      const std::vector<TimeIntegration::PrescribedComponents> &
+      prescribed_motion() const override
+      {
+        return prescribed;
+      }
+      void
+      set_initial_conditions() override;
+      void
+      evaluate_body_force(const double t) override;
+      void
+      initialize_forces() override;
+      /** Samples at the points of "Probes" (collective; valid on every
+       * rank). */
+      std::vector<TimeIntegration::ProbeSample>
+      probe_samples() const override;
+      double
+      strain_energy() const override;
+      std::string
+      describe_node(const unsigned int k) const override;
+      TimeIntegration::FieldFrame
+      field_frame() const override;
+      /** @} */
+
+    private:
+      void
+      make_mesh(dealii::ParameterHandler &prm);
+      void
+      setup_boundary_conditions();
+      void
+      setup_probes(const std::vector<dealii::Point<3>> &points);
+      void
+      add_tractions(const double t);
+
+      MPI_Comm                                        comm;
+      dealii::TimerOutput                            &timer;
+      Geometry::Scene                                 scene;
+      Materials::MaterialParameters                   material;
+      FEParameters                                    parameters;
+      Geometry::InitialConditionParameters            initial;
+      Geometry::BoundaryConditionParameters           boundary;
+      dealii::parallel::distributed::Triangulation<3> triangulation;
+      std::unique_ptr<dealii::FESystem<3>>            fe;
+      dealii::MappingQ<3>                             mapping;
+      dealii::DoFHandler<3>                           dof_handler;
+      dealii::IndexSet                  locally_owned, locally_relevant;
+      dealii::AffineConstraints<double> constraints;
+      std::unique_ptr<ElasticLaw>       law;
+      std::unique_ptr<InternalForce>    internal_force;
+      double                            h_min = 0;
+
+      VectorType displacement, velocity, force, mass, inverse_mass;
+      /** Reference position of each locally relevant dof. */
+      std::vector<dealii::Point<3>> support_points;
+      /** Vector component (0, 1, 2) of each locally relevant dof. */
+      std::vector<unsigned char> dof_component;
+      /** Local indices of the x, y, z dofs of each node whose dofs this
+       * rank owns (all dofs of a node have the same owner). */
+      std::vector<std::array<unsigned int, 3>> node_dofs;
+      /** Per condition, the owned dofs it prescribes (only the prescribed
+       * components, no hanging nodes). */
+      std::vector<TimeIntegration::PrescribedComponents> prescribed;
+      /** Per owned dof, 1 if a Dirichlet condition prescribes it. */
+      std::vector<std::uint8_t> prescribed_component;
+      /** Body force per unit mass per owned dof (empty until the first
+       * step or without a body force). */
+      std::vector<double> body_acceleration;
+
+      struct Probe
+      {
+        dealii::Point<3>                            point;
+        bool                                        owner = false;
+        dealii::DoFHandler<3>::active_cell_iterator cell;
+        dealii::Point<3>                            unit_point;
+      };
+      std::vector<Probe> probes;
+
+      VectorType traction_force;
+      bool       has_tractions = false;
+    };
+  } // namespace FEM
+} // namespace perideal
+
+#endif

@@ -1,0 +1,30 @@
+#ifndef perideal_fem_field_data_h
+#define perideal_fem_field_data_h
+
+#include <perideal/fem/internal_force.h>
+
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/mapping.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <memory>
+
+namespace perideal
+{
+  namespace FEM
+  {
+    /**
+     * The fields of the finite element side as a DataOut with its patches
+     * built: displacement, velocity, Cauchy stress and von Mises stress
+     * (from @p law), and the subdomain. @p u and @p v with ghost values.
+     */
+    std::unique_ptr<dealii::DataOut<3>>
+    build_field_data(const dealii::Mapping<3>    &mapping,
+                     const dealii::DoFHandler<3> &dof_handler,
+                     const ElasticLaw            &law,
+                     const VectorType            &u,
+                     const VectorType            &v);
+  } // namespace FEM
+} // namespace perideal
+
+#endif

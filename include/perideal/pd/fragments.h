@@ -1,0 +1,64 @@
+#ifndef perideal_pd_fragments_h
+#define perideal_pd_fragments_h
+
+#include <perideal/pd/bond_families.h>
+#include <perideal/pd/ghost_exchange.h>
+#include <perideal/pd/node_set.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <vector>
+
+namespace perideal
+{
+  namespace PD
+  {
+    /**
+     * Connected components of the graph of owned nodes joined by intact
+     * bonds. Returns a component label per node (labels are the smallest
+     * local index in the component).
+     */
+    std::vector<unsigned int>
+    fragment_labels(const BondFamilies &bonds, const unsigned int n_owned);
+
+    /**
+     * The fragments of the whole body: connected components of the graph of
+     * all nodes joined by intact bonds with more than a minimum number of
+     * nodes.
+     */
+    struct Fragments
+    {
+      /** Number of fragments (on every process). */
+      unsigned int n_fragments = 0;
+      /**
+       * Per owned node: the fragment number, 1 for the largest, 2 for the
+       * next (ties: the one with the smaller global node id first), 0 for
+       * nodes in pieces too small to count. Independent of the partition.
+       */
+      std::vector<unsigned int> fragment_of_node;
+    };
+
+    /**
+     * The fragments with more than @p minimum_size nodes, computed where
+     * the nodes are: every component is labelled by the smallest global id
+     * in it, found by alternating a union-find over each process's owned
+     * and ghost nodes with a ghost exchange of the labels until no label
+     * changes; the sizes are summed on a home process per label. Memory
+     * and messages scale with the nodes of a process, not of the body.
+     * Collective over the processes of @p ghosts (nullptr: one process).
+     */
+    Fragments
+    find_fragments(const NodeSet       &nodes,
+                   const BondFamilies  &bonds,
+                   const unsigned int   minimum_size,
+                   const GhostExchange *ghosts);
+
+    /** Number of components with more than @p minimum_size nodes. */
+    unsigned int
+    count_fragments(const BondFamilies &bonds,
+                    const unsigned int  n_owned,
+                    const unsigned int  minimum_size);
+  } // namespace PD
+} // namespace perideal
+
+#endif

@@ -1,0 +1,169 @@
+#ifndef perideal_pd_pd_region_h
+#define perideal_pd_pd_region_h
+
+#include <perideal/damage/bond_failure.h>
+#include <perideal/geometry/boundary_conditions.h>
+#include <perideal/geometry/scene.h>
+#include <perideal/materials/material_parameters.h>
+#include <perideal/pd/bond_breaking.h>
+#include <perideal/pd/correspondence_model.h>
+#include <perideal/pd/fragments.h>
+#include <perideal/pd/ghost_exchange.h>
+#include <perideal/pd/pd_parameters.h>
+#include <perideal/time_integration/region.h>
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
+
+#include <memory>
+#include <vector>
+
+namespace perideal
+{
+  namespace PD
+  {
+    /**
+     * The peridynamic part of the body: the scene's cells of the pd zone
+     * become nodes, the correspondence model gives the forces and the
+     * damage criteria break bonds. Its unknowns are three per owned node,
+     * with nodal force V_i f_i and mass rho V_i; the integrator advances
+     * them, this class provides the phases of the force computation.
+     */
+    class PeridynamicRegion : public TimeIntegration::Region
+    {
+    public:
+      /** Declare the subsections only this region reads. */
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+
+      /**
+       * Read the parameters and build nodes, bonds, ghosts, boundary
+       * condition and probe sets. All input errors are raised here, before
+       * the first step, on every process alike.
+       */
+      PeridynamicRegion(dealii::ParameterHandler &prm,
+                        dealii::TimerOutput      &timer,
+                        const MPI_Comm            comm = MPI_COMM_WORLD);
+
+      std::string
+      name() const override
+      {
+        return "pd";
+      }
+      std::string
+      size_summary() const override;
+      double
+      stable_time_step(dealii::ConditionalOStream &out) const override;
+      double
+      wave_speed() const override;
+      TimeIntegration::StateView
+      state() override;
+      const std::vector<TimeIntegration::PrescribedComponents> &
+      prescribed_motion() const override
+      {
+        return prescribed;
+      }
+      void
+      set_initial_conditions() override;
+      void
+      evaluate_body_force(const double t) override;
+      /** Current positions and the ghosts' positions and velocities. */
+      void
+      update_configuration() override;
+      /** Shape tensors, F, R, V, critical values, force state at t = 0. */
+      void
+      initialize_forces() override;
+      /** Eq. 14: F and its rate. */
+      void
+      compute_kinematics() override;
+      /** Eq. 15-27 and the constitutive model. */
+      void
+      update_stresses(const double dt) override;
+      /** The damage criteria, then K and detachment where bonds broke. */
+      void
+      break_bonds() override;
+      /** Eq. 10 with eq. 32: the force state, times the node volumes. */
+      void
+      compute_forces(const double t) override;
+      /** Stress work plus the energy of the zero-energy-mode control. */
+      double
+      strain_energy() const override;
+      /** Broken bonds, damaged nodes and fragments (the fragments are
+       * kept for the fields). */
+      TimeIntegration::DamageStatistics
+      damage_statistics() override;
+      std::vector<TimeIntegration::ProbeSample>
+      probe_samples() const override;
+      TimeIntegration::FieldFrame
+      field_frame() const override;
+      std::string
+      describe_node(const unsigned int k) const override;
+
+      /** The correspondence body (tests inspect it). */
+      CorrespondenceModel &
+      get_model()
+      {
+        return *model;
+      }
+      const Damage::BondFailure &
+      get_bond_failure() const
+      {
+        return failure;
+      }
+      /** Broken bonds (undirected) of the whole body so far. */
+      unsigned long
+      n_broken_bonds() const
+      {
+        return breaking.n_broken_bonds();
+      }
+      /** The fragments found at the latest damage_statistics(). */
+      const Fragments &
+      get_fragments() const
+      {
+        return fragments;
+      }
+      /** The owned nodes of the scene's @p zone. */
+      std::vector<unsigned int>
+      nodes_in_zone(const Geometry::Zone zone) const
+      {
+        return PD::nodes_in_zone(model->get_nodes(), zone);
+      }
+      /** Probe sample of owned node @p i. */
+      TimeIntegration::ProbeSample
+      sample(const unsigned int i) const;
+
+    private:
+      /** Shape tensors, F, R, V and force operators of the current state,
+       * with the ghosts brought up to date; input errors are collective. */
+      void
+      initialize_model();
+
+      dealii::TimerOutput                  &timer;
+      const MPI_Comm                        comm;
+      Geometry::Scene                       scene;
+      Materials::MaterialParameters         material;
+      PDParameters                          pd_parameters;
+      Geometry::InitialConditionParameters  initial;
+      Geometry::BoundaryConditionParameters boundary;
+      Damage::BondFailure                   failure;
+      std::unique_ptr<CorrespondenceModel>  model;
+      std::unique_ptr<GhostExchange>        ghosts;
+
+      std::vector<TimeIntegration::PrescribedComponents> prescribed;
+      std::vector<std::uint8_t>                          prescribed_component;
+      std::vector<unsigned int>                          probe_nodes;
+
+      /** Nodal force V_i f_i [N], mass rho V_i and its inverse, per owned
+       * component. */
+      std::vector<double> force, mass, inverse_mass;
+      /** Body force per unit mass at the current step, per owned
+       * component (empty until the first step). */
+      std::vector<double> body_acceleration;
+
+      BondBreaking breaking;
+      Fragments    fragments;
+    };
+  } // namespace PD
+} // namespace perideal
+
+#endif

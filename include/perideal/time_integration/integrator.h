@@ -1,0 +1,66 @@
+#ifndef perideal_time_integration_integrator_h
+#define perideal_time_integration_integrator_h
+
+#include <perideal/time_integration/region.h>
+#include <perideal/time_integration/stability.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <vector>
+
+namespace perideal
+{
+  namespace TimeIntegration
+  {
+    /**
+     * One explicit step of every region, in the order of the data flow:
+     * body force, kick and drift (central_difference.h), prescribed motion,
+     * configuration, stability, kinematics, stress update, bond failure,
+     * forces. Every region goes through the same update; the time loop
+     * owns time, step size and output.
+     */
+    class Integrator
+    {
+    public:
+      Integrator(const std::vector<Region *> &regions,
+                 const MPI_Comm               comm = MPI_COMM_WORLD);
+
+      /** Initial conditions, prescribed values and the forces at t = 0
+       * for a run with steps of @p dt. */
+      void
+      initialize(const double dt);
+
+      /**
+       * Advance every region from @p time by @p dt. The kick uses the mean
+       * of the previous step and @p dt, which is @p dt except when the
+       * last step is shortened. Returns the stability report of the state
+       * reached.
+       */
+      StabilityReport
+      advance(const double time, const double dt);
+
+      /** Kinetic energy of @p region at the current step for a next step
+       * of @p dt (collective). */
+      double
+      kinetic_energy(Region &region, const double dt) const;
+
+      /** Work of body force, applied forces and reactions on @p region so
+       * far (collective). */
+      double
+      external_work(const Region &region) const;
+
+      const std::vector<Region *> &
+      get_regions() const
+      {
+        return regions;
+      }
+
+    private:
+      std::vector<Region *> regions;
+      MPI_Comm              comm;
+      double                previous_dt = 0;
+    };
+  } // namespace TimeIntegration
+} // namespace perideal
+
+#endif

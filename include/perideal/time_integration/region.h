@@ -1,0 +1,171 @@
+#ifndef perideal_time_integration_region_h
+#define perideal_time_integration_region_h
+
+#include <perideal/time_integration/prescribed_motion.h>
+#include <perideal/time_integration/state_view.h>
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace perideal
+{
+  namespace TimeIntegration
+  {
+    /** What a probe reports at one output time (SI units, global frame). */
+    struct ProbeSample
+    {
+      /** Reference position of the node (PD) or the requested point (FE). */
+      dealii::Point<3>              position;
+      dealii::Tensor<1, 3>          displacement;
+      dealii::Tensor<1, 3>          velocity;
+      dealii::SymmetricTensor<2, 3> stress; ///< Cauchy stress
+      dealii::SymmetricTensor<2, 3> strain; ///< Lagrangian (Green) strain
+      double                        von_mises = 0;
+      double                        damage    = 0;
+    };
+
+    /** Damage figures of a region at an output step (sums over all
+     * processes; zero where a region cannot break). */
+    struct DamageStatistics
+    {
+      unsigned long broken_bonds  = 0;
+      unsigned long damaged_nodes = 0;
+      unsigned long fragments     = 0;
+    };
+
+    /**
+     * The fields of a region at one output time, in one of two shapes: a
+     * cloud of this process's nodes with named values (peridynamics), or
+     * a DataOut whose patches are built (finite elements).
+     */
+    struct FieldFrame
+    {
+      std::vector<dealii::Point<3>> points;
+      std::vector<std::string>      names;
+      /** values[i * names.size() + c]: component c at point i. */
+      std::vector<double>                 values;
+      std::unique_ptr<dealii::DataOut<3>> mesh;
+    };
+
+    /**
+     * A part of the body with unknowns of its own (the peridynamic nodes,
+     * the finite element mesh): what the integrator and the time loop need
+     * of it. The forces of a step come in phases that the loop calls in
+     * this order, so that a coupling can act between them: configuration
+     * (positions, ghosts, constraints after u and v changed), kinematics,
+     * stress update, bond failure, forces. A phase a region does not have
+     * does nothing.
+     */
+    class Region
+    {
+    public:
+      virtual ~Region() = default;
+
+      /** "pd" or "fe": the prefix of its statistics columns and files. */
+      virtual std::string
+      name() const = 0;
+
+      /** One line per item describing the region for the header. */
+      virtual std::string
+      size_summary() const = 0;
+
+      /** Print the stable step estimates and return the smallest. */
+      virtual double
+      stable_time_step(dealii::ConditionalOStream &out) const = 0;
+
+      /** Dilatational wave speed [m/s], the scale of the runaway check. */
+      virtual double
+      wave_speed() const = 0;
+
+      /** The unknowns (valid until the region is rebuilt). */
+      virtual StateView
+      state() = 0;
+
+      /** The boundary conditions' shares in this region. */
+      virtual const std::vector<PrescribedComponents> &
+      prescribed_motion() const = 0;
+
+      /** Whether a displacement condition also sets a consistent initial
+       * velocity (see apply_initial_prescribed_motion()). */
+      virtual bool
+      consistent_initial_velocity() const
+      {
+        return true;
+      }
+
+      /** u and v of the initial conditions at t = 0. */
+      virtual void
+      set_initial_conditions() = 0;
+
+      /** The body force per unit mass at time @p t into the state. */
+      virtual void
+      evaluate_body_force(const double /*t*/)
+      {}
+
+      /** After u and v changed: positions, ghosts, hanging nodes. */
+      virtual void
+      update_configuration() = 0;
+
+      /** Everything the forces at t = 0 need (shape tensors, critical
+       * values), then those forces. */
+      virtual void
+      initialize_forces() = 0;
+
+      /** Kinematics of the current configuration (PD: F and its rate). */
+      virtual void
+      compute_kinematics()
+      {}
+
+      /** Stresses over a step of @p dt (PD: the objective update). */
+      virtual void
+      update_stresses(const double /*dt*/)
+      {}
+
+      /** Break the bonds whose criterion is reached. */
+      virtual void
+      break_bonds()
+      {}
+
+      /** Nodal forces of the current state at time @p t. */
+      virtual void
+      compute_forces(const double t) = 0;
+
+      /** Strain energy, sum over all processes (collective). */
+      virtual double
+      strain_energy() const = 0;
+
+      /** Damage figures (collective). */
+      virtual DamageStatistics
+      damage_statistics()
+      {
+        return {};
+      }
+
+      /** Samples at the probe points (collective; valid on rank 0). */
+      virtual std::vector<ProbeSample>
+      probe_samples() const = 0;
+
+      /** The fields of this process's part (collective). */
+      virtual FieldFrame
+      field_frame() const = 0;
+
+      /** Where node @p k of the state is, for messages ("node 12 at
+       * (x, y, z)"). */
+      virtual std::string
+      describe_node(const unsigned int k) const = 0;
+
+      /** Work of the body force, applied forces and reactions on this
+       * process's components so far; the integrator adds to it. */
+      double local_external_work = 0;
+    };
+  } // namespace TimeIntegration
+} // namespace perideal
+
+#endif

@@ -1,0 +1,112 @@
+#include <perideal/pd/bond_breaking.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parallel.h>
+
+namespace perideal
+{
+  namespace PD
+  {
+    Damage::BondView
+    bond_view(CorrespondenceModel &model)
+    {
+      BondFamilies    &bonds = model.get_bonds();
+      Damage::BondView view;
+      view.n_owned            = model.get_nodes().n_owned;
+      view.n_bonds            = bonds.n_bonds();
+      view.offset             = bonds.offset.data();
+      view.neighbor           = bonds.neighbor.data();
+      view.intact             = bonds.intact.data();
+      view.reference_position = model.get_nodes().reference_position.data();
+      view.current_position   = model.current_position.data();
+      view.detached           = model.detached.data();
+      return view;
+    }
+
+
+
+    void
+    initialize_critical_values(Damage::BondFailure &failure,
+                               CorrespondenceModel &model,
+                               const double         bulk_modulus)
+    {
+      failure.initialize(bond_view(model),
+                         model.get_nodes().global_id,
+                         model.get_horizon(),
+                         bulk_modulus);
+    }
+
+
+
+    unsigned long
+    BondBreaking::apply(Damage::BondFailure &failure,
+                        CorrespondenceModel &model,
+                        const GhostExchange *ghosts)
+    {
+      if (!failure.active())
+        return n_broken;
+      const NodeSet     &nodes   = model.get_nodes();
+      BondFamilies      &bonds   = model.get_bonds();
+      const unsigned int n_owned = nodes.n_owned;
+      strain.resize(nodes.n_local());
+      dealii::parallel::apply_to_subranges(
+        0u,
+        n_owned,
+        [&](const unsigned int begin, const unsigned int end) {
+          for (unsigned int i = begin; i < end; ++i)
+            strain[i] = model.lagrangian_strain(i);
+        },
+        256);
+      if (ghosts)
+        ghosts->update(strain);
+
+      failure.find_broken_bonds(bond_view(model), strain, lost_bond);
+      std::vector<unsigned int> changed;
+      for (unsigned int i = 0; i < n_owned; ++i)
+        if (lost_bond[i])
+          {
+            changed.push_back(i);
+            for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+              if (!bonds.intact[b])
+                bonds.weight[b] = 0;
+          }
+      const MPI_Comm comm = ghosts ? ghosts->get_communicator() : MPI_COMM_SELF;
+      if (!dealii::Utilities::MPI::logical_or(!changed.empty(), comm))
+        return n_broken;
+      model.update_after_bond_breaking(changed);
+
+      // A node detached on another process took its bonds with it there;
+      // the bonds to it break here too, which may detach more nodes.
+      if (ghosts && ghosts->n_processes() > 1)
+        for (bool more = true; more;)
+          {
+            ghosts->update(model.detached);
+            std::vector<unsigned int> hit;
+            for (unsigned int i = 0; i < n_owned; ++i)
+              {
+                bool lost = false;
+                for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
+                     ++b)
+                  if (bonds.intact[b] && bonds.neighbor[b] >= n_owned &&
+                      model.detached[bonds.neighbor[b]])
+                    {
+                      bonds.intact[b] = 0;
+                      bonds.weight[b] = 0;
+                      lost            = true;
+                    }
+                if (lost)
+                  hit.push_back(i);
+              }
+            if (!hit.empty())
+              model.update_after_bond_breaking(hit);
+            more = dealii::Utilities::MPI::logical_or(!hit.empty(), comm);
+          }
+
+      unsigned long n_broken_directed = 0;
+      for (unsigned int b = 0; b < bonds.n_bonds(); ++b)
+        n_broken_directed += (bonds.intact[b] == 0);
+      n_broken = dealii::Utilities::MPI::sum(n_broken_directed, comm) / 2;
+      return n_broken;
+    }
+  } // namespace PD
+} // namespace perideal

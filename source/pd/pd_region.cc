@@ -1,0 +1,531 @@
+#include <perideal/base/input_error.h>
+#include <perideal/geometry/probe_points.h>
+#include <perideal/pd/pd_region.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parallel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace perideal
+{
+  namespace PD
+  {
+    using dealii::Point;
+    using dealii::SymmetricTensor;
+    using dealii::Tensor;
+
+    static_assert(sizeof(Tensor<1, 3>) == 3 * sizeof(double),
+                  "the state view reads node vectors as three doubles");
+
+    namespace
+    {
+      double
+      von_mises(const SymmetricTensor<2, 3> &sigma)
+      {
+        const SymmetricTensor<2, 3> s = dealii::deviator(sigma);
+        return std::sqrt(1.5 * (s * s));
+      }
+    } // namespace
+
+
+
+    void
+    PeridynamicRegion::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      PDParameters::declare_parameters(prm);
+      Damage::BondFailure::declare_parameters(prm);
+    }
+
+
+
+    PeridynamicRegion::PeridynamicRegion(dealii::ParameterHandler &prm,
+                                         dealii::TimerOutput      &timer,
+                                         const MPI_Comm            comm)
+      : timer(timer)
+      , comm(comm)
+    {
+      scene.parse_parameters(prm);
+      scene.set_zone(Geometry::Zone::pd);
+      material.parse_parameters(prm);
+      pd_parameters.parse_parameters(prm);
+      initial.parse_parameters(prm);
+      failure.parse_parameters(prm);
+      if (material.model == "von Mises")
+        require(material.yield_strength < 1e299,
+                "Material/Yield strength",
+                "must be set for the von Mises model");
+
+      // Every process builds the same node list and keeps its block of
+      // it; checks below therefore give the same verdict everywhere.
+      dealii::Triangulation<3> tria;
+      scene.create_triangulation(tria);
+      const NodeSet all = create_nodes(tria);
+      NodeSet       nodes =
+        distribute_nodes(all,
+                         dealii::Utilities::MPI::this_mpi_process(comm),
+                         dealii::Utilities::MPI::n_mpi_processes(comm),
+                         pd_parameters.horizon_for_spacing(all.spacing));
+      boundary.parse_parameters(prm, nodes.spacing);
+      model = std::make_unique<CorrespondenceModel>(std::move(nodes),
+                                                    pd_parameters,
+                                                    material,
+                                                    scene.get_notches());
+      const NodeSet &node_set = model->get_nodes();
+      ghosts                  = std::make_unique<GhostExchange>(node_set, comm);
+
+      const double rho = model->get_density();
+      force.assign(3 * node_set.n_owned, 0.);
+      mass.resize(3 * node_set.n_owned);
+      inverse_mass.resize(3 * node_set.n_owned);
+      for (unsigned int i = 0; i < node_set.n_owned; ++i)
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            mass[3 * i + d]         = rho * node_set.volume[i];
+            inverse_mass[3 * i + d] = 1. / mass[3 * i + d];
+          }
+
+      // The components each condition prescribes (owned nodes; the check
+      // is over all processes).
+      for (const auto &bc : boundary.conditions)
+        {
+          require(bc.boundary_id < 0,
+                  bc.name + "/Boundary id",
+                  "selects faces of a finite element mesh; peridynamic "
+                  "nodes are selected by Region (set Boundary id = -1)");
+          TimeIntegration::PrescribedComponents components;
+          components.is_displacement =
+            bc.type == Geometry::BoundaryCondition::Type::displacement;
+          components.function = bc.function.get();
+          bool any            = false;
+          for (unsigned int i = 0; i < node_set.n_owned; ++i)
+            if (bc.region.contains(node_set.reference_position[i]))
+              {
+                any = true;
+                for (unsigned int d = 0; d < 3; ++d)
+                  if (bc.components[d])
+                    components.add(3 * i + d,
+                                   d,
+                                   node_set.reference_position[i]);
+              }
+          require(dealii::Utilities::MPI::logical_or(any, comm),
+                  bc.name + "/Region",
+                  "'" + bc.region.description() +
+                    "' contains no node of the body");
+          prescribed.push_back(std::move(components));
+        }
+      prescribed_component =
+        TimeIntegration::prescribed_mask(prescribed, 3 * node_set.n_owned);
+
+      for (const Point<3> &p : Geometry::parse_probe_points(prm))
+        {
+          // The nearest owned node here, then the nearest of all (ties to
+          // the smaller global identity); only its owner keeps the index.
+          std::pair<unsigned int, double> nearest(
+            dealii::numbers::invalid_unsigned_int,
+            std::numeric_limits<double>::max());
+          for (unsigned int i = 0; i < node_set.n_owned; ++i)
+            {
+              const double d = node_set.reference_position[i].distance(p);
+              if (d < nearest.second ||
+                  (d == nearest.second &&
+                   node_set.global_id[i] < node_set.global_id[nearest.first]))
+                nearest = {i, d};
+            }
+          const auto candidates = dealii::Utilities::MPI::all_gather(
+            comm,
+            std::make_pair(nearest.second,
+                           nearest.first < node_set.n_owned ?
+                             node_set.global_id[nearest.first] :
+                             std::numeric_limits<std::uint64_t>::max()));
+          const auto best =
+            *std::min_element(candidates.begin(), candidates.end());
+          const bool mine = nearest.first < node_set.n_owned &&
+                            best.second == node_set.global_id[nearest.first];
+          nearest.second = best.first;
+          if (!mine)
+            nearest.first = dealii::numbers::invalid_unsigned_int;
+          if (nearest.second > node_set.spacing)
+            {
+              std::ostringstream msg;
+              msg << "the point (" << p << ") is " << nearest.second
+                  << " m from the nearest node, more than one spacing ("
+                  << node_set.spacing << " m): it lies outside the body";
+              throw InputError("Probes/Points", msg.str());
+            }
+          probe_nodes.push_back(nearest.first);
+        }
+
+      // Shape tensors now, so that a too-small horizon stops here.
+      initialize_model();
+    }
+
+
+
+    void
+    PeridynamicRegion::initialize_model()
+    {
+      // An input error found on one process stops all of them.
+      std::string error;
+      try
+        {
+          ghosts->update(model->current_position);
+          ghosts->update(model->velocity);
+          model->initialize();
+        }
+      catch (const InputError &e)
+        {
+          error = e.what();
+        }
+      for (const std::string &e :
+           dealii::Utilities::MPI::all_gather(comm, error))
+        if (!e.empty())
+          throw std::runtime_error(e);
+      ghosts->update(model->get_force_operators());
+    }
+
+
+
+    std::string
+    PeridynamicRegion::size_summary() const
+    {
+      const NodeSet     &nodes = model->get_nodes();
+      std::ostringstream out;
+      const double       n_bonds = dealii::Utilities::MPI::sum(
+        static_cast<double>(model->get_bonds().n_bonds()), comm);
+      out << "  peridynamic nodes      " << nodes.n_global << "\n"
+          << "  bonds (directed)       " << n_bonds << " ("
+          << n_bonds / std::max(1u, nodes.n_global) << " per node)\n"
+          << "  spacing, horizon       " << nodes.spacing << " m, "
+          << model->get_horizon() << " m\n"
+          << "  material               " << material.model
+          << ", E = " << material.youngs_modulus
+          << " Pa, nu = " << material.poissons_ratio
+          << ", rho = " << material.density << " kg/m^3\n"
+          << "  bond failure           " << (failure.active() ? "on" : "off")
+          << "\n";
+      return out.str();
+    }
+
+
+
+    double
+    PeridynamicRegion::stable_time_step(dealii::ConditionalOStream &out) const
+    {
+      const double c0    = material.dilatational_wave_speed();
+      const double paper = model->get_horizon() / c0;
+      const double bond =
+        dealii::Utilities::MPI::min(model->bond_stiffness_time_step(), comm);
+      out << "  stable step, delta/c0  " << paper
+          << " s (Warren et al. 2009; not conservative)\n"
+          << "  stable step, bonds     " << bond
+          << " s (Silling & Askari 2005 bound)\n";
+      return std::min(paper, bond);
+    }
+
+
+
+    double
+    PeridynamicRegion::wave_speed() const
+    {
+      return material.dilatational_wave_speed();
+    }
+
+
+
+    TimeIntegration::StateView
+    PeridynamicRegion::state()
+    {
+      TimeIntegration::StateView s;
+      const unsigned int         n_owned = model->get_nodes().n_owned;
+      s.n                                = 3 * n_owned;
+      s.n_nodes                          = n_owned;
+      if (n_owned > 0)
+        {
+          s.displacement = &model->displacement[0][0];
+          s.velocity     = &model->velocity[0][0];
+        }
+      s.force        = force.data();
+      s.mass         = mass.data();
+      s.inverse_mass = inverse_mass.data();
+      s.body_acceleration =
+        body_acceleration.empty() ? nullptr : body_acceleration.data();
+      s.prescribed = prescribed_component.data();
+      return s;
+    }
+
+
+
+    void
+    PeridynamicRegion::set_initial_conditions()
+    {
+      const NodeSet &nodes = model->get_nodes();
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            model->displacement[i][d] =
+              initial.displacement->value(nodes.reference_position[i], d);
+            model->velocity[i][d] =
+              initial.velocity->value(nodes.reference_position[i], d);
+          }
+    }
+
+
+
+    void
+    PeridynamicRegion::evaluate_body_force(const double t)
+    {
+      if (!initial.has_body_force)
+        return;
+      // Serially: muparser's time is shared.
+      const NodeSet &nodes = model->get_nodes();
+      initial.body_acceleration->set_time(t);
+      body_acceleration.resize(3 * nodes.n_owned);
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        for (unsigned int d = 0; d < 3; ++d)
+          body_acceleration[3 * i + d] =
+            initial.body_acceleration->value(nodes.reference_position[i], d);
+    }
+
+
+
+    void
+    PeridynamicRegion::update_configuration()
+    {
+      dealii::TimerOutput::Scope scope(timer, "pd: configuration");
+      const NodeSet             &nodes = model->get_nodes();
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        model->current_position[i] =
+          nodes.reference_position[i] + model->displacement[i];
+      ghosts->update(model->current_position);
+      ghosts->update(model->velocity);
+    }
+
+
+
+    void
+    PeridynamicRegion::initialize_forces()
+    {
+      initialize_model();
+      initialize_critical_values(failure, *model, material.bulk_modulus());
+      compute_forces(0);
+    }
+
+
+
+    void
+    PeridynamicRegion::compute_kinematics()
+    {
+      dealii::TimerOutput::Scope scope(timer, "pd: deformation gradients");
+      model->compute_deformation_gradients();
+    }
+
+
+
+    void
+    PeridynamicRegion::update_stresses(const double dt)
+    {
+      dealii::TimerOutput::Scope scope(timer, "pd: stress update");
+      model->update_stresses(dt);
+    }
+
+
+
+    void
+    PeridynamicRegion::break_bonds()
+    {
+      if (!failure.active())
+        return;
+      dealii::TimerOutput::Scope scope(timer, "pd: bond failure");
+      breaking.apply(failure, *model, ghosts.get());
+    }
+
+
+
+    void
+    PeridynamicRegion::compute_forces(const double)
+    {
+      dealii::TimerOutput::Scope scope(timer, "pd: force state");
+      ghosts->update(model->get_force_operators());
+      model->compute_force_densities();
+      const NodeSet &nodes = model->get_nodes();
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        for (unsigned int d = 0; d < 3; ++d)
+          force[3 * i + d] = nodes.volume[i] * model->force_density[i][d];
+    }
+
+
+
+    double
+    PeridynamicRegion::strain_energy() const
+    {
+      const NodeSet &nodes = model->get_nodes();
+      double         e     = 0;
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        e += nodes.volume[i] * model->strain_energy_density[i];
+      return dealii::Utilities::MPI::sum(e + model->stabilization_energy(),
+                                         comm);
+    }
+
+
+
+    TimeIntegration::DamageStatistics
+    PeridynamicRegion::damage_statistics()
+    {
+      const NodeSet &nodes         = model->get_nodes();
+      unsigned long  damaged_nodes = 0;
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        damaged_nodes += (model->damage(i) > 0);
+      fragments = find_fragments(nodes,
+                                 model->get_bonds(),
+                                 failure.minimum_fragment_size,
+                                 ghosts.get());
+      TimeIntegration::DamageStatistics statistics;
+      statistics.broken_bonds = breaking.n_broken_bonds();
+      statistics.damaged_nodes =
+        dealii::Utilities::MPI::sum(damaged_nodes, comm);
+      statistics.fragments = fragments.n_fragments;
+      return statistics;
+    }
+
+
+
+    TimeIntegration::ProbeSample
+    PeridynamicRegion::sample(const unsigned int i) const
+    {
+      TimeIntegration::ProbeSample s;
+      s.position     = model->get_nodes().reference_position[i];
+      s.displacement = model->displacement[i];
+      s.velocity     = model->velocity[i];
+      s.stress       = model->cauchy_stress[i];
+      s.strain       = model->lagrangian_strain(i);
+      s.von_mises    = von_mises(s.stress);
+      s.damage       = model->damage(i);
+      return s;
+    }
+
+
+
+    namespace
+    {
+      constexpr unsigned int n_sample_values = 23;
+
+      void
+      pack(const TimeIntegration::ProbeSample &s, double *v)
+      {
+        unsigned int c = 0;
+        for (unsigned int d = 0; d < 3; ++d)
+          v[c++] = s.position[d];
+        for (unsigned int d = 0; d < 3; ++d)
+          v[c++] = s.displacement[d];
+        for (unsigned int d = 0; d < 3; ++d)
+          v[c++] = s.velocity[d];
+        for (unsigned int k = 0; k < 6; ++k)
+          v[c++] = s.stress.access_raw_entry(k);
+        for (unsigned int k = 0; k < 6; ++k)
+          v[c++] = s.strain.access_raw_entry(k);
+        v[c++] = s.von_mises;
+        v[c++] = s.damage;
+      }
+
+      TimeIntegration::ProbeSample
+      unpack(const double *v)
+      {
+        TimeIntegration::ProbeSample s;
+        unsigned int                 c = 0;
+        for (unsigned int d = 0; d < 3; ++d)
+          s.position[d] = v[c++];
+        for (unsigned int d = 0; d < 3; ++d)
+          s.displacement[d] = v[c++];
+        for (unsigned int d = 0; d < 3; ++d)
+          s.velocity[d] = v[c++];
+        for (unsigned int k = 0; k < 6; ++k)
+          s.stress.access_raw_entry(k) = v[c++];
+        for (unsigned int k = 0; k < 6; ++k)
+          s.strain.access_raw_entry(k) = v[c++];
+        s.von_mises = v[c++];
+        s.damage    = v[c++];
+        return s;
+      }
+    } // namespace
+
+
+
+    std::vector<TimeIntegration::ProbeSample>
+    PeridynamicRegion::probe_samples() const
+    {
+      // The owner fills its rows, a sum brings them to every process.
+      const unsigned int  n_owned = model->get_nodes().n_owned;
+      std::vector<double> local(probe_nodes.size() * n_sample_values, 0.);
+      for (unsigned int p = 0; p < probe_nodes.size(); ++p)
+        if (probe_nodes[p] < n_owned)
+          pack(sample(probe_nodes[p]), &local[p * n_sample_values]);
+      std::vector<double> gathered(local.size());
+      dealii::Utilities::MPI::sum(local, comm, gathered);
+      std::vector<TimeIntegration::ProbeSample> samples;
+      for (unsigned int p = 0; p < probe_nodes.size(); ++p)
+        samples.push_back(unpack(&gathered[p * n_sample_values]));
+      return samples;
+    }
+
+
+
+    TimeIntegration::FieldFrame
+    PeridynamicRegion::field_frame() const
+    {
+      const NodeSet              &nodes = model->get_nodes();
+      TimeIntegration::FieldFrame frame;
+      frame.names = {"displacement_x", "displacement_y", "displacement_z",
+                     "velocity_x",     "velocity_y",     "velocity_z",
+                     "stress_xx",      "stress_yy",      "stress_zz",
+                     "stress_xy",      "stress_xz",      "stress_yz",
+                     "von_mises",      "strain_xx",      "strain_yy",
+                     "strain_zz",      "strain_xy",      "strain_xz",
+                     "strain_yz",      "plastic_strain", "damage",
+                     "fragment"};
+      const unsigned int n_values = frame.names.size();
+      frame.points.assign(nodes.reference_position.begin(),
+                          nodes.reference_position.begin() + nodes.n_owned);
+      frame.values.resize(nodes.n_owned * n_values);
+      const unsigned int pairs[6][2] = {
+        {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        {
+          const TimeIntegration::ProbeSample s = sample(i);
+          double                            *v = &frame.values[i * n_values];
+          unsigned int                       c = 0;
+          for (unsigned int d = 0; d < 3; ++d)
+            v[c++] = s.displacement[d];
+          for (unsigned int d = 0; d < 3; ++d)
+            v[c++] = s.velocity[d];
+          for (const auto &p : pairs)
+            v[c++] = s.stress[p[0]][p[1]];
+          v[c++] = s.von_mises;
+          for (const auto &p : pairs)
+            v[c++] = s.strain[p[0]][p[1]];
+          v[c++] = model->material_state[i].equivalent_plastic_strain;
+          v[c++] = s.damage;
+          v[c++] = i < fragments.fragment_of_node.size() ?
+                     fragments.fragment_of_node[i] :
+                     0;
+        }
+      return frame;
+    }
+
+
+
+    std::string
+    PeridynamicRegion::describe_node(const unsigned int k) const
+    {
+      const NodeSet     &nodes = model->get_nodes();
+      std::ostringstream out;
+      out << "node " << nodes.global_id[k] << " at ("
+          << nodes.reference_position[k] << ")";
+      return out.str();
+    }
+  } // namespace PD
+} // namespace perideal

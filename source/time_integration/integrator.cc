@@ -1,0 +1,79 @@
+#include <perideal/time_integration/central_difference.h>
+#include <perideal/time_integration/integrator.h>
+
+namespace perideal
+{
+  namespace TimeIntegration
+  {
+    Integrator::Integrator(const std::vector<Region *> &regions,
+                           const MPI_Comm               comm)
+      : regions(regions)
+      , comm(comm)
+    {}
+
+
+
+    void
+    Integrator::initialize(const double dt)
+    {
+      for (Region *region : regions)
+        {
+          region->set_initial_conditions();
+          apply_initial_prescribed_motion(
+            region->prescribed_motion(),
+            region->state(),
+            dt,
+            region->consistent_initial_velocity());
+          region->local_external_work = 0;
+          region->update_configuration();
+          region->initialize_forces();
+        }
+      previous_dt = dt;
+    }
+
+
+
+    StabilityReport
+    Integrator::advance(const double time, const double dt)
+    {
+      const double dt_kick = 0.5 * (previous_dt + dt);
+      for (Region *region : regions)
+        region->evaluate_body_force(time);
+      for (Region *region : regions)
+        region->local_external_work += kick_drift(region->state(), dt_kick, dt);
+      for (Region *region : regions)
+        region->local_external_work += apply_prescribed_motion(
+          region->prescribed_motion(), region->state(), time + dt, dt);
+      for (Region *region : regions)
+        region->update_configuration();
+      const StabilityReport report = check_stability(regions, comm);
+      for (Region *region : regions)
+        region->compute_kinematics();
+      for (Region *region : regions)
+        region->update_stresses(dt);
+      for (Region *region : regions)
+        region->break_bonds();
+      for (Region *region : regions)
+        region->compute_forces(time + dt);
+      previous_dt = dt;
+      return report;
+    }
+
+
+
+    double
+    Integrator::kinetic_energy(Region &region, const double dt) const
+    {
+      return dealii::Utilities::MPI::sum(
+        TimeIntegration::kinetic_energy(region.state(), dt), comm);
+    }
+
+
+
+    double
+    Integrator::external_work(const Region &region) const
+    {
+      return dealii::Utilities::MPI::sum(region.local_external_work, comm);
+    }
+  } // namespace TimeIntegration
+} // namespace perideal

@@ -1,0 +1,81 @@
+#include <perideal/time_integration/prescribed_motion.h>
+
+namespace perideal
+{
+  namespace TimeIntegration
+  {
+    std::vector<std::uint8_t>
+    prescribed_mask(const std::vector<PrescribedComponents> &conditions,
+                    const unsigned int                       n)
+    {
+      std::vector<std::uint8_t> mask(n, 0);
+      for (const auto &c : conditions)
+        for (const unsigned int i : c.index)
+          mask[i] = 1;
+      return mask;
+    }
+
+
+
+    void
+    apply_initial_prescribed_motion(
+      const std::vector<PrescribedComponents> &conditions,
+      const StateView                         &state,
+      const double                             dt,
+      const bool                               consistent_velocity)
+    {
+      for (const auto &c : conditions)
+        for (unsigned int k = 0; k < c.index.size(); ++k)
+          {
+            const unsigned int i = c.index[k];
+            c.function->set_time(0);
+            const double g0 = c.function->value(c.point[k], c.component[k]);
+            if (!c.is_displacement)
+              {
+                state.velocity[i] = g0;
+                continue;
+              }
+            state.displacement[i] = g0;
+            if (consistent_velocity)
+              {
+                c.function->set_time(dt);
+                state.velocity[i] =
+                  (c.function->value(c.point[k], c.component[k]) - g0) / dt;
+              }
+          }
+    }
+
+
+
+    double
+    apply_prescribed_motion(const std::vector<PrescribedComponents> &conditions,
+                            const StateView                         &state,
+                            const double                             t,
+                            const double                             dt)
+    {
+      double work = 0;
+      for (const auto &c : conditions)
+        {
+          // A velocity condition gives the mean velocity over the step, the
+          // one the central difference uses.
+          c.function->set_time(c.is_displacement ? t : t - 0.5 * dt);
+          for (unsigned int k = 0; k < c.index.size(); ++k)
+            {
+              const unsigned int i = c.index[k];
+              const double g = c.function->value(c.point[k], c.component[k]);
+              double      &u = state.displacement[i];
+              double      &v = state.velocity[i];
+              const double v_free = v;
+              const double u_old  = u - dt * v_free;
+              const double v_new  = c.is_displacement ? (g - u_old) / dt : g;
+              // Work of the reaction impulse m (v_new - v_free) over the
+              // step's displacement dt v_new.
+              work += state.mass[i] * (v_new - v_free) * v_new;
+              v = v_new;
+              u = c.is_displacement ? g : u_old + dt * v_new;
+            }
+        }
+      return work;
+    }
+  } // namespace TimeIntegration
+} // namespace perideal

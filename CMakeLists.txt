@@ -32,8 +32,9 @@ configure_file(${CMAKE_SOURCE_DIR}/include/perideal/version.h.in
 # that holds only the modules it may use, so that a forbidden include does
 # not build. The graph (README, "Modules"): base at the bottom; geometry,
 # materials, damage and time_integration on base; pd and fem on those (never
-# on each other); io on time_integration's region interface; app on all.
-set(PERIDEAL_MODULES base geometry materials damage time_integration pd fem io app)
+# on each other); coupling, where pd and fem meet; io on time_integration's
+# region interface; app on all.
+set(PERIDEAL_MODULES base geometry materials damage time_integration pd fem coupling io app)
 set(PERIDEAL_DEPENDS_base "")
 set(PERIDEAL_DEPENDS_geometry base)
 set(PERIDEAL_DEPENDS_materials base)
@@ -41,8 +42,9 @@ set(PERIDEAL_DEPENDS_damage base)
 set(PERIDEAL_DEPENDS_time_integration base)
 set(PERIDEAL_DEPENDS_pd base geometry materials damage time_integration)
 set(PERIDEAL_DEPENDS_fem base geometry materials time_integration)
+set(PERIDEAL_DEPENDS_coupling base geometry materials damage time_integration pd fem)
 set(PERIDEAL_DEPENDS_io base time_integration)
-set(PERIDEAL_DEPENDS_app base geometry materials damage time_integration pd fem io)
+set(PERIDEAL_DEPENDS_app base geometry materials damage time_integration pd fem coupling io)
 
 foreach(_module ${PERIDEAL_MODULES})
   set(_view ${CMAKE_BINARY_DIR}/module_includes/${_module})

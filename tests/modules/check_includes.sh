@@ -14,8 +14,9 @@ declare -A allowed=(
   [time_integration]="base"
   [pd]="base geometry materials damage time_integration"
   [fem]="base geometry materials time_integration"
+  [coupling]="base geometry materials damage time_integration pd fem"
   [io]="base time_integration"
-  [app]="base geometry materials damage time_integration pd fem io"
+  [app]="base geometry materials damage time_integration pd fem coupling io"
 )
 status=0
 n_lines=0
@@ -39,7 +40,8 @@ for dir in "$top"/include/perideal/* "$top"/source/*; do
 done
 # The rules of the issue, stated as such, in case the table above drifts.
 for rule in "materials pd" "materials fem" "damage pd" "damage fem" "pd fem" "fem pd" \
-            "base io" "geometry io" "materials io" "damage io" "time_integration io" "pd io" "fem io"; do
+            "base io" "geometry io" "materials io" "damage io" "time_integration io" "pd io" "fem io" \
+            "pd coupling" "fem coupling" "coupling io"; do
   set -- $rule
   for m in ${allowed[$1]}; do
     [[ $m == "$2" ]] && { echo "FAILED: the table lets $1 include $2"; status=1; }

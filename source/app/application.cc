@@ -106,14 +106,14 @@ namespace perideal
 
     namespace
     {
-      /** Header, problem, output directory and time loop of run_scene(). */
+      /** Header, simulation, output directory and time loop of run_scene(). */
       int
-      run_problem(dealii::ParameterHandler                  &prm,
-                  const std::string                         &filename,
-                  const IO::OutputParameters                &output,
-                  const TimeIntegration::TimeLoopParameters &loop,
-                  dealii::TimerOutput                       &timer,
-                  dealii::ConditionalOStream                &pcout)
+      run_simulation(dealii::ParameterHandler                  &prm,
+                     const std::string                         &filename,
+                     const IO::OutputParameters                &output,
+                     const TimeIntegration::TimeLoopParameters &loop,
+                     dealii::TimerOutput                       &timer,
+                     dealii::ConditionalOStream                &pcout)
       {
         const MPI_Comm comm = MPI_COMM_WORLD;
         pcout << "PeriDeal " << PERIDEAL_VERSION << " (git "
@@ -201,7 +201,7 @@ namespace perideal
                                   dealii::TimerOutput::wall_times);
         try
           {
-            code = run_problem(prm, filename, output, loop, timer, pcout);
+            code = run_simulation(prm, filename, output, loop, timer, pcout);
           }
         catch (...)
           {

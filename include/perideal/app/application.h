@@ -26,7 +26,7 @@ namespace perideal
     /**
      * Run the scene described by @p prm (already read from @p filename):
      * create the output directory, copy the input into it, build the
-     * problem, run the time loop. Returns the process exit code: 0 on
+     * simulation, run the time loop. Returns the process exit code: 0 on
      * success, 2 if the run became unstable and was stopped.
      */
     int

@@ -27,7 +27,7 @@ namespace perideal
      * Either way each component's masses sum to the body's mass, since the
      * shape functions of a component sum to one.
      *
-     * @p mass must have the ghost layout of the problem's vectors; it is
+     * @p mass must have the ghost layout of the region's vectors; it is
      * compressed on return.
      */
     void

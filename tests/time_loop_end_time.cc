@@ -89,7 +89,10 @@ main(int argc, char **argv)
 
     const auto  &model = quiet_problem.problem->get_model();
     const double exact = 1e5 * (T - 0.5 * dl + 0.5 * dt);
-    double       worst = 0;
+    std::cout << "dt = " << dt << " s, last step " << dl
+              << " s; a kick of dt_last alone would be off by "
+              << (dt - dl) / (2 * T) << " (relative)" << std::endl;
+    double worst = 0;
     for (unsigned int i = 0; i < model.get_nodes().n_owned; ++i)
       worst = std::max(worst, std::abs(model.velocity[i][0] - exact) / exact);
     perideal_tests::check(worst < 1e-10,

@@ -269,14 +269,14 @@ namespace perideal
 
 
 
-    bool
+    void
     BondFailure::find_broken_bonds(
       const BondView                           &bonds,
       const std::vector<SymmetricTensor<2, 3>> &strain,
       std::vector<std::uint8_t>                &lost_bond)
     {
       if (!active())
-        return false;
+        return;
       const unsigned int n_owned = bonds.n_owned;
       const unsigned int n_local = strain.size();
       node_bound.resize(n_local);
@@ -407,11 +407,6 @@ namespace perideal
             return false;
           };
         });
-
-      for (unsigned int i = 0; i < n_owned; ++i)
-        if (lost_bond[i])
-          return true;
-      return false;
     }
   } // namespace Damage
 } // namespace perideal

@@ -352,10 +352,17 @@ namespace perideal
       dealii::TimerOutput::Scope scope(timer, "pd: force state");
       ghosts->update(model->get_force_operators());
       model->compute_force_densities();
+      // Nodal force V_i f_i, the integrator's convention.
       const NodeSet &nodes = model->get_nodes();
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        for (unsigned int d = 0; d < 3; ++d)
-          force[3 * i + d] = nodes.volume[i] * model->force_density[i][d];
+      dealii::parallel::apply_to_subranges(
+        0u,
+        nodes.n_owned,
+        [&](const unsigned int begin, const unsigned int end) {
+          for (unsigned int i = begin; i < end; ++i)
+            for (unsigned int d = 0; d < 3; ++d)
+              force[3 * i + d] = nodes.volume[i] * model->force_density[i][d];
+        },
+        1024);
     }
 
 

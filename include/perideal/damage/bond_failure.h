@@ -123,11 +123,11 @@ namespace perideal
        * node whose criterion value exceeds its critical value, with the
        * Lagrangian strain E of every local node (ghosts included) in
        * @p strain, and set lost_bond[i] = 1 for each owned node i that lost
-       * one. Returns whether any bond broke here. Both directions of a bond
+       * one. Both directions of a bond
        * decide alike (every test is symmetric in i and j), so a bond
        * breaks as a whole.
        */
-      bool
+      void
       find_broken_bonds(
         const BondView                                   &bonds,
         const std::vector<dealii::SymmetricTensor<2, 3>> &strain,

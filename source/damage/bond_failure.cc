@@ -123,6 +123,22 @@ namespace perideal
 
 
 
+    std::string
+    BondFailure::criteria_description() const
+    {
+      std::string list;
+      auto        add = [&](const bool on, const char *name) {
+        if (on)
+          list += (list.empty() ? "" : ", ") + std::string(name);
+      };
+      add(use_equivalent, "equivalent strain");
+      add(use_volumetric, "volumetric strain");
+      add(use_stretch, "critical stretch");
+      return list;
+    }
+
+
+
     void
     BondFailure::declare_parameters(dealii::ParameterHandler &prm)
     {

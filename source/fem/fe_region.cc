@@ -130,7 +130,8 @@ namespace perideal
 
     FiniteElementRegion::FiniteElementRegion(dealii::ParameterHandler &prm,
                                              dealii::TimerOutput      &timer,
-                                             const MPI_Comm            comm)
+                                             const MPI_Comm            comm,
+                                             const Subdomain *subdomain)
       : comm(comm)
       , timer(timer)
       , triangulation(comm)
@@ -144,13 +145,17 @@ namespace perideal
               "Material/Model",
               "the finite element side is elastic; plasticity (von Mises) is "
               "only available with Simulation/Model = pd");
-      make_mesh(prm);
+      coupled = subdomain != nullptr;
+      if (coupled)
+        weight = subdomain->weight;
+      make_mesh(prm, subdomain);
 
       const double node_spacing = h_min / parameters.degree;
       boundary.parse_parameters(prm, node_spacing);
       parameters.parse_tractions(prm, 0.5 * node_spacing);
       setup_boundary_conditions();
-      setup_probes(Geometry::parse_probe_points(prm));
+      setup_probes(coupled ? subdomain->probes :
+                             Geometry::parse_probe_points(prm));
 
       law = std::make_unique<ElasticLaw>(parameters.law,
                                          material.lame_lambda(),
@@ -162,16 +167,27 @@ namespace perideal
       damping.density    = material.density;
       damping.wave_speed = material.dilatational_wave_speed();
       internal_force     = std::make_unique<InternalForce>(
-        mapping, dof_handler, constraints, *law, damping);
+        mapping, dof_handler, constraints, *law, damping, weight);
     }
 
 
 
     void
-    FiniteElementRegion::make_mesh(dealii::ParameterHandler &prm)
+    FiniteElementRegion::make_mesh(dealii::ParameterHandler &prm,
+                                   const Subdomain          *subdomain)
     {
       scene.parse_parameters(prm);
       scene.set_zone(Geometry::Zone::fe);
+      if (subdomain)
+        {
+          // A grid of its own over the same box, without the other
+          // region's boxes (notches lie inside them).
+          const dealii::BoundingBox<3> box = scene.get_box();
+          scene.set_box(box.get_boundary_points().first,
+                        box.get_boundary_points().second,
+                        subdomain->subdivisions,
+                        subdomain->removed);
+        }
       try
         {
           scene.create_triangulation(triangulation);
@@ -200,6 +216,16 @@ namespace perideal
           throw InputError("Geometry/Mesh file", text);
         }
 
+      if (subdomain)
+        for (unsigned int r = 0; r < subdomain->n_refinements; ++r)
+          {
+            for (const auto &cell : triangulation.active_cell_iterators())
+              if (cell->is_locally_owned() &&
+                  subdomain->distance_to_removed(cell->center()) <
+                    subdomain->refinement_distance + 0.5 * cell->diameter())
+                cell->set_refine_flag();
+            triangulation.execute_coarsening_and_refinement();
+          }
       for (unsigned int r = 0; r < parameters.box_refinements; ++r)
         {
           for (const auto &cell : triangulation.active_cell_iterators())
@@ -233,16 +259,10 @@ namespace perideal
       traction_force.reinit(displacement);
 
       compute_lumped_mass(
-        mapping, dof_handler, constraints, material.density, mass);
-      std::vector<std::uint8_t> constrained(mass.locally_owned_size());
-      for (unsigned int i = 0; i < mass.locally_owned_size(); ++i)
-        constrained[i] = constraints.is_constrained(
-          mass.get_partitioner()->local_to_global(i));
-      check_positive_masses(mass, constrained, dof_handler, comm);
-      for (unsigned int i = 0; i < mass.locally_owned_size(); ++i)
-        inverse_mass.local_element(i) =
-          constrained[i] ? 0. : 1. / mass.local_element(i);
-      mass.update_ghost_values();
+        mapping, dof_handler, constraints, material.density, mass, weight);
+      // A coupling adds the slaved nodes' mass before the first step.
+      if (!coupled)
+        invert_mass();
 
       // Reference positions and components of the locally relevant dofs.
       const auto &partitioner = displacement.get_partitioner();
@@ -282,6 +302,33 @@ namespace perideal
               }
           }
       h_min = dealii::Utilities::MPI::min(h_min, comm);
+    }
+
+
+
+    void
+    FiniteElementRegion::invert_mass()
+    {
+      std::vector<std::uint8_t> constrained(mass.locally_owned_size());
+      for (unsigned int i = 0; i < mass.locally_owned_size(); ++i)
+        constrained[i] = constraints.is_constrained(
+          mass.get_partitioner()->local_to_global(i));
+      check_positive_masses(mass, constrained, dof_handler, comm);
+      for (unsigned int i = 0; i < mass.locally_owned_size(); ++i)
+        inverse_mass.local_element(i) =
+          constrained[i] ? 0. : 1. / mass.local_element(i);
+      mass.update_ghost_values();
+    }
+
+
+
+    void
+    FiniteElementRegion::add_lumped_mass(const VectorType &extra)
+    {
+      mass.zero_out_ghost_values();
+      for (unsigned int i = 0; i < mass.locally_owned_size(); ++i)
+        mass.local_element(i) += extra.local_element(i);
+      invert_mass();
     }
 
 
@@ -361,7 +408,8 @@ namespace perideal
                 if (bc.components[dof_component[l]])
                   components.add(l, dof_component[l], support_points[l]);
               }
-          require(dealii::Utilities::MPI::sum(n_nodes, comm) > 0,
+          // A coupled scene checks both regions together.
+          require(coupled || dealii::Utilities::MPI::sum(n_nodes, comm) > 0,
                   bc.name + (id >= 0 ? "/Boundary id" : "/Region"),
                   (id >= 0 ?
                      "the faces with boundary id " + std::to_string(id) :
@@ -502,7 +550,8 @@ namespace perideal
       const ElasticLaw    linear(FEParameters::Law::linear_elastic,
                               material.lame_lambda(),
                               material.shear_modulus());
-      const InternalForce stiffness(mapping, dof_handler, constraints, linear);
+      const InternalForce stiffness(
+        mapping, dof_handler, constraints, linear, InternalForce::Damping(), weight);
       VectorType          x(displacement), Kx(displacement);
       const unsigned int  n_owned = x.locally_owned_size();
       for (unsigned int l = 0; l < n_owned; ++l)

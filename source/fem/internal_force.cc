@@ -74,13 +74,33 @@ namespace perideal
       const dealii::DoFHandler<3>             &dof_handler,
       const dealii::AffineConstraints<double> &constraints,
       const ElasticLaw                        &law,
-      const Damping                           &damping)
+      const Damping                           &damping,
+      const WeightFunction                    &weight)
       : mapping(mapping)
       , dof_handler(dof_handler)
       , constraints(constraints)
       , law(law)
       , damping(damping)
-    {}
+    {
+      if (!weight)
+        return;
+      const dealii::QGauss<3> quadrature(dof_handler.get_fe().degree + 1);
+      dealii::FEValues<3>     fe_values(mapping,
+                                    dof_handler.get_fe(),
+                                    quadrature,
+                                    dealii::update_quadrature_points);
+      const unsigned int      n_q = quadrature.size();
+      quadrature_weight.assign(
+        dof_handler.get_triangulation().n_active_cells() * n_q, 1.);
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            for (unsigned int q = 0; q < n_q; ++q)
+              quadrature_weight[cell->active_cell_index() * n_q + q] =
+                weight(fe_values.quadrature_point(q));
+          }
+    }
 
 
 
@@ -156,7 +176,11 @@ namespace perideal
                           P[d][d] += q_visc;
                       }
                   }
-                const double JxW = fe_values.JxW(q);
+                const double JxW =
+                  quadrature_weight.empty() ?
+                    fe_values.JxW(q) :
+                    fe_values.JxW(q) *
+                      quadrature_weight[cell->active_cell_index() * n_q + q];
                 for (unsigned int i = 0; i < n_dofs; ++i)
                   cell_f[i] -=
                     (P[component[i]] * fe_values.shape_grad(i, q)) * JxW;
@@ -187,7 +211,13 @@ namespace perideal
             fe_values.reinit(cell);
             fe_values[displacement].get_function_gradients(u, grad);
             for (unsigned int q = 0; q < quadrature.size(); ++q)
-              energy += law.energy_density(grad[q]) * fe_values.JxW(q);
+              energy +=
+                law.energy_density(grad[q]) * fe_values.JxW(q) *
+                (quadrature_weight.empty() ?
+                   1. :
+                   quadrature_weight[cell->active_cell_index() *
+                                       quadrature.size() +
+                                     q]);
           }
       return dealii::Utilities::MPI::sum(energy,
                                          dof_handler.get_communicator());

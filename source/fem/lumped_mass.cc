@@ -18,7 +18,8 @@ namespace perideal
                         const dealii::DoFHandler<3>             &dof_handler,
                         const dealii::AffineConstraints<double> &constraints,
                         const double                             density,
-                        VectorType                              &mass)
+                        VectorType                              &mass,
+                        const WeightFunction                    &weight)
     {
       const dealii::FiniteElement<3> &fe = dof_handler.get_fe();
       const dealii::Quadrature<3>     quadrature =
@@ -29,7 +30,10 @@ namespace perideal
                                     fe,
                                     quadrature,
                                     dealii::update_values |
-                                      dealii::update_JxW_values);
+                                      dealii::update_JxW_values |
+                                      (weight ?
+                                         dealii::update_quadrature_points :
+                                         dealii::update_default));
       const unsigned int  n_dofs = fe.n_dofs_per_cell();
       std::vector<dealii::types::global_dof_index> dofs(n_dofs);
       dealii::Vector<double>                       cell_mass(n_dofs);
@@ -41,9 +45,14 @@ namespace perideal
             fe_values.reinit(cell);
             cell_mass = 0;
             for (unsigned int q = 0; q < quadrature.size(); ++q)
-              for (unsigned int i = 0; i < n_dofs; ++i)
-                cell_mass[i] +=
-                  density * fe_values.shape_value(i, q) * fe_values.JxW(q);
+              {
+                const double rho =
+                  weight ? density * weight(fe_values.quadrature_point(q)) :
+                           density;
+                for (unsigned int i = 0; i < n_dofs; ++i)
+                  cell_mass[i] +=
+                    rho * fe_values.shape_value(i, q) * fe_values.JxW(q);
+              }
             cell->get_dof_indices(dofs);
             // For a hanging node the row of the condensed mass C^T M C sums
             // to the master's share (C's rows sum to one), which is what

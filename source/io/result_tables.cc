@@ -53,8 +53,10 @@ namespace perideal
 
     void
     StatisticsTable::open(const std::string              &directory,
-                          const std::vector<std::string> &region_names)
+                          const std::vector<std::string> &region_names,
+                          const bool                      with_overlap)
     {
+      overlap_column = with_overlap;
       std::string header =
         "step,time,dt,kinetic_energy,strain_energy,external_work,"
         "total_energy,max_velocity,broken_bonds,damaged_nodes,"
@@ -63,6 +65,8 @@ namespace perideal
       if (n_region_columns > 0)
         for (const std::string &name : region_names)
           header += "," + name + "_kinetic_energy," + name + "_strain_energy";
+      if (overlap_column)
+        header += ",overlap_critical_bonds";
       file.open(directory + "/statistics.csv", header);
     }
 
@@ -89,6 +93,8 @@ namespace perideal
           values.push_back(r.regions[k].kinetic_energy);
           values.push_back(r.regions[k].strain_energy);
         }
+      if (overlap_column)
+        values.push_back(static_cast<double>(r.overlap_critical_bonds));
       file.write_row(values);
     }
   } // namespace IO

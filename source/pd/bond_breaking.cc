@@ -61,6 +61,9 @@ namespace perideal
         ghosts->update(strain);
 
       failure.find_broken_bonds(bond_view(model), strain, lost_bond);
+      const MPI_Comm comm = ghosts ? ghosts->get_communicator() : MPI_COMM_SELF;
+      if (!is_protected.empty())
+        keep_protected_bonds(model, comm);
       std::vector<unsigned int> changed;
       for (unsigned int i = 0; i < n_owned; ++i)
         if (lost_bond[i])
@@ -70,7 +73,6 @@ namespace perideal
               if (!bonds.intact[b])
                 bonds.weight[b] = 0;
           }
-      const MPI_Comm comm = ghosts ? ghosts->get_communicator() : MPI_COMM_SELF;
       if (!dealii::Utilities::MPI::logical_or(!changed.empty(), comm))
         return n_broken;
       model.update_after_bond_breaking(changed);
@@ -107,6 +109,55 @@ namespace perideal
         n_broken_directed += (bonds.intact[b] == 0);
       n_broken = dealii::Utilities::MPI::sum(n_broken_directed, comm) / 2;
       return n_broken;
+    }
+
+
+
+    void
+    BondBreaking::keep_protected_bonds(CorrespondenceModel &model,
+                                       const MPI_Comm       comm)
+    {
+      BondFamilies      &bonds   = model.get_bonds();
+      const auto        &X       = model.get_nodes().reference_position;
+      const unsigned int n_owned = model.get_nodes().n_owned;
+      unsigned long      n_local = 0;
+      double             first[3];
+      for (unsigned int i = 0; i < n_owned; ++i)
+        if (lost_bond[i])
+          {
+            // A bond marked in this call still has its weight.
+            bool other_break = false;
+            for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+              if (!bonds.intact[b] && bonds.weight[b] != 0)
+                {
+                  const unsigned int j = bonds.neighbor[b];
+                  if (is_protected[i] || is_protected[j])
+                    {
+                      bonds.intact[b] = 1;
+                      if (n_local++ == 0)
+                        for (unsigned int d = 0; d < 3; ++d)
+                          first[d] = 0.5 * (X[i][d] + X[j][d]);
+                    }
+                  else
+                    other_break = true;
+                }
+            lost_bond[i] = other_break;
+          }
+      // Directed counts: each bond is tested from both ends.
+      const unsigned long n_directed = dealii::Utilities::MPI::sum(n_local, comm);
+      n_critical_protected           = (n_directed + 1) / 2;
+      if (n_directed == 0)
+        return;
+      // The position reported is that of the lowest rank with one.
+      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      const unsigned int from = dealii::Utilities::MPI::min(
+        n_local > 0 ? rank : dealii::numbers::invalid_unsigned_int, comm);
+      double position[3] = {0, 0, 0};
+      if (rank == from)
+        for (unsigned int d = 0; d < 3; ++d)
+          position[d] = first[d];
+      for (unsigned int d = 0; d < 3; ++d)
+        critical_position[d] = dealii::Utilities::MPI::sum(position[d], comm);
     }
   } // namespace PD
 } // namespace perideal

@@ -248,38 +248,61 @@ namespace perideal
     void
     CorrespondenceModel::compute_force_densities()
     {
+      if (weight.empty())
+        compute_force_densities_impl<false>();
+      else
+        compute_force_densities_impl<true>();
+    }
+
+
+
+    template <bool blended>
+    void
+    CorrespondenceModel::compute_force_densities_impl()
+    {
       const auto  *X   = nodes.reference_position.data();
       const auto  *y   = current_position.data();
       const auto  *off = bonds.offset.data();
       const auto  *nb  = bonds.neighbor.data();
       const auto  *wgt = bonds.weight.data();
       const auto  *B   = force_operator.data();
-      const double g2  = 2. * stabilization_modulus;
-      auto chunk       = [&](const unsigned int begin, const unsigned int end) {
+      const double g   = stabilization_modulus;
+      // Blended: alpha_i T_i<xi> - alpha_j T_j<-xi>, i.e. B_i, B_j scaled
+      // by their weights and the control term by alpha_i + alpha_j.
+      const double *alpha = blended ? weight.data() : nullptr;
+      auto chunk = [&](const unsigned int begin, const unsigned int end) {
         for (unsigned int i = begin; i < end; ++i)
           {
             double              f0 = 0, f1 = 0, f2 = 0;
             const double        xi0 = X[i][0], xi1 = X[i][1], xi2 = X[i][2];
             const double        yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
+            const double        ai  = blended ? alpha[i] : 1.;
             const Tensor<2, 3> &Bi  = B[i];
-            const double        b00 = Bi[0][0], b01 = Bi[0][1], b02 = Bi[0][2],
-                         b10 = Bi[1][0], b11 = Bi[1][1], b12 = Bi[1][2],
-                         b20 = Bi[2][0], b21 = Bi[2][1], b22 = Bi[2][2];
+            const double b00 = ai * Bi[0][0], b01 = ai * Bi[0][1],
+                         b02 = ai * Bi[0][2], b10 = ai * Bi[1][0],
+                         b11 = ai * Bi[1][1], b12 = ai * Bi[1][2],
+                         b20 = ai * Bi[2][0], b21 = ai * Bi[2][1],
+                         b22 = ai * Bi[2][2];
             for (unsigned int b = off[i]; b < off[i + 1]; ++b)
               {
                 const unsigned int  j  = nb[b];
+                const double        aj = blended ? alpha[j] : 1.;
                 const double        w  = wgt[b];
                 const Tensor<2, 3> &Bj = B[j];
                 const double        e0 = X[j][0] - xi0, e1 = X[j][1] - xi1,
                              e2 = X[j][2] - xi2;
                 const double Y0 = y[j][0] - yi0, Y1 = y[j][1] - yi1,
                              Y2 = y[j][2] - yi2;
-                f0 += w * ((b00 + Bj[0][0]) * e0 + (b01 + Bj[0][1]) * e1 +
-                           (b02 + Bj[0][2]) * e2 + g2 * Y0);
-                f1 += w * ((b10 + Bj[1][0]) * e0 + (b11 + Bj[1][1]) * e1 +
-                           (b12 + Bj[1][2]) * e2 + g2 * Y1);
-                f2 += w * ((b20 + Bj[2][0]) * e0 + (b21 + Bj[2][1]) * e1 +
-                           (b22 + Bj[2][2]) * e2 + g2 * Y2);
+                const double gy = (ai + aj) * g;
+                f0 += w * ((b00 + aj * Bj[0][0]) * e0 +
+                           (b01 + aj * Bj[0][1]) * e1 +
+                           (b02 + aj * Bj[0][2]) * e2 + gy * Y0);
+                f1 += w * ((b10 + aj * Bj[1][0]) * e0 +
+                           (b11 + aj * Bj[1][1]) * e1 +
+                           (b12 + aj * Bj[1][2]) * e2 + gy * Y1);
+                f2 += w * ((b20 + aj * Bj[2][0]) * e0 +
+                           (b21 + aj * Bj[2][1]) * e1 +
+                           (b22 + aj * Bj[2][2]) * e2 + gy * Y2);
               }
             force_density[i][0] = f0;
             force_density[i][1] = f1;
@@ -372,7 +395,7 @@ namespace perideal
                 deformation_gradient[i] * (X[j] - X[i]);
               sum += bonds.weight[b] * z.norm_square();
             }
-          e += nodes.volume[i] * sum;
+          e += (weight.empty() ? 1. : weight[i]) * nodes.volume[i] * sum;
         }
       return 0.5 * stabilization_modulus * e;
     }

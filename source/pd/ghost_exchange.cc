@@ -12,18 +12,12 @@ namespace perideal
     {
       if (n_ranks == 1)
         return;
-      std::vector<unsigned int> block_start(n_ranks + 1);
-      for (unsigned int r = 0; r <= n_ranks; ++r)
-        block_start[r] = block_begin(nodes.n_global, r, n_ranks);
-
       // Ask each owner for our ghosts, by Morton position.
       std::map<unsigned int, std::vector<unsigned int>> requests;
       for (unsigned int l = nodes.n_owned; l < nodes.n_local(); ++l)
         {
           const unsigned int p = nodes.position(l);
-          const unsigned int owner =
-            std::upper_bound(block_start.begin(), block_start.end(), p) -
-            block_start.begin() - 1;
+          const unsigned int owner = nodes.owner[p];
           requests[owner].push_back(p);
           receive_nodes[owner].push_back(l);
         }
@@ -32,11 +26,13 @@ namespace perideal
       for (const auto &[rank, positions] : asked)
         for (const unsigned int p : positions)
           {
-            AssertThrow(p >= nodes.first_owned &&
-                          p < nodes.first_owned + nodes.n_owned,
+            const auto it = std::lower_bound(nodes.owned_position.begin(),
+                                             nodes.owned_position.end(),
+                                             p);
+            AssertThrow(it != nodes.owned_position.end() && *it == p,
                         dealii::ExcMessage("ghost request for a node that "
                                            "this process does not own"));
-            send_nodes[rank].push_back(p - nodes.first_owned);
+            send_nodes[rank].push_back(it - nodes.owned_position.begin());
           }
     }
   } // namespace PD

@@ -34,23 +34,36 @@ namespace perideal
 
 
     NodeSet
-    create_nodes(const dealii::Triangulation<3> &tria, const bool reverse_order)
+    create_nodes(const dealii::Triangulation<3> &tria,
+                 const bool                      reverse_order,
+                 const std::vector<std::uint8_t> &keep)
     {
-      const unsigned int            n = tria.n_active_cells();
+      // Cell index of each node (all cells, or the kept ones).
+      std::vector<unsigned int> cell_of;
+      for (unsigned int c = 0; c < tria.n_active_cells(); ++c)
+        if (keep.empty() || keep[c])
+          cell_of.push_back(c);
+      const unsigned int            n = cell_of.size();
       std::vector<dealii::Point<3>> centre(n);
       std::vector<double>           measure(n);
       std::vector<std::uint8_t>     zone(n);
-      dealii::Point<3>              lo(std::numeric_limits<double>::max(),
+      std::vector<unsigned int>     node_of(tria.n_active_cells(),
+                                        dealii::numbers::invalid_unsigned_int);
+      for (unsigned int k = 0; k < n; ++k)
+        node_of[cell_of[k]] = k;
+      dealii::Point<3> lo(std::numeric_limits<double>::max(),
                           std::numeric_limits<double>::max(),
                           std::numeric_limits<double>::max());
       double min_volume = std::numeric_limits<double>::max();
       for (const auto &cell : tria.active_cell_iterators())
         {
-          const unsigned int c = cell->active_cell_index();
-          centre[c]            = cell->center();
-          measure[c]           = cell->measure();
-          zone[c]              = static_cast<std::uint8_t>(cell->material_id());
-          min_volume           = std::min(min_volume, measure[c]);
+          const unsigned int c = node_of[cell->active_cell_index()];
+          if (c == dealii::numbers::invalid_unsigned_int)
+            continue;
+          centre[c]  = cell->center();
+          measure[c] = cell->measure();
+          zone[c]    = static_cast<std::uint8_t>(cell->material_id());
+          min_volume = std::min(min_volume, measure[c]);
           for (unsigned int d = 0; d < 3; ++d)
             lo[d] = std::min(lo[d], centre[c][d]);
         }
@@ -59,6 +72,8 @@ namespace perideal
       nodes.n_owned  = n;
       nodes.n_global = n;
       nodes.spacing  = std::cbrt(min_volume);
+      nodes.owned_position.resize(n);
+      std::iota(nodes.owned_position.begin(), nodes.owned_position.end(), 0u);
 
       std::vector<std::uint64_t> code(n);
       for (unsigned int c = 0; c < n; ++c)
@@ -85,7 +100,7 @@ namespace perideal
         {
           nodes.reference_position[i] = centre[order[i]];
           nodes.volume[i]             = measure[order[i]];
-          nodes.global_id[i]          = order[i];
+          nodes.global_id[i]          = cell_of[order[i]];
           nodes.zone[i]               = zone[order[i]];
         }
       return nodes;
@@ -94,25 +109,39 @@ namespace perideal
 
 
     NodeSet
-    distribute_nodes(const NodeSet     &all,
-                     const unsigned int rank,
-                     const unsigned int n_ranks,
-                     const double       horizon)
+    distribute_nodes(const NodeSet          &all,
+                     const unsigned int      rank,
+                     const unsigned int      n_ranks,
+                     const double            horizon,
+                     const std::vector<int> &imposed_owner)
     {
-      const unsigned int n     = all.n_global;
-      const unsigned int begin = block_begin(n, rank, n_ranks);
-      const unsigned int end   = block_begin(n, rank + 1, n_ranks);
+      const unsigned int n = all.n_global;
 
-      // All nodes with the owned block first, to find the owned families.
-      NodeSet candidates;
-      candidates.spacing     = all.spacing;
-      candidates.n_global    = n;
-      candidates.n_owned     = end - begin;
-      candidates.n_ghost     = n - candidates.n_owned;
-      candidates.first_owned = begin;
+      // The owner of every position: imposed, or blocks of the rest.
+      std::vector<unsigned int> owner(n);
+      std::vector<unsigned int> free_positions;
       for (unsigned int p = 0; p < n; ++p)
-        if (p < begin || p >= end)
-          candidates.ghost_position.push_back(p);
+        if (imposed_owner.empty() || imposed_owner[p] < 0)
+          free_positions.push_back(p);
+        else
+          owner[p] = imposed_owner[p];
+      const unsigned int n_free = free_positions.size();
+      for (unsigned int r = 0; r < n_ranks; ++r)
+        for (unsigned int k = block_begin(n_free, r, n_ranks);
+             k < block_begin(n_free, r + 1, n_ranks);
+             ++k)
+          owner[free_positions[k]] = r;
+
+      // All nodes with the owned ones first, to find the owned families.
+      NodeSet candidates;
+      candidates.spacing  = all.spacing;
+      candidates.n_global = n;
+      for (unsigned int p = 0; p < n; ++p)
+        (owner[p] == rank ? candidates.owned_position :
+                            candidates.ghost_position)
+          .push_back(p);
+      candidates.n_owned = candidates.owned_position.size();
+      candidates.n_ghost = candidates.ghost_position.size();
       candidates.reference_position.resize(n);
       candidates.volume.resize(n);
       candidates.global_id.resize(n);
@@ -131,14 +160,16 @@ namespace perideal
           needed[candidates.position(j)] = true;
 
       NodeSet nodes;
-      nodes.spacing     = all.spacing;
-      nodes.n_global    = n;
-      nodes.first_owned = begin;
-      nodes.n_owned     = end - begin;
+      nodes.spacing        = all.spacing;
+      nodes.n_global       = n;
+      nodes.owned_position = candidates.owned_position;
+      nodes.n_owned        = nodes.owned_position.size();
       for (unsigned int p = 0; p < n; ++p)
         if (needed[p])
           nodes.ghost_position.push_back(p);
       nodes.n_ghost = nodes.ghost_position.size();
+      if (n_ranks > 1)
+        nodes.owner = std::move(owner);
       for (unsigned int l = 0; l < nodes.n_local(); ++l)
         {
           const unsigned int p = nodes.position(l);

@@ -45,9 +45,11 @@ namespace perideal
 
     PeridynamicRegion::PeridynamicRegion(dealii::ParameterHandler &prm,
                                          dealii::TimerOutput      &timer,
-                                         const MPI_Comm            comm)
+                                         const MPI_Comm            comm,
+                                         const Subdomain          *subdomain)
       : timer(timer)
       , comm(comm)
+      , coupled(subdomain != nullptr)
     {
       scene.parse_parameters(prm);
       scene.set_zone(Geometry::Zone::pd);
@@ -64,12 +66,30 @@ namespace perideal
       // it; checks below therefore give the same verdict everywhere.
       dealii::Triangulation<3> tria;
       scene.create_triangulation(tria);
-      const NodeSet all = create_nodes(tria);
-      NodeSet       nodes =
+      NodeSet          all = coupled ? create_nodes(tria, false, subdomain->contains) :
+                                       create_nodes(tria);
+      std::vector<int> imposed_owner;
+      if (coupled)
+        {
+          // Zones: pd where only peridynamics acts, overlap where the
+          // weight blends, fe for the ghost layer (weight 0).
+          imposed_owner.resize(all.n_global);
+          for (unsigned int p = 0; p < all.n_global; ++p)
+            {
+              const auto c     = all.global_id[p];
+              imposed_owner[p] = subdomain->owner[c];
+              all.zone[p]      = static_cast<std::uint8_t>(
+                !subdomain->slaved[c]      ? Geometry::Zone::pd :
+                     subdomain->weight[c] > 0 ? Geometry::Zone::overlap :
+                                                Geometry::Zone::fe);
+            }
+        }
+      NodeSet nodes =
         distribute_nodes(all,
                          dealii::Utilities::MPI::this_mpi_process(comm),
                          dealii::Utilities::MPI::n_mpi_processes(comm),
-                         pd_parameters.horizon_for_spacing(all.spacing));
+                         pd_parameters.horizon_for_spacing(all.spacing),
+                         imposed_owner);
       boundary.parse_parameters(prm, nodes.spacing);
       model = std::make_unique<CorrespondenceModel>(std::move(nodes),
                                                     pd_parameters,
@@ -77,7 +97,20 @@ namespace perideal
                                                     scene.get_notches());
       const NodeSet &node_set = model->get_nodes();
       ghosts                  = std::make_unique<GhostExchange>(node_set, comm);
+      if (coupled)
+        {
+          slaved.resize(node_set.n_local());
+          model->weight.resize(node_set.n_local());
+          for (unsigned int l = 0; l < node_set.n_local(); ++l)
+            {
+              const auto c     = node_set.global_id[l];
+              slaved[l]        = subdomain->slaved[c];
+              model->weight[l] = subdomain->weight[c];
+            }
+          breaking.protect(slaved);
+        }
 
+      // A slaved node's mass belongs to the finite elements it follows.
       const double rho = model->get_density();
       force.assign(3 * node_set.n_owned, 0.);
       mass.resize(3 * node_set.n_owned);
@@ -85,15 +118,16 @@ namespace perideal
       for (unsigned int i = 0; i < node_set.n_owned; ++i)
         for (unsigned int d = 0; d < 3; ++d)
           {
-            mass[3 * i + d]         = rho * node_set.volume[i];
-            inverse_mass[3 * i + d] = 1. / mass[3 * i + d];
+            const bool free         = !coupled || !slaved[i];
+            mass[3 * i + d]         = free ? rho * node_set.volume[i] : 0.;
+            inverse_mass[3 * i + d] = free ? 1. / mass[3 * i + d] : 0.;
           }
 
       // The components each condition prescribes (owned nodes; the check
       // is over all processes).
       for (const auto &bc : boundary.conditions)
         {
-          require(bc.boundary_id < 0,
+          require(coupled || bc.boundary_id < 0,
                   bc.name + "/Boundary id",
                   "selects faces of a finite element mesh; peridynamic "
                   "nodes are selected by Region (set Boundary id = -1)");
@@ -101,9 +135,16 @@ namespace perideal
           components.is_displacement =
             bc.type == Geometry::BoundaryCondition::Type::displacement;
           components.function = bc.function.get();
+          // Coupled: faces of the mesh are the finite elements' business.
+          if (bc.boundary_id >= 0)
+            {
+              prescribed.push_back(std::move(components));
+              continue;
+            }
           bool any            = false;
           for (unsigned int i = 0; i < node_set.n_owned; ++i)
-            if (bc.region.contains(node_set.reference_position[i]))
+            if (bc.region.contains(node_set.reference_position[i]) &&
+                (!coupled || !slaved[i]))
               {
                 any = true;
                 for (unsigned int d = 0; d < 3; ++d)
@@ -112,7 +153,8 @@ namespace perideal
                                    d,
                                    node_set.reference_position[i]);
               }
-          require(dealii::Utilities::MPI::logical_or(any, comm),
+          // A coupled scene checks both regions together.
+          require(coupled || dealii::Utilities::MPI::logical_or(any, comm),
                   bc.name + "/Region",
                   "'" + bc.region.description() +
                     "' contains no node of the body");
@@ -121,7 +163,8 @@ namespace perideal
       prescribed_component =
         TimeIntegration::prescribed_mask(prescribed, 3 * node_set.n_owned);
 
-      for (const Point<3> &p : Geometry::parse_probe_points(prm))
+      for (const Point<3> &p : coupled ? subdomain->probes :
+                                         Geometry::parse_probe_points(prm))
         {
           // The nearest owned node here, then the nearest of all (ties to
           // the smaller global identity); only its owner keeps the index.
@@ -130,6 +173,8 @@ namespace perideal
             std::numeric_limits<double>::max());
           for (unsigned int i = 0; i < node_set.n_owned; ++i)
             {
+              if (coupled && slaved[i])
+                continue;
               const double d = node_set.reference_position[i].distance(p);
               if (d < nearest.second ||
                   (d == nearest.second &&
@@ -329,6 +374,7 @@ namespace perideal
     void
     PeridynamicRegion::update_stresses(const double dt)
     {
+      time_of_configuration = time_of_forces + dt;
       dealii::TimerOutput::Scope scope(timer, "pd: stress update");
       model->update_stresses(dt);
     }
@@ -342,13 +388,48 @@ namespace perideal
         return;
       dealii::TimerOutput::Scope scope(timer, "pd: bond failure");
       breaking.apply(failure, *model, ghosts.get());
+      if (coupled && breaking.n_critical_protected_bonds() > 0 &&
+          !overlap_warning_given)
+        {
+          overlap_warning_given = true;
+          if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+            std::cout << "Warning: at t = " << time_of_configuration
+                      << " s a bond with an end in the overlap or the ghost "
+                         "layer reached the failure criterion ("
+                      << failure.criteria_description() << ") near ("
+                      << breaking.critical_protected_bond_position()
+                      << "); such bonds do not break: the PD zone is too "
+                         "small for this scene."
+                      << std::endl;
+        }
+    }
+
+
+
+    unsigned long
+    PeridynamicRegion::n_critical_overlap_bonds() const
+    {
+      return breaking.n_critical_protected_bonds();
+    }
+
+
+
+    std::vector<unsigned int>
+    PeridynamicRegion::slaved_nodes() const
+    {
+      std::vector<unsigned int> list;
+      for (unsigned int i = 0; i < model->get_nodes().n_owned; ++i)
+        if (coupled && slaved[i])
+          list.push_back(i);
+      return list;
     }
 
 
 
     void
-    PeridynamicRegion::compute_forces(const double)
+    PeridynamicRegion::compute_forces(const double t)
     {
+      time_of_forces = t;
       dealii::TimerOutput::Scope scope(timer, "pd: force state");
       ghosts->update(model->get_force_operators());
       model->compute_force_densities();
@@ -373,7 +454,8 @@ namespace perideal
       const NodeSet &nodes = model->get_nodes();
       double         e     = 0;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        e += nodes.volume[i] * model->strain_energy_density[i];
+        e += (coupled ? model->weight[i] : 1.) * nodes.volume[i] *
+             model->strain_energy_density[i];
       return dealii::Utilities::MPI::sum(e + model->stabilization_energy(),
                                          comm);
     }
@@ -396,6 +478,7 @@ namespace perideal
       statistics.damaged_nodes =
         dealii::Utilities::MPI::sum(damaged_nodes, comm);
       statistics.fragments = fragments.n_fragments;
+      statistics.overlap_critical_bonds = breaking.n_critical_protected_bonds();
       return statistics;
     }
 
@@ -494,6 +577,8 @@ namespace perideal
                      "strain_zz",      "strain_xy",      "strain_xz",
                      "strain_yz",      "plastic_strain", "damage",
                      "fragment"};
+      if (coupled)
+        frame.names.push_back("alpha");
       const unsigned int n_values = frame.names.size();
       frame.points.assign(nodes.reference_position.begin(),
                           nodes.reference_position.begin() + nodes.n_owned);
@@ -519,6 +604,8 @@ namespace perideal
           v[c++] = i < fragments.fragment_of_node.size() ?
                      fragments.fragment_of_node[i] :
                      0;
+          if (coupled)
+            v[c++] = model->weight[i];
         }
       return frame;
     }

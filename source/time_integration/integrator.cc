@@ -6,10 +6,26 @@ namespace perideal
   namespace TimeIntegration
   {
     Integrator::Integrator(const std::vector<Region *> &regions,
-                           const MPI_Comm               comm)
+                           const MPI_Comm               comm,
+                           const std::vector<Link *>   &links)
       : regions(regions)
+      , links(links)
       , comm(comm)
     {}
+
+
+
+    void
+    Integrator::update_configuration()
+    {
+      for (Region *region : regions)
+        {
+          region->update_configuration();
+          for (Link *link : links)
+            if (&link->source() == region)
+              link->impose_motion();
+        }
+    }
 
 
 
@@ -25,9 +41,12 @@ namespace perideal
             dt,
             region->consistent_initial_velocity());
           region->local_external_work = 0;
-          region->update_configuration();
-          region->initialize_forces();
         }
+      update_configuration();
+      for (Region *region : regions)
+        region->initialize_forces();
+      for (Link *link : links)
+        link->transfer_forces();
       previous_dt = dt;
     }
 
@@ -44,8 +63,7 @@ namespace perideal
       for (Region *region : regions)
         region->local_external_work += apply_prescribed_motion(
           region->prescribed_motion(), region->state(), time + dt, dt);
-      for (Region *region : regions)
-        region->update_configuration();
+      update_configuration();
       const StabilityReport report = check_stability(regions, comm);
       for (Region *region : regions)
         region->compute_kinematics();
@@ -55,6 +73,8 @@ namespace perideal
         region->break_bonds();
       for (Region *region : regions)
         region->compute_forces(time + dt);
+      for (Link *link : links)
+        link->transfer_forces();
       previous_dt = dt;
       return report;
     }

@@ -1,6 +1,7 @@
 #ifndef perideal_app_simulation_h
 #define perideal_app_simulation_h
 
+#include <perideal/coupling/overlap_coupling.h>
 #include <perideal/fem/fe_region.h>
 #include <perideal/io/field_writer.h>
 #include <perideal/io/output_parameters.h>
@@ -38,7 +39,7 @@ namespace perideal
                  dealii::TimerOutput      &timer,
                  const MPI_Comm            comm = MPI_COMM_WORLD);
 
-      /** "pd" or "fem". */
+      /** "pd", "fem" or "coupled". */
       const std::string &
       model() const
       {
@@ -87,14 +88,29 @@ namespace perideal
       {
         return fe.get();
       }
+      /** The coupling of the two, or nullptr. */
+      Coupling::OverlapCoupling *
+      coupling()
+      {
+        return overlap.get();
+      }
 
     private:
+      /** Coupled: every boundary condition acts on one region at least. */
+      void
+      check_boundary_conditions(dealii::ParameterHandler &prm) const;
+
       MPI_Comm                                     comm;
       dealii::TimerOutput                         &timer;
       std::string                                  model_name;
+      /** Before the regions: they hold its weight function. */
+      std::unique_ptr<Coupling::OverlapCoupling>   overlap;
       std::unique_ptr<PD::PeridynamicRegion>       pd;
       std::unique_ptr<FEM::FiniteElementRegion>    fe;
       std::vector<TimeIntegration::Region *>       regions;
+      /** Per probe point: the region (index in regions) that samples it
+       * and its index there. */
+      std::vector<std::pair<unsigned int, unsigned int>> probe_source;
       std::unique_ptr<TimeIntegration::Integrator> integrator;
 
       bool                                          output_open = false;

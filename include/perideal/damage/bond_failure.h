@@ -144,6 +144,10 @@ namespace perideal
       static std::string
       criterion_names();
 
+      /** The active criteria, e.g. "equivalent strain" (for messages). */
+      std::string
+      criteria_description() const;
+
     private:
       bool                      use_equivalent    = false;
       bool                      use_volumetric    = false;

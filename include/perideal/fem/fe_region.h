@@ -3,6 +3,7 @@
 
 #include <perideal/fem/fe_parameters.h>
 #include <perideal/fem/internal_force.h>
+#include <perideal/fem/subdomain.h>
 #include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/scene.h>
 #include <perideal/materials/material_parameters.h>
@@ -46,7 +47,8 @@ namespace perideal
        * boundary/probe sets. All input errors are raised here. */
       FiniteElementRegion(dealii::ParameterHandler &prm,
                           dealii::TimerOutput      &timer,
-                          const MPI_Comm            comm = MPI_COMM_WORLD);
+                          const MPI_Comm            comm      = MPI_COMM_WORLD,
+                          const Subdomain          *subdomain = nullptr);
 
       /** The smallest-element estimate h_min / (c_d k(p)) [s]. */
       double
@@ -108,9 +110,58 @@ namespace perideal
       field_frame() const override;
       /** @} */
 
+      /** @name Coupling */
+      /** @{ */
+      const dealii::DoFHandler<3> &
+      get_dof_handler() const
+      {
+        return dof_handler;
+      }
+      const dealii::Mapping<3> &
+      get_mapping() const
+      {
+        return mapping;
+      }
+      const dealii::AffineConstraints<double> &
+      get_constraints() const
+      {
+        return constraints;
+      }
+      /** u and v with current ghost values (after update_configuration()). */
+      const VectorType &
+      get_displacement() const
+      {
+        return displacement;
+      }
+      const VectorType &
+      get_velocity() const
+      {
+        return velocity;
+      }
+      /** The nodal force; a coupling adds to it after compute_forces(). */
+      VectorType &
+      get_force()
+      {
+        return force;
+      }
+      /** Add @p extra (compressed, the layout of the state) to the lumped
+       * mass and recompute its inverse. */
+      void
+      add_lumped_mass(const VectorType &extra);
+      /** The mesh (locally owned and ghost cells). */
+      const dealii::parallel::distributed::Triangulation<3> &
+      get_triangulation() const
+      {
+        return triangulation;
+      }
+      /** @} */
+
     private:
       void
-      make_mesh(dealii::ParameterHandler &prm);
+      make_mesh(dealii::ParameterHandler &prm, const Subdomain *subdomain);
+      /** Inverse of the lumped mass (0 on constrained dofs), checked. */
+      void
+      invert_mass();
       void
       setup_boundary_conditions();
       void
@@ -163,6 +214,9 @@ namespace perideal
 
       VectorType traction_force;
       bool       has_tractions = false;
+      /** Part of a coupling: 1 - alpha weights energy and mass. */
+      bool           coupled = false;
+      WeightFunction weight;
     };
   } // namespace FEM
 } // namespace perideal

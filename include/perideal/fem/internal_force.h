@@ -10,6 +10,9 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/la_parallel_vector.h>
 
+#include <functional>
+#include <vector>
+
 namespace perideal
 {
   namespace FEM
@@ -77,11 +80,16 @@ namespace perideal
 
 
 
+    /** A weight of the finite element energy at a reference point (1 -
+     * alpha of a coupling); empty means 1 everywhere. */
+    using WeightFunction = std::function<double(const dealii::Point<3> &)>;
+
     /**
-     * The internal force vector f = -int grad(phi_i) : P dV by a loop over
-     * the locally owned cells (no global matrix, no solve), condensed onto
-     * the unconstrained degrees of freedom by the hanging-node constraints.
-     * Optional damping adds a viscous stress from the velocity gradient.
+     * The internal force vector f = -int w grad(phi_i) : P dV by a loop
+     * over the locally owned cells (no global matrix, no solve), condensed
+     * onto the unconstrained degrees of freedom by the hanging-node
+     * constraints; w is the weight of a coupling (1 without one). Optional
+     * damping adds a viscous stress from the velocity gradient.
      */
     class InternalForce
     {
@@ -92,7 +100,8 @@ namespace perideal
                     const dealii::DoFHandler<3>             &dof_handler,
                     const dealii::AffineConstraints<double> &constraints,
                     const ElasticLaw                        &law,
-                    const Damping &damping = Damping());
+                    const Damping        &damping = Damping(),
+                    const WeightFunction &weight  = WeightFunction());
 
       /**
        * f = internal force at displacement @p u and velocity @p v (both
@@ -102,7 +111,8 @@ namespace perideal
       void
       compute(const VectorType &u, const VectorType &v, VectorType &f) const;
 
-      /** Strain energy int W(grad u) dV over the whole body (collective). */
+      /** Strain energy int w W(grad u) dV over the whole body
+       * (collective). */
       double
       strain_energy(const VectorType &u) const;
 
@@ -112,6 +122,9 @@ namespace perideal
       const dealii::AffineConstraints<double> &constraints;
       ElasticLaw                               law;
       Damping                                  damping;
+      /** w at the quadrature points of the owned cells, by active cell
+       * index (empty without a weight). */
+      std::vector<double> quadrature_weight;
     };
   } // namespace FEM
 } // namespace perideal

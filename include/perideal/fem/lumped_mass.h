@@ -35,7 +35,8 @@ namespace perideal
                         const dealii::DoFHandler<3>             &dof_handler,
                         const dealii::AffineConstraints<double> &constraints,
                         const double                             density,
-                        VectorType                              &mass);
+                        VectorType                              &mass,
+                        const WeightFunction &weight = WeightFunction());
 
     /**
      * Throw an InputError naming the dof and its cell if a lumped mass of

@@ -69,6 +69,32 @@ namespace perideal
         return notches;
       }
 
+      /** Whether the body is a box (not a mesh file). */
+      bool
+      is_box() const
+      {
+        return mesh_source == "box";
+      }
+
+      /** The box's corners (if is_box()). */
+      dealii::BoundingBox<3>
+      get_box() const
+      {
+        return dealii::BoundingBox<3>(std::make_pair(lower_corner, upper_corner));
+      }
+
+      /** The box's subdivisions and the global refinements after them. */
+      const std::vector<unsigned int> &
+      get_subdivisions() const
+      {
+        return subdivisions;
+      }
+      unsigned int
+      get_global_refinements() const
+      {
+        return n_global_refinements;
+      }
+
     private:
       /** Serial coarse mesh with the notches removed, before refinement. */
       void

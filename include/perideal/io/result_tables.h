@@ -47,6 +47,8 @@ namespace perideal
       unsigned long damaged_nodes  = 0;
       unsigned long fragments      = 0;
       double        wall_time      = 0;
+      /** Bonds of the overlap at their criterion (they do not break). */
+      unsigned long overlap_critical_bonds = 0;
       /** Per region (in the order given to open()), when there are
        * several. */
       std::vector<RegionEnergies> regions;
@@ -55,20 +57,23 @@ namespace perideal
     /**
      * statistics.csv: one row per output step, the totals of all regions,
      * and with more than one region their energies in columns
-     * NAME_kinetic_energy, NAME_strain_energy.
+     * NAME_kinetic_energy, NAME_strain_energy; a coupled scene adds
+     * overlap_critical_bonds.
      */
     class StatisticsTable
     {
     public:
       void
       open(const std::string              &directory,
-           const std::vector<std::string> &region_names = {});
+           const std::vector<std::string> &region_names    = {},
+           const bool                      overlap_column = false);
       void
       write(const StatisticsRow &row);
 
     private:
       CsvFile      file;
       unsigned int n_region_columns = 0;
+      bool         overlap_column   = false;
     };
   } // namespace IO
 } // namespace perideal

@@ -50,7 +50,42 @@ namespace perideal
         return n_broken;
       }
 
+      /**
+       * Bonds with an end where @p protected_node (per local node) is
+       * non-zero never break (the overlap and ghost layer of a coupling):
+       * a criterion reached on one is counted instead.
+       */
+      void
+      protect(std::vector<std::uint8_t> protected_node)
+      {
+        is_protected = std::move(protected_node);
+      }
+
+      /** Protected bonds (undirected) at their criterion in the latest
+       * apply(), over all processes. */
+      unsigned long
+      n_critical_protected_bonds() const
+      {
+        return n_critical_protected;
+      }
+
+      /** Reference midpoint of one protected bond at its criterion in the
+       * latest apply() (valid on every process if there was one). */
+      const dealii::Point<3> &
+      critical_protected_bond_position() const
+      {
+        return critical_position;
+      }
+
     private:
+      /** Restore the protected bonds that find_broken_bonds() marked,
+       * count them and clear lost_bond where nothing else broke. */
+      void
+      keep_protected_bonds(CorrespondenceModel &model, const MPI_Comm comm);
+
+      std::vector<std::uint8_t> is_protected;
+      unsigned long             n_critical_protected = 0;
+      dealii::Point<3>          critical_position;
       std::vector<dealii::SymmetricTensor<2, 3>> strain;
       std::vector<std::uint8_t>                  lost_bond;
       unsigned long                              n_broken = 0;

@@ -163,8 +163,19 @@ namespace perideal
       /** Stress work per unit reference volume [J/m^3]. */
       std::vector<double>       strain_energy_density;
       std::vector<std::uint8_t> detached;
+      /**
+       * Blending weight alpha of every local node (empty: 1 everywhere).
+       * With it the energy is sum_i alpha_i V_i W_i and the force state of
+       * node i is scaled by alpha_i (energy-based coupling).
+       */
+      std::vector<double> weight;
 
     private:
+      /** compute_force_densities() without or with the weights. */
+      template <bool blended>
+      void
+      compute_force_densities_impl();
+
       /** B_i = P_i K_i^-1 - C_s (c/delta) F_i: with it the force of a
        * bond is mu w V_j [(B_i + B_j) xi + 2 C_s (c/delta) Y]. */
       void

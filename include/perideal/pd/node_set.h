@@ -20,8 +20,9 @@ namespace perideal
      * other processes' nodes within a horizon of an owned node. All nodes
      * are numbered along a Morton (Z-order) curve through the lattice (the
      * "position" of a node), so that bond neighbours are close in memory;
-     * each process owns a contiguous block of positions starting at
-     * first_owned, in that order, followed by its ghosts in position order.
+     * each process holds its owned nodes in position order (a contiguous
+     * block unless an owner was imposed, see distribute_nodes()), followed
+     * by its ghosts in position order.
      * The global identity is the cell's index in the whole mesh and does
      * not depend on the partition or the local order.
      */
@@ -39,17 +40,20 @@ namespace perideal
       /** Lattice spacing: cube root of the smallest node volume [m]. */
       double spacing = 0;
 
-      /** Morton position of local node 0, and the number of all nodes. */
-      unsigned int first_owned = 0;
-      unsigned int n_global    = 0;
+      /** The number of all nodes (of all processes). */
+      unsigned int n_global = 0;
+      /** Morton positions of the owned nodes (ascending). */
+      std::vector<unsigned int> owned_position;
       /** Morton positions of the ghosts (entry k for local n_owned + k). */
       std::vector<unsigned int> ghost_position;
+      /** The owning process of every position (empty: all on one). */
+      std::vector<unsigned int> owner;
 
       /** Morton position of local node @p l: a partition-independent order. */
       unsigned int
       position(const unsigned int l) const
       {
-        return l < n_owned ? first_owned + l : ghost_position[l - n_owned];
+        return l < n_owned ? owned_position[l] : ghost_position[l - n_owned];
       }
 
       unsigned int
@@ -62,22 +66,28 @@ namespace perideal
     /**
      * One node at the centre of every active cell of @p tria, in Morton
      * order (or in reverse Morton order if @p reverse_order, which tests use
-     * to show that results do not depend on the local order).
+     * to show that results do not depend on the local order). If @p keep is
+     * not empty, only the cells c with keep[c] (active cell index) become
+     * nodes.
      */
     NodeSet
     create_nodes(const dealii::Triangulation<3> &tria,
-                 const bool                      reverse_order = false);
+                 const bool                      reverse_order = false,
+                 const std::vector<std::uint8_t> &keep         = {});
 
     /**
-     * Keep the nodes of @p all (as made by create_nodes()) with the block
-     * of positions of process @p rank out of @p n_ranks as owned, and as
-     * ghosts the other nodes within @p horizon of an owned one.
+     * Keep the nodes of @p all (as made by create_nodes()) that process
+     * @p rank out of @p n_ranks owns, and as ghosts the other nodes within
+     * @p horizon of an owned one. A node whose entry of @p imposed_owner
+     * (by position; may be empty) is a rank belongs to that rank; the
+     * others are split in blocks of near-equal size along the positions.
      */
     NodeSet
-    distribute_nodes(const NodeSet     &all,
-                     const unsigned int rank,
-                     const unsigned int n_ranks,
-                     const double       horizon);
+    distribute_nodes(const NodeSet             &all,
+                     const unsigned int         rank,
+                     const unsigned int         n_ranks,
+                     const double               horizon,
+                     const std::vector<int>    &imposed_owner = {});
 
     /** First Morton position owned by @p rank: blocks of near-equal size. */
     inline unsigned int

@@ -10,6 +10,7 @@
 #include <perideal/pd/fragments.h>
 #include <perideal/pd/ghost_exchange.h>
 #include <perideal/pd/pd_parameters.h>
+#include <perideal/pd/subdomain.h>
 #include <perideal/time_integration/region.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -39,11 +40,14 @@ namespace perideal
       /**
        * Read the parameters and build nodes, bonds, ghosts, boundary
        * condition and probe sets. All input errors are raised here, before
-       * the first step, on every process alike.
+       * the first step, on every process alike. With a @p subdomain only
+       * its cells become nodes, weighted and slaved as it says, and the
+       * probes are its probe points (coupling).
        */
       PeridynamicRegion(dealii::ParameterHandler &prm,
                         dealii::TimerOutput      &timer,
-                        const MPI_Comm            comm = MPI_COMM_WORLD);
+                        const MPI_Comm            comm      = MPI_COMM_WORLD,
+                        const Subdomain          *subdomain = nullptr);
 
       std::string
       name() const override
@@ -132,6 +136,23 @@ namespace perideal
       TimeIntegration::ProbeSample
       sample(const unsigned int i) const;
 
+      /** @name Coupling */
+      /** @{ */
+      /** The owned slaved nodes (local indices, ascending). */
+      std::vector<unsigned int>
+      slaved_nodes() const;
+      /** Nodal forces V_i f_i of the owned nodes, three per node [N]. */
+      const std::vector<double> &
+      nodal_force() const
+      {
+        return force;
+      }
+      /** Protected (overlap) bonds at their criterion in the latest step,
+       * over all processes. */
+      unsigned long
+      n_critical_overlap_bonds() const;
+      /** @} */
+
     private:
       /** Shape tensors, F, R, V and force operators of the current state,
        * with the ghosts brought up to date; input errors are collective. */
@@ -162,6 +183,13 @@ namespace perideal
 
       BondBreaking breaking;
       Fragments    fragments;
+
+      /** Coupled: part of a Subdomain, with slaved[l] per local node. */
+      const bool                coupled;
+      std::vector<std::uint8_t> slaved;
+      bool                      overlap_warning_given = false;
+      /** Time of the latest forces and of the configuration after it. */
+      double time_of_forces = 0, time_of_configuration = 0;
     };
   } // namespace PD
 } // namespace perideal

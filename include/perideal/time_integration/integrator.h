@@ -17,13 +17,17 @@ namespace perideal
      * body force, kick and drift (central_difference.h), prescribed motion,
      * configuration, stability, kinematics, stress update, bond failure,
      * forces. Every region goes through the same update; the time loop
-     * owns time, step size and output.
+     * owns time, step size and output. Links between regions act right
+     * after their source's configuration (the follower's slaved nodes get
+     * their motion) and after all forces (those nodes' forces go back), so
+     * a source must come before its follower in the list of regions.
      */
     class Integrator
     {
     public:
       Integrator(const std::vector<Region *> &regions,
-                 const MPI_Comm               comm = MPI_COMM_WORLD);
+                 const MPI_Comm               comm  = MPI_COMM_WORLD,
+                 const std::vector<Link *>   &links = {});
 
       /** Initial conditions, prescribed values and the forces at t = 0
        * for a run with steps of @p dt. */
@@ -56,7 +60,13 @@ namespace perideal
       }
 
     private:
+      /** Every region's configuration, each followed by the links whose
+       * source it is. */
+      void
+      update_configuration();
+
       std::vector<Region *> regions;
+      std::vector<Link *>   links;
       MPI_Comm              comm;
       double                previous_dt = 0;
     };

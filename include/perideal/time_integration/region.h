@@ -38,6 +38,9 @@ namespace perideal
       unsigned long broken_bonds  = 0;
       unsigned long damaged_nodes = 0;
       unsigned long fragments     = 0;
+      /** Bonds that may not break (overlap, ghost layer) at their
+       * criterion in the latest step. */
+      unsigned long overlap_critical_bonds = 0;
     };
 
     /**
@@ -164,6 +167,33 @@ namespace perideal
       /** Work of the body force, applied forces and reactions on this
        * process's components so far; the integrator adds to it. */
       double local_external_work = 0;
+    };
+
+
+
+    /**
+     * A join of two regions in which one follows the other: the motion of
+     * some of the follower's nodes is imposed from the source region right
+     * after the source's configuration is updated (and before the
+     * follower's), and the forces on those nodes go back to the source's
+     * unknowns after all forces are computed.
+     */
+    class Link
+    {
+    public:
+      virtual ~Link() = default;
+
+      /** The region whose motion is imposed. */
+      virtual const Region &
+      source() const = 0;
+
+      /** u and v of the follower's slaved nodes from the source. */
+      virtual void
+      impose_motion() = 0;
+
+      /** The slaved nodes' forces onto the source's unknowns. */
+      virtual void
+      transfer_forces() = 0;
     };
   } // namespace TimeIntegration
 } // namespace perideal

@@ -1,0 +1,305 @@
+#include <perideal/base/input_error.h>
+#include <perideal/coupling/overlap_coupling.h>
+#include <perideal/geometry/probe_points.h>
+#include <perideal/materials/material_parameters.h>
+#include <perideal/pd/pd_parameters.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/vector.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace perideal
+{
+  namespace Coupling
+  {
+    void
+    OverlapCoupling::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      CouplingParameters::declare_parameters(prm);
+    }
+
+
+
+    OverlapCoupling::OverlapCoupling(dealii::ParameterHandler &prm,
+                                     dealii::TimerOutput      &timer,
+                                     const MPI_Comm            comm)
+      : timer(timer)
+      , comm(comm)
+    {
+      scene.parse_parameters(prm);
+      PD::PDParameters pd_parameters;
+      pd_parameters.parse_parameters(prm);
+      Materials::MaterialParameters material;
+      material.parse_parameters(prm);
+      density = material.density;
+
+      // The lattice spacing of the scene's box, as the nodes will have it.
+      const dealii::BoundingBox<3> body = scene.get_box();
+      double                       volume = 1;
+      for (unsigned int d = 0; d < 3; ++d)
+        volume *= body.side_length(d) /
+                  (scene.get_subdivisions()[d]
+                   << scene.get_global_refinements());
+      horizon = pd_parameters.horizon_for_spacing(std::cbrt(volume));
+      parameters.parse_parameters(prm, scene, horizon);
+      weight = std::make_unique<BlendingWeight>(parameters.pd_zone,
+                                                parameters.overlap_horizons *
+                                                  horizon,
+                                                parameters.profile);
+
+      const BlendingWeight &alpha = *weight;
+      fe_part.subdivisions        = parameters.fe_subdivisions;
+      fe_part.removed             = parameters.pd_zone;
+      fe_part.distance_to_removed = [&alpha](const dealii::Point<3> &x) {
+        return alpha.distance_to_zone(x);
+      };
+      fe_part.n_refinements = parameters.fe_refinements;
+      fe_part.refinement_distance =
+        (parameters.overlap_horizons + 2) * horizon;
+      fe_part.weight = [&alpha](const dealii::Point<3> &x) {
+        return 1. - alpha.value(x);
+      };
+      for (const dealii::Point<3> &p : Geometry::parse_probe_points(prm))
+        {
+          probe_is_pd.push_back(alpha.distance_to_zone(p) == 0);
+          (probe_is_pd.back() ? pd_part.probes : fe_part.probes).push_back(p);
+        }
+    }
+
+
+
+    const PD::Subdomain &
+    OverlapCoupling::pd_subdomain(const FEM::FiniteElementRegion &fe_region)
+    {
+      dealii::Triangulation<3> lattice;
+      scene.create_triangulation(lattice);
+      const unsigned int n_cells = lattice.n_active_cells();
+      const double       width   = weight->get_width();
+      pd_part.contains.assign(n_cells, 0);
+      pd_part.weight.assign(n_cells, 0.);
+      pd_part.slaved.assign(n_cells, 0);
+      pd_part.owner.assign(n_cells, -1);
+
+      // The lattice as a grid of cell indices, to find the nodes inside a
+      // finite element cell without a search.
+      const dealii::BoundingBox<3> body = scene.get_box();
+      unsigned int                 n[3];
+      double                       h[3];
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          n[d] = scene.get_subdivisions()[d] << scene.get_global_refinements();
+          h[d] = body.side_length(d) / n[d];
+        }
+      const dealii::Point<3> lo = body.get_boundary_points().first;
+      std::vector<int>       grid(static_cast<std::size_t>(n[0]) * n[1] * n[2],
+                            -1);
+      for (const auto &cell : lattice.active_cell_iterators())
+        {
+          const unsigned int     c = cell->active_cell_index();
+          const dealii::Point<3> x = cell->center();
+          const double           d = weight->distance_to_zone(x);
+          if (d >= width + horizon)
+            continue;
+          pd_part.contains[c] = 1;
+          pd_part.weight[c]   = weight->value(x);
+          pd_part.slaved[c]   = d > 0;
+          std::size_t k       = 0;
+          for (unsigned int e = 0; e < 3; ++e)
+            k = k * n[e] + static_cast<std::size_t>(
+                             std::floor((x[e] - lo[e]) / h[e]));
+          grid[k] = c;
+        }
+
+      // Claim the slaved nodes inside the locally owned cells; a node on a
+      // face between two processes' cells goes to the lower rank.
+      const unsigned int rank    = dealii::Utilities::MPI::this_mpi_process(comm);
+      const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+      std::vector<unsigned int> claim(n_cells, n_ranks);
+      fe_cell_of.assign(n_cells, {-1, -1});
+      for (const auto &cell : fe_region.get_triangulation().active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            const dealii::BoundingBox<3> box = cell->bounding_box();
+            int                          first[3], last[3];
+            for (unsigned int e = 0; e < 3; ++e)
+              {
+                const double eps = 1e-9;
+                first[e]         = std::max(
+                  0,
+                  static_cast<int>(std::ceil(
+                    (box.lower_bound(e) - lo[e]) / h[e] - 0.5 - eps)));
+                last[e] = std::min(
+                  static_cast<int>(n[e]) - 1,
+                  static_cast<int>(std::floor(
+                    (box.upper_bound(e) - lo[e]) / h[e] - 0.5 + eps)));
+              }
+            for (int i = first[0]; i <= last[0]; ++i)
+              for (int j = first[1]; j <= last[1]; ++j)
+                for (int k = first[2]; k <= last[2]; ++k)
+                  {
+                    const int c =
+                      grid[(static_cast<std::size_t>(i) * n[1] + j) * n[2] + k];
+                    if (c >= 0 && pd_part.slaved[c] && claim[c] == n_ranks)
+                      {
+                        claim[c]      = rank;
+                        fe_cell_of[c] = {cell->level(), cell->index()};
+                      }
+                  }
+          }
+      std::vector<unsigned int> owner(n_cells);
+      dealii::Utilities::MPI::min(claim, comm, owner);
+      for (unsigned int c = 0; c < n_cells; ++c)
+        if (pd_part.slaved[c])
+          {
+            AssertThrow(owner[c] < n_ranks,
+                        dealii::ExcMessage(
+                          "a slaved peridynamic node lies in no finite "
+                          "element cell"));
+            pd_part.owner[c] = owner[c];
+          }
+      return pd_part;
+    }
+
+
+
+    void
+    OverlapCoupling::connect(PD::PeridynamicRegion    &pd_region,
+                             FEM::FiniteElementRegion &fe_region)
+    {
+      pd = &pd_region;
+      fe = &fe_region;
+      const dealii::DoFHandler<3> &dof_handler = fe->get_dof_handler();
+      const dealii::FiniteElement<3> &element  = dof_handler.get_fe();
+      const auto    &partitioner = fe->get_displacement().get_partitioner();
+      const PD::NodeSet &nodes   = pd->get_model().get_nodes();
+
+      slaved      = pd->slaved_nodes();
+      n_cell_dofs = element.n_dofs_per_cell();
+      shape_value.resize(slaved.size() * n_cell_dofs);
+      local_dof.resize(slaved.size() * n_cell_dofs);
+      global_dof.resize(slaved.size() * n_cell_dofs);
+      component.resize(n_cell_dofs);
+      for (unsigned int k = 0; k < n_cell_dofs; ++k)
+        component[k] = element.system_to_component_index(k).first;
+
+      FEM::VectorType extra_mass;
+      extra_mass.reinit(fe->get_displacement());
+      std::vector<dealii::types::global_dof_index> dofs(n_cell_dofs);
+      dealii::Vector<double>                       cell_mass(n_cell_dofs);
+      for (unsigned int s = 0; s < slaved.size(); ++s)
+        {
+          const unsigned int i    = slaved[s];
+          const auto         c    = nodes.global_id[i];
+          const auto [level, index] = fe_cell_of[c];
+          AssertThrow(level >= 0,
+                      dealii::ExcMessage("a slaved node is owned by a "
+                                         "process that does not own its "
+                                         "finite element cell"));
+          const dealii::DoFHandler<3>::active_cell_iterator cell(
+            &fe->get_triangulation(), level, index, &dof_handler);
+          const dealii::Point<3> unit =
+            fe->get_mapping().transform_real_to_unit_cell(
+              cell, nodes.reference_position[i]);
+          cell->get_dof_indices(dofs);
+          const double m = pd->get_model().weight[i] * density * nodes.volume[i];
+          for (unsigned int k = 0; k < n_cell_dofs; ++k)
+            {
+              const unsigned int e = s * n_cell_dofs + k;
+              shape_value[e]       = element.shape_value(k, unit);
+              global_dof[e]        = dofs[k];
+              local_dof[e]         = partitioner->global_to_local(dofs[k]);
+              cell_mass[k]         = shape_value[e] * m;
+            }
+          fe->get_constraints().distribute_local_to_global(cell_mass,
+                                                           dofs,
+                                                           extra_mass);
+        }
+      extra_mass.compress(dealii::VectorOperation::add);
+      fe->add_lumped_mass(extra_mass);
+    }
+
+
+
+    const TimeIntegration::Region &
+    OverlapCoupling::source() const
+    {
+      return *fe;
+    }
+
+
+
+    void
+    OverlapCoupling::impose_motion()
+    {
+      dealii::TimerOutput::Scope scope(timer, "coupling: interpolation");
+      const FEM::VectorType     &u     = fe->get_displacement();
+      const FEM::VectorType     &v     = fe->get_velocity();
+      PD::CorrespondenceModel   &model = pd->get_model();
+      for (unsigned int s = 0; s < slaved.size(); ++s)
+        {
+          double             us[3] = {0, 0, 0}, vs[3] = {0, 0, 0};
+          const unsigned int e0    = s * n_cell_dofs;
+          for (unsigned int k = 0; k < n_cell_dofs; ++k)
+            {
+              const double N = shape_value[e0 + k];
+              us[component[k]] += N * u.local_element(local_dof[e0 + k]);
+              vs[component[k]] += N * v.local_element(local_dof[e0 + k]);
+            }
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              model.displacement[slaved[s]][d] = us[d];
+              model.velocity[slaved[s]][d]     = vs[d];
+            }
+        }
+    }
+
+
+
+    void
+    OverlapCoupling::transfer_forces()
+    {
+      dealii::TimerOutput::Scope scope(timer, "coupling: force transfer");
+      FEM::VectorType           &force = fe->get_force();
+      const std::vector<double> &f     = pd->nodal_force();
+      const auto &constraints          = fe->get_constraints();
+      dealii::Vector<double>                       cell_f(n_cell_dofs);
+      std::vector<dealii::types::global_dof_index> dofs(n_cell_dofs);
+      for (unsigned int s = 0; s < slaved.size(); ++s)
+        {
+          const unsigned int e0 = s * n_cell_dofs;
+          for (unsigned int k = 0; k < n_cell_dofs; ++k)
+            {
+              cell_f[k] =
+                shape_value[e0 + k] * f[3 * slaved[s] + component[k]];
+              dofs[k] = global_dof[e0 + k];
+            }
+          constraints.distribute_local_to_global(cell_f, dofs, force);
+        }
+      force.compress(dealii::VectorOperation::add);
+    }
+
+
+
+    std::string
+    OverlapCoupling::size_summary() const
+    {
+      std::ostringstream out;
+      const unsigned long n_slaved = dealii::Utilities::MPI::sum(
+        static_cast<unsigned long>(slaved.size()), comm);
+      out << "  coupling               energy-based blending, "
+          << parameters.overlap_horizons << " horizons of overlap ("
+          << weight->get_width() << " m), "
+          << (parameters.profile == Profile::linear ? "linear" :
+              parameters.profile == Profile::cubic  ? "cubic" :
+                                                      "quintic")
+          << " profile\n"
+          << "  slaved nodes           " << n_slaved
+          << " (overlap and ghost layer)\n";
+      return out.str();
+    }
+  } // namespace Coupling
+} // namespace perideal

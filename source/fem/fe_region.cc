@@ -141,10 +141,14 @@ namespace perideal
       material.parse_parameters(prm);
       parameters.parse_parameters(prm);
       initial.parse_parameters(prm);
-      require(material.model == "elastic" || material.yield_strength > 1e299,
+      // Coupled, the plasticity acts in the PD zone; the finite elements
+      // around it are elastic with the same E and nu (said in the header).
+      require(subdomain || material.model == "elastic" ||
+                material.yield_strength > 1e299,
               "Material/Model",
               "the finite element side is elastic; plasticity (von Mises) is "
-              "only available with Simulation/Model = pd");
+              "only available with Simulation/Model = pd or coupled (in the "
+              "PD zone)");
       coupled = subdomain != nullptr;
       if (coupled)
         weight = subdomain->weight;
@@ -509,6 +513,8 @@ namespace perideal
           << (parameters.law == FEParameters::Law::linear_elastic ?
                 "linear elastic" :
                 "St Venant-Kirchhoff")
+          << (material.model != "elastic" ? " (plasticity in the PD zone only)" :
+                                            "")
           << ", E = " << material.youngs_modulus
           << " Pa, nu = " << material.poissons_ratio
           << ", rho = " << material.density << " kg/m^3\n"

@@ -70,8 +70,9 @@ main(int argc, char **argv)
           t_first = t;
           for (unsigned int i = 0; i < nodes.n_owned; ++i)
             if (model.damage(i) > 0)
-              first_distance = std::max(first_distance,
-                                        distance_to_tips(nodes.reference_position[i]));
+              first_distance =
+                std::max(first_distance,
+                         distance_to_tips(nodes.reference_position[i]));
         }
       if (t_separated < 0 && t_first > 0 && n % 5 == 0)
         {
@@ -92,20 +93,22 @@ main(int argc, char **argv)
   const auto         label = PD::fragment_labels(bonds, nodes.n_owned);
   const unsigned int n_fragments =
     PD::count_fragments(bonds, nodes.n_owned, 10);
-  std::cout << "first broken bond at " << t_first << " s (all-PD 5.1e-6), at most "
-            << first_distance << " m from a tip; ends apart from " << t_separated
+  std::cout << "first broken bond at " << t_first
+            << " s (all-PD 5.1e-6), at most " << first_distance
+            << " m from a tip; ends apart from " << t_separated
             << " s (all-PD 1.575e-5); " << pd.n_broken_bonds()
             << " broken bonds, " << n_fragments
             << " fragments at 25 us; damage at 15 us reaches |x| = " << max_x
             << " m" << std::endl;
   perideal_tests::check(std::abs(t_first - 5.1e-6) <= 0.05 * 5.1e-6,
                         "first broken bond within 5% of the all-PD time");
-  perideal_tests::check(first_distance <= 2 * spacing,
-                        "first broken bonds within two spacings of a notch tip");
+  perideal_tests::check(
+    first_distance <= 2 * spacing,
+    "first broken bonds within two spacings of a notch tip");
   perideal_tests::check(std::abs(t_separated - 1.575e-5) <= 0.05 * 1.575e-5,
                         "separation within 5% of the all-PD time");
-  perideal_tests::check(only_free,
-                        "broken bonds only between unslaved nodes of the PD zone");
+  perideal_tests::check(
+    only_free, "broken bonds only between unslaved nodes of the PD zone");
   perideal_tests::check(max_x > 0 && max_x <= 0.0254,
                         "15 us: no damage beyond |x| = 25.4 mm, as all-PD");
   perideal_tests::check(n_fragments == 2 && label[left] != label[right],

@@ -68,8 +68,8 @@ namespace
   void
   compare(const std::string &name)
   {
-    const auto a = perideal_tests::read_csv(name + "_one/probes.csv");
-    const auto b = perideal_tests::read_csv(name + "_two/probes.csv");
+    const auto a    = perideal_tests::read_csv(name + "_one/probes.csv");
+    const auto b    = perideal_tests::read_csv(name + "_two/probes.csv");
     bool       same = !a.empty() && a.size() == b.size();
     std::map<std::string, double> scale;
     for (const auto &row : a)
@@ -84,14 +84,16 @@ namespace
     std::cout << name << ": largest probe difference " << worst
               << " of the quantity's scale" << std::endl;
     perideal_tests::check(same && worst <= 1e-10,
-                          name + ": probes agree to 1e-10 on 1 and 2 processes");
-    const auto s1 = perideal_tests::read_csv(name + "_one/statistics.csv");
-    const auto s2 = perideal_tests::read_csv(name + "_two/statistics.csv");
+                          name +
+                            ": probes agree to 1e-10 on 1 and 2 processes");
+    const auto s1    = perideal_tests::read_csv(name + "_one/statistics.csv");
+    const auto s2    = perideal_tests::read_csv(name + "_two/statistics.csv");
     bool       bonds = !s1.empty() && s1.size() == s2.size();
     for (unsigned int k = 0; bonds && k < s1.size(); ++k)
       bonds = s1[k].at("broken_bonds") == s2[k].at("broken_bonds");
     perideal_tests::check(bonds,
-                          name + ": broken bonds identical on 1 and 2 processes");
+                          name +
+                            ": broken bonds identical on 1 and 2 processes");
   }
 } // namespace
 
@@ -108,7 +110,10 @@ main(int argc, char **argv)
     {
       perideal_tests::initlog();
       for (unsigned int s = 0; s < scenes.size(); ++s)
-        run(MPI_COMM_SELF, scenes[s].first, scenes[s].second + "_one", steps[s]);
+        run(MPI_COMM_SELF,
+            scenes[s].first,
+            scenes[s].second + "_one",
+            steps[s]);
     }
   for (unsigned int s = 0; s < scenes.size(); ++s)
     run(MPI_COMM_WORLD, scenes[s].first, scenes[s].second + "_two", steps[s]);

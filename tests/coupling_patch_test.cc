@@ -56,8 +56,8 @@ namespace
     // The zone starts on the coarse grid (2 dx) after the band and two
     // cells of finite elements alone.
     const double       delta = delta_factor * dx;
-    const unsigned int x0 =
-      2 * static_cast<unsigned int>(std::ceil(((m + 1) * delta_factor + 2) / 2));
+    const unsigned int x0    = 2 * static_cast<unsigned int>(
+                                  std::ceil(((m + 1) * delta_factor + 2) / 2));
     const unsigned int nx = 2 * x0 + 6;
     std::ostringstream text;
     const std::string  rate = shear ? "1e6*y; 0; 0" : "1e6*x; 0; 0";
@@ -79,7 +79,7 @@ namespace
          << "\nend\n";
     ParameterHandler prm;
     perideal_tests::parse_from_string(prm, text.str());
-    TimerOutput timer(MPI_COMM_WORLD,
+    TimerOutput     timer(MPI_COMM_WORLD,
                       std::cout,
                       TimerOutput::never,
                       TimerOutput::wall_times);
@@ -87,12 +87,12 @@ namespace
     sim.get_integrator().initialize(dt);
     sim.get_integrator().advance(0, dt);
 
-    auto       &pd    = *sim.pd_region();
-    auto       &fe    = *sim.fe_region();
-    const auto &model = pd.get_model();
-    const auto &nodes = model.get_nodes();
+    auto        &pd        = *sim.pd_region();
+    auto        &fe        = *sim.fe_region();
+    const auto  &model     = pd.get_model();
+    const auto  &nodes     = model.get_nodes();
     const double length[3] = {nx * dx, 14 * dx, 14 * dx};
-    auto interior = [&](const Point<3> &x) {
+    auto         interior  = [&](const Point<3> &x) {
       for (unsigned int d = 0; d < 3; ++d)
         if (x[d] < 2 * delta || x[d] > length[d] - 2 * delta)
           return false;
@@ -102,7 +102,8 @@ namespace
     // The stress of u = G X dt (linear elasticity, as both sides agree to
     // O(strain^2)).
     const double E = 69e9, nu = 0.33;
-    const double mu = E / (2 * (1 + nu)), lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
+    const double mu     = E / (2 * (1 + nu)),
+                 lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
     Tensor<2, 3> sigma;
     if (shear)
       sigma[0][1] = sigma[1][0] = mu * strain;
@@ -113,17 +114,17 @@ namespace
       }
     const double scale = dx * dx * sigma.norm();
 
-    Result r;
-    const auto &f = pd.nodal_force();
+    Result                    r;
+    const auto               &f = pd.nodal_force();
     std::vector<std::uint8_t> is_slaved(nodes.n_owned, 0);
     for (const unsigned int i : pd.slaved_nodes())
       is_slaved[i] = 1;
     for (unsigned int i = 0; i < nodes.n_owned; ++i)
       if (!is_slaved[i] && interior(nodes.reference_position[i]))
         {
-          const double fi = std::sqrt(f[3 * i] * f[3 * i] +
-                                      f[3 * i + 1] * f[3 * i + 1] +
-                                      f[3 * i + 2] * f[3 * i + 2]);
+          const double fi =
+            std::sqrt(f[3 * i] * f[3 * i] + f[3 * i + 1] * f[3 * i + 1] +
+                      f[3 * i + 2] * f[3 * i + 2]);
           if (fi > r.measured)
             {
               r.measured = fi;
@@ -155,20 +156,23 @@ namespace
       }
 
     // The prediction from each node's family.
-    const Coupling::Profile p = Coupling::parse_profile(profile, "profile");
-    const double            L = m * delta;
+    const Coupling::Profile p     = Coupling::parse_profile(profile, "profile");
+    const double            L     = m * delta;
     const auto             &bonds = model.get_bonds();
-    const double x_lo = x0 * dx, x_hi = (x0 + 6) * dx;
+    const double            x_lo = x0 * dx, x_hi = (x0 + 6) * dx;
     for (unsigned int i = 0; i < nodes.n_owned; ++i)
       {
         const Point<3> &X = nodes.reference_position[i];
         if (!interior(X))
           continue;
-        const double d = X[0] < x_lo ? x_lo - X[0] : X[0] > x_hi ? X[0] - x_hi : 0;
+        const double d = X[0] < x_lo ? x_lo - X[0] :
+                         X[0] > x_hi ? X[0] - x_hi :
+                                       0;
         if (d == 0 || d >= L)
           continue;
         // alpha = 1 - p(d / L), d = |x - face|: |alpha'''| = |p'''| / L^3.
-        const double a3 = Coupling::profile_derivative(p, d / L, 3) / (L * L * L);
+        const double a3 =
+          Coupling::profile_derivative(p, d / L, 3) / (L * L * L);
         Tensor<1, 3> sum;
         for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
           {
@@ -176,9 +180,9 @@ namespace
               nodes.reference_position[bonds.neighbor[b]] - X;
             sum += bonds.weight[b] * std::pow(xi[0], 3) * xi;
           }
-        const Tensor<1, 3> g =
-          (1. / 6.) * a3 * (sigma * (model.shape_tensor_inverse[i] * sum)) *
-          nodes.volume[i];
+        const Tensor<1, 3> g = (1. / 6.) * a3 *
+                               (sigma * (model.shape_tensor_inverse[i] * sum)) *
+                               nodes.volume[i];
         r.predicted = std::max(r.predicted, g.norm());
       }
     r.measured /= scale;
@@ -206,8 +210,8 @@ main(int argc, char **argv)
                       << results.back().predicted << " (largest at "
                       << results.back().where / dx << " dx)" << std::endl;
           }
-        const std::string what = std::string(shear ? "shear, " : "strain, ") +
-                                 profile;
+        const std::string what =
+          std::string(shear ? "shear, " : "strain, ") + profile;
         // The profile's first jump sets the rate: a C0 profile (alpha'
         // jumps at the ends) leaves a force of order delta/L, C1 (alpha'')
         // (delta/L)^2, C2 (the third derivative) (delta/L)^3.
@@ -217,8 +221,8 @@ main(int argc, char **argv)
                                                    8.;
         perideal_tests::check(ratio > rate / 1.5 && ratio < rate * 1.5,
                               what + ": falls like L^-" +
-                                std::to_string(static_cast<int>(
-                                  std::log2(rate))) +
+                                std::to_string(
+                                  static_cast<int>(std::log2(rate))) +
                                 " from 4 to 8 horizons (within 1.5 times)",
                               std::to_string(ratio));
         if (profile != "quintic")

@@ -43,15 +43,17 @@ main(int argc, char **argv)
       for (const auto &r : rows)
         if (r.at("probe") == p)
           {
-            x                = r.at("x");
-            const auto exact = perideal_tests::bar_series(x, r.at("time"), c, l);
+            x = r.at("x");
+            const auto exact =
+              perideal_tests::bar_series(x, r.at("time"), c, l);
             eu += std::pow(r.at("u_x") - exact.first, 2);
             ev += std::pow(r.at("v_x") - exact.second, 2);
             mu = std::max(mu, std::abs(exact.first));
             mv = std::max(mv, std::abs(exact.second));
             ++n;
           }
-      const double rms_u = std::sqrt(eu / n) / mu, rms_v = std::sqrt(ev / n) / mv;
+      const double rms_u = std::sqrt(eu / n) / mu,
+                   rms_v = std::sqrt(ev / n) / mv;
       std::cout << "probe at x = " << x << ": RMS error u_x " << 100 * rms_u
                 << "%, v_x " << 100 * rms_v << "% of max" << std::endl;
       perideal_tests::check(n == 161 && rms_u <= 0.03 && rms_v <= 0.03,
@@ -67,14 +69,14 @@ main(int argc, char **argv)
   std::ostringstream sink;
   TimerOutput        timer(sink, TimerOutput::never, TimerOutput::wall_times);
   App::Simulation    sim(prm, timer);
-  const double       dt = 5e-8;
+  const double       dt         = 5e-8;
   auto              &integrator = sim.get_integrator();
   integrator.initialize(dt);
   auto energy = [&](const unsigned int n) {
     const IO::StatisticsRow r = sim.statistics_row(n, n * dt, dt, 0);
     return r.kinetic_energy + r.strain_energy - r.external_work;
   };
-  const double e0 = energy(0);
+  const double e0    = energy(0);
   double       worst = 0, last = 0;
   for (unsigned int n = 1; n <= 20000; ++n)
     {
@@ -87,5 +89,6 @@ main(int argc, char **argv)
     }
   std::cout << "total energy over 20000 steps: largest relative change "
             << worst << ", at the end " << last << std::endl;
-  perideal_tests::check(worst <= 1e-3, "total energy within 0.1% over 20000 steps");
+  perideal_tests::check(worst <= 1e-3,
+                        "total energy within 0.1% over 20000 steps");
 }

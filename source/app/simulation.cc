@@ -55,8 +55,9 @@ namespace perideal
         {
           // The finite elements first: the slaved nodes live where their
           // cells do, and the integrator updates the source first.
-          overlap = std::make_unique<Coupling::OverlapCoupling>(prm, timer, comm);
-          fe      = std::make_unique<FEM::FiniteElementRegion>(
+          overlap =
+            std::make_unique<Coupling::OverlapCoupling>(prm, timer, comm);
+          fe = std::make_unique<FEM::FiniteElementRegion>(
             prm, timer, comm, &overlap->fe_subdomain());
           pd = std::make_unique<PD::PeridynamicRegion>(
             prm, timer, comm, &overlap->pd_subdomain(*fe));
@@ -70,9 +71,9 @@ namespace perideal
 
       // Probes in input order, from the region that has each.
       std::vector<unsigned int> next(regions.size(), 0);
-      const unsigned int        n_probes =
-        overlap ? overlap->probe_in_pd().size() :
-                  regions[0]->probe_samples().size();
+      const unsigned int        n_probes = overlap ?
+                                             overlap->probe_in_pd().size() :
+                                             regions[0]->probe_samples().size();
       for (unsigned int p = 0; p < n_probes; ++p)
         {
           const unsigned int r = overlap && overlap->probe_in_pd()[p] ? 1 : 0;
@@ -90,10 +91,11 @@ namespace perideal
       const auto &pd_bcs = pd->prescribed_motion();
       for (unsigned int c = 0; c < fe_bcs.size(); ++c)
         {
-          const unsigned long n = dealii::Utilities::MPI::sum(
-            static_cast<unsigned long>(fe_bcs[c].index.size() +
-                                       pd_bcs[c].index.size()),
-            comm);
+          const unsigned long n =
+            dealii::Utilities::MPI::sum(static_cast<unsigned long>(
+                                          fe_bcs[c].index.size() +
+                                          pd_bcs[c].index.size()),
+                                        comm);
           if (n == 0)
             {
               Geometry::BoundaryConditionParameters boundary;
@@ -192,7 +194,7 @@ namespace perideal
     {
       if (!output_open)
         return;
-      dealii::TimerOutput::Scope                scope(timer, "output");
+      dealii::TimerOutput::Scope scope(timer, "output");
       std::vector<std::vector<TimeIntegration::ProbeSample>> by_region;
       for (const auto *region : regions)
         by_region.push_back(region->probe_samples());

@@ -63,10 +63,12 @@ namespace perideal
       overlap_horizons = Base::parse_doubles(prm.get("Overlap width"),
                                              "Coupling/Overlap width",
                                              1)[0];
-      profile = parse_profile(prm.get("Blending profile"),
-                              "Coupling/Blending profile");
-      const std::vector<double> n = Base::parse_doubles(
-        prm.get("FE subdivisions"), "Coupling/FE subdivisions", 3);
+      profile =
+        parse_profile(prm.get("Blending profile"), "Coupling/Blending profile");
+      const std::vector<double> n =
+        Base::parse_doubles(prm.get("FE subdivisions"),
+                            "Coupling/FE subdivisions",
+                            3);
       fe_subdivisions.clear();
       for (const double x : n)
         {
@@ -107,8 +109,8 @@ namespace perideal
                 {
                   std::ostringstream msg;
                   msg << "the box " << Base::to_string({zone})
-                      << " lies outside the body, whose extent along axis "
-                      << d << " is [" << body.lower_bound(d) << ", "
+                      << " lies outside the body, whose extent along axis " << d
+                      << " is [" << body.lower_bound(d) << ", "
                       << body.upper_bound(d) << "] m";
                   throw InputError("Coupling/PD zone", msg.str());
                 }
@@ -131,14 +133,13 @@ namespace perideal
                 const bool lower = face == lo;
                 if (std::abs(face - (lower ? body_lo : body_hi)) < tol)
                   continue;
-                has_inner_face = true;
-                const double room =
-                  lower ? face - body_lo : body_hi - face;
+                has_inner_face    = true;
+                const double room = lower ? face - body_lo : body_hi - face;
                 if (room < band - tol)
                   {
                     std::ostringstream msg;
-                    msg << "the face at " << "xyz"[d] << " = " << face
-                        << " m leaves " << room
+                    msg << "the face at "
+                        << "xyz"[d] << " = " << face << " m leaves " << room
                         << " m of body for the overlap and the ghost layer, "
                            "which need "
                         << band << " m ((Overlap width + 1) horizons)";
@@ -148,9 +149,10 @@ namespace perideal
                 if (std::abs(k - std::round(k)) > 1e-3)
                   {
                     std::ostringstream msg;
-                    msg << "the PD zone face at " << "xyz"[d] << " = "
-                        << face << " m is not on the coarse grid (cells of "
-                        << h << " m from " << body_lo
+                    msg << "the PD zone face at "
+                        << "xyz"[d] << " = " << face
+                        << " m is not on the coarse grid (cells of " << h
+                        << " m from " << body_lo
                         << " m); choose the zone or the subdivisions so "
                            "that it is";
                     throw InputError("Coupling/FE subdivisions", msg.str());

@@ -38,18 +38,17 @@ namespace perideal
       density = material.density;
 
       // The lattice spacing of the scene's box, as the nodes will have it.
-      const dealii::BoundingBox<3> body = scene.get_box();
+      const dealii::BoundingBox<3> body   = scene.get_box();
       double                       volume = 1;
       for (unsigned int d = 0; d < 3; ++d)
-        volume *= body.side_length(d) /
-                  (scene.get_subdivisions()[d]
-                   << scene.get_global_refinements());
+        volume *= body.side_length(d) / (scene.get_subdivisions()[d]
+                                         << scene.get_global_refinements());
       horizon = pd_parameters.horizon_for_spacing(std::cbrt(volume));
       parameters.parse_parameters(prm, scene, horizon);
-      weight = std::make_unique<BlendingWeight>(parameters.pd_zone,
-                                                parameters.overlap_horizons *
-                                                  horizon,
-                                                parameters.profile);
+      weight =
+        std::make_unique<BlendingWeight>(parameters.pd_zone,
+                                         parameters.overlap_horizons * horizon,
+                                         parameters.profile);
 
       const BlendingWeight &alpha = *weight;
       fe_part.subdivisions        = parameters.fe_subdivisions;
@@ -57,10 +56,9 @@ namespace perideal
       fe_part.distance_to_removed = [&alpha](const dealii::Point<3> &x) {
         return alpha.distance_to_zone(x);
       };
-      fe_part.n_refinements = parameters.fe_refinements;
-      fe_part.refinement_distance =
-        (parameters.overlap_horizons + 2) * horizon;
-      fe_part.weight = [&alpha](const dealii::Point<3> &x) {
+      fe_part.n_refinements       = parameters.fe_refinements;
+      fe_part.refinement_distance = (parameters.overlap_horizons + 2) * horizon;
+      fe_part.weight              = [&alpha](const dealii::Point<3> &x) {
         return 1. - alpha.value(x);
       };
       for (const dealii::Point<3> &p : Geometry::parse_probe_points(prm))
@@ -95,8 +93,7 @@ namespace perideal
           h[d] = body.side_length(d) / n[d];
         }
       const dealii::Point<3> lo = body.get_boundary_points().first;
-      std::vector<int>       grid(static_cast<std::size_t>(n[0]) * n[1] * n[2],
-                            -1);
+      std::vector<int> grid(static_cast<std::size_t>(n[0]) * n[1] * n[2], -1);
       for (const auto &cell : lattice.active_cell_iterators())
         {
           const unsigned int     c = cell->active_cell_index();
@@ -109,18 +106,20 @@ namespace perideal
           pd_part.slaved[c]   = d > 0;
           std::size_t k       = 0;
           for (unsigned int e = 0; e < 3; ++e)
-            k = k * n[e] + static_cast<std::size_t>(
-                             std::floor((x[e] - lo[e]) / h[e]));
+            k = k * n[e] +
+                static_cast<std::size_t>(std::floor((x[e] - lo[e]) / h[e]));
           grid[k] = c;
         }
 
       // Claim the slaved nodes inside the locally owned cells; a node on a
       // face between two processes' cells goes to the lower rank.
-      const unsigned int rank    = dealii::Utilities::MPI::this_mpi_process(comm);
-      const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      const unsigned int n_ranks =
+        dealii::Utilities::MPI::n_mpi_processes(comm);
       std::vector<unsigned int> claim(n_cells, n_ranks);
       fe_cell_of.assign(n_cells, {-1, -1});
-      for (const auto &cell : fe_region.get_triangulation().active_cell_iterators())
+      for (const auto &cell :
+           fe_region.get_triangulation().active_cell_iterators())
         if (cell->is_locally_owned())
           {
             const dealii::BoundingBox<3> box = cell->bounding_box();
@@ -128,14 +127,14 @@ namespace perideal
             for (unsigned int e = 0; e < 3; ++e)
               {
                 const double eps = 1e-9;
-                first[e]         = std::max(
-                  0,
-                  static_cast<int>(std::ceil(
-                    (box.lower_bound(e) - lo[e]) / h[e] - 0.5 - eps)));
-                last[e] = std::min(
-                  static_cast<int>(n[e]) - 1,
-                  static_cast<int>(std::floor(
-                    (box.upper_bound(e) - lo[e]) / h[e] - 0.5 + eps)));
+                first[e] =
+                  std::max(0,
+                           static_cast<int>(std::ceil(
+                             (box.lower_bound(e) - lo[e]) / h[e] - 0.5 - eps)));
+                last[e] =
+                  std::min(static_cast<int>(n[e]) - 1,
+                           static_cast<int>(std::floor(
+                             (box.upper_bound(e) - lo[e]) / h[e] - 0.5 + eps)));
               }
             for (int i = first[0]; i <= last[0]; ++i)
               for (int j = first[1]; j <= last[1]; ++j)
@@ -170,12 +169,12 @@ namespace perideal
     OverlapCoupling::connect(PD::PeridynamicRegion    &pd_region,
                              FEM::FiniteElementRegion &fe_region)
     {
-      pd = &pd_region;
-      fe = &fe_region;
-      const dealii::DoFHandler<3> &dof_handler = fe->get_dof_handler();
-      const dealii::FiniteElement<3> &element  = dof_handler.get_fe();
-      const auto    &partitioner = fe->get_displacement().get_partitioner();
-      const PD::NodeSet &nodes   = pd->get_model().get_nodes();
+      pd                                          = &pd_region;
+      fe                                          = &fe_region;
+      const dealii::DoFHandler<3>    &dof_handler = fe->get_dof_handler();
+      const dealii::FiniteElement<3> &element     = dof_handler.get_fe();
+      const auto        &partitioner = fe->get_displacement().get_partitioner();
+      const PD::NodeSet &nodes       = pd->get_model().get_nodes();
 
       slaved      = pd->slaved_nodes();
       n_cell_dofs = element.n_dofs_per_cell();
@@ -192,8 +191,8 @@ namespace perideal
       dealii::Vector<double>                       cell_mass(n_cell_dofs);
       for (unsigned int s = 0; s < slaved.size(); ++s)
         {
-          const unsigned int i    = slaved[s];
-          const auto         c    = nodes.global_id[i];
+          const unsigned int i      = slaved[s];
+          const auto         c      = nodes.global_id[i];
           const auto [level, index] = fe_cell_of[c];
           AssertThrow(level >= 0,
                       dealii::ExcMessage("a slaved node is owned by a "
@@ -205,7 +204,8 @@ namespace perideal
             fe->get_mapping().transform_real_to_unit_cell(
               cell, nodes.reference_position[i]);
           cell->get_dof_indices(dofs);
-          const double m = pd->get_model().weight[i] * density * nodes.volume[i];
+          const double m =
+            pd->get_model().weight[i] * density * nodes.volume[i];
           for (unsigned int k = 0; k < n_cell_dofs; ++k)
             {
               const unsigned int e = s * n_cell_dofs + k;
@@ -242,7 +242,7 @@ namespace perideal
       for (unsigned int s = 0; s < slaved.size(); ++s)
         {
           double             us[3] = {0, 0, 0}, vs[3] = {0, 0, 0};
-          const unsigned int e0    = s * n_cell_dofs;
+          const unsigned int e0 = s * n_cell_dofs;
           for (unsigned int k = 0; k < n_cell_dofs; ++k)
             {
               const double N = shape_value[e0 + k];
@@ -263,19 +263,18 @@ namespace perideal
     OverlapCoupling::transfer_forces()
     {
       dealii::TimerOutput::Scope scope(timer, "coupling: force transfer");
-      FEM::VectorType           &force = fe->get_force();
-      const std::vector<double> &f     = pd->nodal_force();
-      const auto &constraints          = fe->get_constraints();
-      dealii::Vector<double>                       cell_f(n_cell_dofs);
+      FEM::VectorType           &force       = fe->get_force();
+      const std::vector<double> &f           = pd->nodal_force();
+      const auto                &constraints = fe->get_constraints();
+      dealii::Vector<double>     cell_f(n_cell_dofs);
       std::vector<dealii::types::global_dof_index> dofs(n_cell_dofs);
       for (unsigned int s = 0; s < slaved.size(); ++s)
         {
           const unsigned int e0 = s * n_cell_dofs;
           for (unsigned int k = 0; k < n_cell_dofs; ++k)
             {
-              cell_f[k] =
-                shape_value[e0 + k] * f[3 * slaved[s] + component[k]];
-              dofs[k] = global_dof[e0 + k];
+              cell_f[k] = shape_value[e0 + k] * f[3 * slaved[s] + component[k]];
+              dofs[k]   = global_dof[e0 + k];
             }
           constraints.distribute_local_to_global(cell_f, dofs, force);
         }
@@ -287,9 +286,10 @@ namespace perideal
     std::string
     OverlapCoupling::size_summary() const
     {
-      std::ostringstream out;
-      const unsigned long n_slaved = dealii::Utilities::MPI::sum(
-        static_cast<unsigned long>(slaved.size()), comm);
+      std::ostringstream  out;
+      const unsigned long n_slaved =
+        dealii::Utilities::MPI::sum(static_cast<unsigned long>(slaved.size()),
+                                    comm);
       out << "  coupling               energy-based blending, "
           << parameters.overlap_horizons << " horizons of overlap ("
           << weight->get_width() << " m), "

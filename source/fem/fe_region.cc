@@ -513,8 +513,9 @@ namespace perideal
           << (parameters.law == FEParameters::Law::linear_elastic ?
                 "linear elastic" :
                 "St Venant-Kirchhoff")
-          << (material.model != "elastic" ? " (plasticity in the PD zone only)" :
-                                            "")
+          << (material.model != "elastic" ?
+                " (plasticity in the PD zone only)" :
+                "")
           << ", E = " << material.youngs_modulus
           << " Pa, nu = " << material.poissons_ratio
           << ", rho = " << material.density << " kg/m^3\n"
@@ -556,8 +557,12 @@ namespace perideal
       const ElasticLaw    linear(FEParameters::Law::linear_elastic,
                               material.lame_lambda(),
                               material.shear_modulus());
-      const InternalForce stiffness(
-        mapping, dof_handler, constraints, linear, InternalForce::Damping(), weight);
+      const InternalForce stiffness(mapping,
+                                    dof_handler,
+                                    constraints,
+                                    linear,
+                                    InternalForce::Damping(),
+                                    weight);
       VectorType          x(displacement), Kx(displacement);
       const unsigned int  n_owned = x.locally_owned_size();
       for (unsigned int l = 0; l < n_owned; ++l)

@@ -1,8 +1,12 @@
 #include <perideal/fem/internal_force.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/parallel.h>
+#include <deal.II/base/partitioner.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/vector.h>
 
 #include <cmath>
 
@@ -82,24 +86,69 @@ namespace perideal
       , law(law)
       , damping(damping)
     {
-      if (!weight)
-        return;
-      const dealii::QGauss<3> quadrature(dof_handler.get_fe().degree + 1);
+      const dealii::FiniteElement<3> &fe = dof_handler.get_fe();
+      // Gauss rule of degree+1 points: exact for the linear stiffness of
+      // an affine cell, and the usual full integration otherwise.
+      const dealii::QGauss<3> quadrature(fe.degree + 1);
       dealii::FEValues<3>     fe_values(mapping,
-                                    dof_handler.get_fe(),
+                                    fe,
                                     quadrature,
-                                    dealii::update_quadrature_points);
-      const unsigned int      n_q = quadrature.size();
-      quadrature_weight.assign(
-        dof_handler.get_triangulation().n_active_cells() * n_q, 1.);
+                                    dealii::update_gradients |
+                                      dealii::update_JxW_values |
+                                      dealii::update_quadrature_points);
+      n_dofs = fe.n_dofs_per_cell();
+      n_base = fe.base_element(0).n_dofs_per_cell();
+      n_q    = quadrature.size();
+      component.resize(n_dofs);
+      base.resize(n_dofs);
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        {
+          component[i] = fe.system_to_component_index(i).first;
+          base[i]      = fe.system_to_component_index(i).second;
+        }
+
+      // A vector with the layout of the state, for the local indices.
+      const dealii::IndexSet owned = dof_handler.locally_owned_dofs();
+      dealii::IndexSet       relevant;
+      dealii::DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
+      const dealii::Utilities::MPI::Partitioner partitioner(
+        owned, relevant, dof_handler.get_communicator());
+
+      std::vector<dealii::types::global_dof_index> dofs(n_dofs);
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {
             fe_values.reinit(cell);
+            cell->get_dof_indices(dofs);
+            bool any_constrained = false;
+            for (unsigned int i = 0; i < n_dofs; ++i)
+              {
+                global_dof.push_back(dofs[i]);
+                local_dof.push_back(partitioner.global_to_local(dofs[i]));
+                any_constrained =
+                  any_constrained || constraints.is_constrained(dofs[i]);
+              }
+            constrained.push_back(any_constrained);
+            // The gradient of scalar base function a: that of the cell dof
+            // of component 0 with base index a.
             for (unsigned int q = 0; q < n_q; ++q)
-              quadrature_weight[cell->active_cell_index() * n_q + q] =
-                weight(fe_values.quadrature_point(q));
+              {
+                for (unsigned int a = 0; a < n_base; ++a)
+                  {
+                    const Tensor<1, 3> g =
+                      fe_values.shape_grad(fe.component_to_system_index(0, a),
+                                           q);
+                    for (unsigned int d = 0; d < 3; ++d)
+                      gradient.push_back(g[d]);
+                  }
+                const double w =
+                  weight ? weight(fe_values.quadrature_point(q)) : 1.;
+                weighted_jxw.push_back(fe_values.JxW(q) * w);
+              }
+            length.push_back(cell->minimum_vertex_distance() / fe.degree);
+            ++n_cells;
           }
+      cell_force.resize(static_cast<std::size_t>(n_cells) * n_dofs);
     }
 
 
@@ -109,65 +158,47 @@ namespace perideal
                            const VectorType &v,
                            VectorType       &f) const
     {
-      const dealii::FiniteElement<3> &fe = dof_handler.get_fe();
-      // Gauss rule of degree+1 points: exact for the linear stiffness of
-      // an affine cell, and the usual full integration otherwise.
-      const dealii::QGauss<3> quadrature(fe.degree + 1);
-      dealii::FEValues<3>     fe_values(mapping,
-                                    fe,
-                                    quadrature,
-                                    dealii::update_gradients |
-                                      dealii::update_JxW_values);
-      const unsigned int      n_dofs = fe.n_dofs_per_cell();
-      const unsigned int      n_q    = quadrature.size();
-      std::vector<dealii::types::global_dof_index> dofs(n_dofs);
-      dealii::Vector<double>    cell_u(n_dofs), cell_v(n_dofs), cell_f(n_dofs);
-      std::vector<Tensor<2, 3>> H(n_q), G(n_q);
-      std::vector<unsigned int> component(n_dofs);
-      for (unsigned int i = 0; i < n_dofs; ++i)
-        component[i] = fe.system_to_component_index(i).first;
       const bool damped = damping.active();
-
-      f = 0;
-      for (const auto &cell : dof_handler.active_cell_iterators())
-        if (cell->is_locally_owned())
+      auto       cells = [&](const unsigned int begin, const unsigned int end) {
+        std::vector<double> cu(n_dofs), cv(n_dofs);
+        for (unsigned int c = begin; c < end; ++c)
           {
-            fe_values.reinit(cell);
-            cell->get_dof_indices(dofs);
+            const unsigned int *dof = &local_dof[c * n_dofs];
             for (unsigned int i = 0; i < n_dofs; ++i)
-              cell_u[i] = u(dofs[i]);
+              cu[i] = u.local_element(dof[i]);
             if (damped)
               for (unsigned int i = 0; i < n_dofs; ++i)
-                cell_v[i] = v(dofs[i]);
-            // The element is primitive: shape_grad(i, q) is the gradient of
-            // the one non-zero component of phi_i.
+                cv[i] = v.local_element(dof[i]);
+            double *cf = &cell_force[static_cast<std::size_t>(c) * n_dofs];
+            for (unsigned int i = 0; i < n_dofs; ++i)
+              cf[i] = 0;
             for (unsigned int q = 0; q < n_q; ++q)
               {
-                H[q] = 0;
-                G[q] = 0;
+                const double *g =
+                  &gradient[(static_cast<std::size_t>(c) * n_q + q) * n_base *
+                            3];
+                // H = grad u, G = grad v at the point (the element is
+                // primitive: dof i moves component[i] with base[i]).
+                Tensor<2, 3> H, G;
                 for (unsigned int i = 0; i < n_dofs; ++i)
                   {
-                    const Tensor<1, 3> &g = fe_values.shape_grad(i, q);
+                    const double *ga = g + 3 * base[i];
                     for (unsigned int d = 0; d < 3; ++d)
-                      H[q][component[i]][d] += cell_u[i] * g[d];
+                      H[component[i]][d] += cu[i] * ga[d];
                     if (damped)
                       for (unsigned int d = 0; d < 3; ++d)
-                        G[q][component[i]][d] += cell_v[i] * g[d];
+                        G[component[i]][d] += cv[i] * ga[d];
                   }
-              }
-            const double h = cell->minimum_vertex_distance() / fe.degree;
-            cell_f         = 0;
-            for (unsigned int q = 0; q < n_q; ++q)
-              {
-                Tensor<2, 3> P = law.first_piola(H[q]);
+                Tensor<2, 3> P = law.first_piola(H);
                 if (damped)
                   {
-                    const SymmetricTensor<2, 3> D = dealii::symmetrize(G[q]);
+                    const SymmetricTensor<2, 3> D = dealii::symmetrize(G);
                     P +=
                       Tensor<2, 3>(damping.stiffness * law.elastic_stress(D));
                     const double trD = dealii::trace(D);
                     if (trD < 0)
                       {
+                        const double h = length[c];
                         const double q_visc =
                           damping.density * h *
                           (damping.linear * damping.wave_speed * (-trD) +
@@ -176,17 +207,40 @@ namespace perideal
                           P[d][d] += q_visc;
                       }
                   }
-                const double JxW =
-                  quadrature_weight.empty() ?
-                    fe_values.JxW(q) :
-                    fe_values.JxW(q) *
-                      quadrature_weight[cell->active_cell_index() * n_q + q];
+                const double JxW = weighted_jxw[c * n_q + q];
                 for (unsigned int i = 0; i < n_dofs; ++i)
-                  cell_f[i] -=
-                    (P[component[i]] * fe_values.shape_grad(i, q)) * JxW;
+                  {
+                    const double *ga = g + 3 * base[i];
+                    const auto   &Pc = P[component[i]];
+                    cf[i] -=
+                      (Pc[0] * ga[0] + Pc[1] * ga[1] + Pc[2] * ga[2]) * JxW;
+                  }
               }
-            constraints.distribute_local_to_global(cell_f, dofs, f);
           }
+      };
+      dealii::parallel::apply_to_subranges(0u, n_cells, cells, 64);
+
+      // Scatter: cells without hanging nodes add directly, the others are
+      // condensed by the constraints.
+      f = 0;
+      dealii::Vector<double>                       cf(n_dofs);
+      std::vector<dealii::types::global_dof_index> dofs(n_dofs);
+      for (unsigned int c = 0; c < n_cells; ++c)
+        {
+          const double *in = &cell_force[static_cast<std::size_t>(c) * n_dofs];
+          if (!constrained[c])
+            for (unsigned int i = 0; i < n_dofs; ++i)
+              f.local_element(local_dof[c * n_dofs + i]) += in[i];
+          else
+            {
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  cf[i]   = in[i];
+                  dofs[i] = global_dof[c * n_dofs + i];
+                }
+              constraints.distribute_local_to_global(cf, dofs, f);
+            }
+        }
       f.compress(dealii::VectorOperation::add);
     }
 
@@ -195,30 +249,30 @@ namespace perideal
     double
     InternalForce::strain_energy(const VectorType &u) const
     {
-      const dealii::FiniteElement<3>          &fe = dof_handler.get_fe();
-      const dealii::QGauss<3>                  quadrature(fe.degree + 1);
-      dealii::FEValues<3>                      fe_values(mapping,
-                                    fe,
-                                    quadrature,
-                                    dealii::update_gradients |
-                                      dealii::update_JxW_values);
-      std::vector<Tensor<2, 3>>                grad(quadrature.size());
-      const dealii::FEValuesExtractors::Vector displacement(0);
-      double                                   energy = 0;
-      for (const auto &cell : dof_handler.active_cell_iterators())
-        if (cell->is_locally_owned())
+      // The gradients of compute(), the energy density at each point.
+      auto cells = [&](const unsigned int begin, const unsigned int end) {
+        std::vector<double> cu(n_dofs);
+        double              energy = 0;
+        for (unsigned int c = begin; c < end; ++c)
           {
-            fe_values.reinit(cell);
-            fe_values[displacement].get_function_gradients(u, grad);
-            for (unsigned int q = 0; q < quadrature.size(); ++q)
-              energy +=
-                law.energy_density(grad[q]) * fe_values.JxW(q) *
-                (quadrature_weight.empty() ?
-                   1. :
-                   quadrature_weight[cell->active_cell_index() *
-                                       quadrature.size() +
-                                     q]);
+            for (unsigned int i = 0; i < n_dofs; ++i)
+              cu[i] = u.local_element(local_dof[c * n_dofs + i]);
+            for (unsigned int q = 0; q < n_q; ++q)
+              {
+                const double *g =
+                  &gradient[(static_cast<std::size_t>(c) * n_q + q) * n_base *
+                            3];
+                Tensor<2, 3> H;
+                for (unsigned int i = 0; i < n_dofs; ++i)
+                  for (unsigned int d = 0; d < 3; ++d)
+                    H[component[i]][d] += cu[i] * g[3 * base[i] + d];
+                energy += law.energy_density(H) * weighted_jxw[c * n_q + q];
+              }
           }
+        return energy;
+      };
+      const double energy = dealii::parallel::accumulate_from_subranges<double>(
+        cells, 0u, n_cells, 64);
       return dealii::Utilities::MPI::sum(energy,
                                          dof_handler.get_communicator());
     }

@@ -26,15 +26,13 @@ namespace perideal
         fe.degree == 1 ?
               dealii::Quadrature<3>(dealii::QGauss<3>(2)) :
               dealii::Quadrature<3>(dealii::QGaussLobatto<3>(fe.degree + 1));
-      dealii::FEValues<3> fe_values(mapping,
-                                    fe,
-                                    quadrature,
-                                    dealii::update_values |
-                                      dealii::update_JxW_values |
-                                      (weight ?
-                                         dealii::update_quadrature_points :
-                                         dealii::update_default));
-      const unsigned int  n_dofs = fe.n_dofs_per_cell();
+      dealii::FEValues<3> fe_values(
+        mapping,
+        fe,
+        quadrature,
+        dealii::update_values | dealii::update_JxW_values |
+          (weight ? dealii::update_quadrature_points : dealii::update_default));
+      const unsigned int n_dofs = fe.n_dofs_per_cell();
       std::vector<dealii::types::global_dof_index> dofs(n_dofs);
       dealii::Vector<double>                       cell_mass(n_dofs);
 

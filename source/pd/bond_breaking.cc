@@ -134,9 +134,11 @@ namespace perideal
                   if (is_protected[i] || is_protected[j])
                     {
                       bonds.intact[b] = 1;
+                      // Where: the protected end (in the overlap or the
+                      // ghost layer).
                       if (n_local++ == 0)
                         for (unsigned int d = 0; d < 3; ++d)
-                          first[d] = 0.5 * (X[i][d] + X[j][d]);
+                          first[d] = is_protected[i] ? X[i][d] : X[j][d];
                     }
                   else
                     other_break = true;
@@ -144,8 +146,9 @@ namespace perideal
             lost_bond[i] = other_break;
           }
       // Directed counts: each bond is tested from both ends.
-      const unsigned long n_directed = dealii::Utilities::MPI::sum(n_local, comm);
-      n_critical_protected           = (n_directed + 1) / 2;
+      const unsigned long n_directed =
+        dealii::Utilities::MPI::sum(n_local, comm);
+      n_critical_protected = (n_directed + 1) / 2;
       if (n_directed == 0)
         return;
       // The position reported is that of the lowest rank with one.

@@ -278,7 +278,7 @@ namespace perideal
             const double        yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
             const double        ai  = blended ? alpha[i] : 1.;
             const Tensor<2, 3> &Bi  = B[i];
-            const double b00 = ai * Bi[0][0], b01 = ai * Bi[0][1],
+            const double        b00 = ai * Bi[0][0], b01 = ai * Bi[0][1],
                          b02 = ai * Bi[0][2], b10 = ai * Bi[1][0],
                          b11 = ai * Bi[1][1], b12 = ai * Bi[1][2],
                          b20 = ai * Bi[2][0], b21 = ai * Bi[2][1],
@@ -294,15 +294,15 @@ namespace perideal
                 const double Y0 = y[j][0] - yi0, Y1 = y[j][1] - yi1,
                              Y2 = y[j][2] - yi2;
                 const double gy = (ai + aj) * g;
-                f0 += w * ((b00 + aj * Bj[0][0]) * e0 +
-                           (b01 + aj * Bj[0][1]) * e1 +
-                           (b02 + aj * Bj[0][2]) * e2 + gy * Y0);
-                f1 += w * ((b10 + aj * Bj[1][0]) * e0 +
-                           (b11 + aj * Bj[1][1]) * e1 +
-                           (b12 + aj * Bj[1][2]) * e2 + gy * Y1);
-                f2 += w * ((b20 + aj * Bj[2][0]) * e0 +
-                           (b21 + aj * Bj[2][1]) * e1 +
-                           (b22 + aj * Bj[2][2]) * e2 + gy * Y2);
+                f0 +=
+                  w * ((b00 + aj * Bj[0][0]) * e0 + (b01 + aj * Bj[0][1]) * e1 +
+                       (b02 + aj * Bj[0][2]) * e2 + gy * Y0);
+                f1 +=
+                  w * ((b10 + aj * Bj[1][0]) * e0 + (b11 + aj * Bj[1][1]) * e1 +
+                       (b12 + aj * Bj[1][2]) * e2 + gy * Y1);
+                f2 +=
+                  w * ((b20 + aj * Bj[2][0]) * e0 + (b21 + aj * Bj[2][1]) * e1 +
+                       (b22 + aj * Bj[2][2]) * e2 + gy * Y2);
               }
             force_density[i][0] = f0;
             force_density[i][1] = f1;

@@ -16,7 +16,7 @@ namespace perideal
       std::map<unsigned int, std::vector<unsigned int>> requests;
       for (unsigned int l = nodes.n_owned; l < nodes.n_local(); ++l)
         {
-          const unsigned int p = nodes.position(l);
+          const unsigned int p     = nodes.position(l);
           const unsigned int owner = nodes.owner[p];
           requests[owner].push_back(p);
           receive_nodes[owner].push_back(l);

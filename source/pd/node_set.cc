@@ -34,8 +34,8 @@ namespace perideal
 
 
     NodeSet
-    create_nodes(const dealii::Triangulation<3> &tria,
-                 const bool                      reverse_order,
+    create_nodes(const dealii::Triangulation<3>  &tria,
+                 const bool                       reverse_order,
                  const std::vector<std::uint8_t> &keep)
     {
       // Cell index of each node (all cells, or the kept ones).
@@ -54,7 +54,7 @@ namespace perideal
       dealii::Point<3> lo(std::numeric_limits<double>::max(),
                           std::numeric_limits<double>::max(),
                           std::numeric_limits<double>::max());
-      double min_volume = std::numeric_limits<double>::max();
+      double           min_volume = std::numeric_limits<double>::max();
       for (const auto &cell : tria.active_cell_iterators())
         {
           const unsigned int c = node_of[cell->active_cell_index()];

@@ -66,8 +66,8 @@ namespace perideal
       // it; checks below therefore give the same verdict everywhere.
       dealii::Triangulation<3> tria;
       scene.create_triangulation(tria);
-      NodeSet          all = coupled ? create_nodes(tria, false, subdomain->contains) :
-                                       create_nodes(tria);
+      NodeSet all = coupled ? create_nodes(tria, false, subdomain->contains) :
+                              create_nodes(tria);
       std::vector<int> imposed_owner;
       if (coupled)
         {
@@ -79,7 +79,7 @@ namespace perideal
               const auto c     = all.global_id[p];
               imposed_owner[p] = subdomain->owner[c];
               all.zone[p]      = static_cast<std::uint8_t>(
-                !subdomain->slaved[c]      ? Geometry::Zone::pd :
+                !subdomain->slaved[c]    ? Geometry::Zone::pd :
                      subdomain->weight[c] > 0 ? Geometry::Zone::overlap :
                                                 Geometry::Zone::fe);
             }
@@ -141,7 +141,7 @@ namespace perideal
               prescribed.push_back(std::move(components));
               continue;
             }
-          bool any            = false;
+          bool any = false;
           for (unsigned int i = 0; i < node_set.n_owned; ++i)
             if (bc.region.contains(node_set.reference_position[i]) &&
                 (!coupled || !slaved[i]))
@@ -163,8 +163,8 @@ namespace perideal
       prescribed_component =
         TimeIntegration::prescribed_mask(prescribed, 3 * node_set.n_owned);
 
-      for (const Point<3> &p : coupled ? subdomain->probes :
-                                         Geometry::parse_probe_points(prm))
+      for (const Point<3> &p :
+           coupled ? subdomain->probes : Geometry::parse_probe_points(prm))
         {
           // The nearest owned node here, then the nearest of all (ties to
           // the smaller global identity); only its owner keeps the index.
@@ -396,7 +396,7 @@ namespace perideal
             std::cout << "Warning: at t = " << time_of_configuration
                       << " s a bond with an end in the overlap or the ghost "
                          "layer reached the failure criterion ("
-                      << failure.criteria_description() << ") near ("
+                      << failure.criteria_description() << ") at the node at ("
                       << breaking.critical_protected_bond_position()
                       << "); such bonds do not break: the PD zone is too "
                          "small for this scene."
@@ -477,7 +477,7 @@ namespace perideal
       statistics.broken_bonds = breaking.n_broken_bonds();
       statistics.damaged_nodes =
         dealii::Utilities::MPI::sum(damaged_nodes, comm);
-      statistics.fragments = fragments.n_fragments;
+      statistics.fragments              = fragments.n_fragments;
       statistics.overlap_critical_bonds = breaking.n_critical_protected_bonds();
       return statistics;
     }

@@ -100,18 +100,18 @@ namespace perideal
       void
       check_boundary_conditions(dealii::ParameterHandler &prm) const;
 
-      MPI_Comm                                     comm;
-      dealii::TimerOutput                         &timer;
-      std::string                                  model_name;
+      MPI_Comm             comm;
+      dealii::TimerOutput &timer;
+      std::string          model_name;
       /** Before the regions: they hold its weight function. */
-      std::unique_ptr<Coupling::OverlapCoupling>   overlap;
-      std::unique_ptr<PD::PeridynamicRegion>       pd;
-      std::unique_ptr<FEM::FiniteElementRegion>    fe;
-      std::vector<TimeIntegration::Region *>       regions;
+      std::unique_ptr<Coupling::OverlapCoupling> overlap;
+      std::unique_ptr<PD::PeridynamicRegion>     pd;
+      std::unique_ptr<FEM::FiniteElementRegion>  fe;
+      std::vector<TimeIntegration::Region *>     regions;
       /** Per probe point: the region (index in regions) that samples it
        * and its index there. */
       std::vector<std::pair<unsigned int, unsigned int>> probe_source;
-      std::unique_ptr<TimeIntegration::Integrator> integrator;
+      std::unique_ptr<TimeIntegration::Integrator>       integrator;
 
       bool                                          output_open = false;
       IO::ProbeTable                                probes;

@@ -39,7 +39,7 @@ namespace perideal
       /** Boxes where only peridynamics acts (alpha = 1). */
       std::vector<dealii::BoundingBox<3>> pd_zone;
       /** Width of the overlap in horizons. */
-      double overlap_horizons = 2;
+      double  overlap_horizons = 4;
       Profile profile          = Profile::quintic;
       /** Coarse finite element cells per direction of the box. */
       std::vector<unsigned int> fe_subdivisions = {1, 1, 1};

@@ -10,6 +10,7 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/la_parallel_vector.h>
 
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -90,6 +91,11 @@ namespace perideal
      * onto the unconstrained degrees of freedom by the hanging-node
      * constraints; w is the weight of a coupling (1 without one). Optional
      * damping adds a viscous stress from the velocity gradient.
+     *
+     * The shape gradients, quadrature weights and local dof indices of the
+     * owned cells are computed once (the mesh does not move in the
+     * reference frame), so a step is a threaded loop of small dense
+     * algebra per cell followed by one scatter.
      */
     class InternalForce
     {
@@ -122,9 +128,25 @@ namespace perideal
       const dealii::AffineConstraints<double> &constraints;
       ElasticLaw                               law;
       Damping                                  damping;
-      /** w at the quadrature points of the owned cells, by active cell
-       * index (empty without a weight). */
-      std::vector<double> quadrature_weight;
+      /** @name Per owned cell c (in iteration order), computed once */
+      /** @{ */
+      unsigned int n_cells = 0, n_dofs = 0, n_base = 0, n_q = 0;
+      /** Vector component and scalar base function of cell dof i. */
+      std::vector<unsigned int> component, base;
+      /** Local (vector) and global index of cell dof i: [c * n_dofs + i]. */
+      std::vector<unsigned int>                    local_dof;
+      std::vector<dealii::types::global_dof_index> global_dof;
+      /** 1 if a dof of the cell is constrained (hanging node). */
+      std::vector<std::uint8_t> constrained;
+      /** grad N_a at point q: [((c * n_q + q) * n_base + a) * 3 + d]. */
+      std::vector<double> gradient;
+      /** JxW times the weight w: [c * n_q + q]. */
+      std::vector<double> weighted_jxw;
+      /** Smallest vertex distance / degree (bulk viscosity length). */
+      std::vector<double> length;
+      /** Cell forces of a step [c * n_dofs + i] (work array). */
+      mutable std::vector<double> cell_force;
+      /** @} */
     };
   } // namespace FEM
 } // namespace perideal

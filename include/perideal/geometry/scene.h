@@ -80,7 +80,8 @@ namespace perideal
       dealii::BoundingBox<3>
       get_box() const
       {
-        return dealii::BoundingBox<3>(std::make_pair(lower_corner, upper_corner));
+        return dealii::BoundingBox<3>(
+          std::make_pair(lower_corner, upper_corner));
       }
 
       /** The box's subdivisions and the global refinements after them. */

@@ -65,7 +65,7 @@ namespace perideal
     public:
       void
       open(const std::string              &directory,
-           const std::vector<std::string> &region_names    = {},
+           const std::vector<std::string> &region_names   = {},
            const bool                      overlap_column = false);
       void
       write(const StatisticsRow &row);

@@ -69,8 +69,9 @@ namespace perideal
         return n_critical_protected;
       }
 
-      /** Reference midpoint of one protected bond at its criterion in the
-       * latest apply() (valid on every process if there was one). */
+      /** Reference position of the protected end of one protected bond at
+       * its criterion in the latest apply() (valid on every process if
+       * there was one). */
       const dealii::Point<3> &
       critical_protected_bond_position() const
       {
@@ -83,9 +84,9 @@ namespace perideal
       void
       keep_protected_bonds(CorrespondenceModel &model, const MPI_Comm comm);
 
-      std::vector<std::uint8_t> is_protected;
-      unsigned long             n_critical_protected = 0;
-      dealii::Point<3>          critical_position;
+      std::vector<std::uint8_t>                  is_protected;
+      unsigned long                              n_critical_protected = 0;
+      dealii::Point<3>                           critical_position;
       std::vector<dealii::SymmetricTensor<2, 3>> strain;
       std::vector<std::uint8_t>                  lost_bond;
       unsigned long                              n_broken = 0;

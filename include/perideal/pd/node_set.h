@@ -71,9 +71,9 @@ namespace perideal
      * nodes.
      */
     NodeSet
-    create_nodes(const dealii::Triangulation<3> &tria,
-                 const bool                      reverse_order = false,
-                 const std::vector<std::uint8_t> &keep         = {});
+    create_nodes(const dealii::Triangulation<3>  &tria,
+                 const bool                       reverse_order = false,
+                 const std::vector<std::uint8_t> &keep          = {});
 
     /**
      * Keep the nodes of @p all (as made by create_nodes()) that process
@@ -83,11 +83,11 @@ namespace perideal
      * others are split in blocks of near-equal size along the positions.
      */
     NodeSet
-    distribute_nodes(const NodeSet             &all,
-                     const unsigned int         rank,
-                     const unsigned int         n_ranks,
-                     const double               horizon,
-                     const std::vector<int>    &imposed_owner = {});
+    distribute_nodes(const NodeSet          &all,
+                     const unsigned int      rank,
+                     const unsigned int      n_ranks,
+                     const double            horizon,
+                     const std::vector<int> &imposed_owner = {});
 
     /** First Morton position owned by @p rank: blocks of near-equal size. */
     inline unsigned int

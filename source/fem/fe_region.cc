@@ -844,7 +844,7 @@ namespace perideal
     {
       TimeIntegration::FieldFrame frame;
       frame.mesh =
-        build_field_data(mapping, dof_handler, *law, displacement, velocity);
+        build_field_data(mapping, dof_handler, *law, displacement, velocity, weight);
       return frame;
     }
 

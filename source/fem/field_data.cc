@@ -69,9 +69,12 @@ namespace perideal
         explicit FieldSources(const ElasticLaw &law, const unsigned int n)
           : stress(law)
           , subdomain(n)
+          , alpha(n)
         {}
         StressPostprocessor   stress;
         dealii::Vector<float> subdomain;
+        /** The coupling's alpha at the cell centre. */
+        dealii::Vector<float> alpha;
       };
 
       class FieldData : private FieldSources, public dealii::DataOut<3>
@@ -80,6 +83,7 @@ namespace perideal
         FieldData(const ElasticLaw &law, const unsigned int n_cells)
           : FieldSources(law, n_cells)
         {}
+        using FieldSources::alpha;
         using FieldSources::stress;
         using FieldSources::subdomain;
       };
@@ -92,7 +96,8 @@ namespace perideal
                      const dealii::DoFHandler<3> &dof_handler,
                      const ElasticLaw            &law,
                      const VectorType            &u,
-                     const VectorType            &v)
+                     const VectorType            &v,
+                     const WeightFunction        &weight)
     {
       const std::vector<
         dealii::DataComponentInterpretation::DataComponentInterpretation>
@@ -114,6 +119,14 @@ namespace perideal
         if (cell->is_locally_owned())
           data_out->subdomain(cell->active_cell_index()) = cell->subdomain_id();
       data_out->add_data_vector(data_out->subdomain, "subdomain");
+      if (weight)
+        {
+          for (const auto &cell : dof_handler.active_cell_iterators())
+            if (cell->is_locally_owned())
+              data_out->alpha(cell->active_cell_index()) =
+                1. - weight(cell->center());
+          data_out->add_data_vector(data_out->alpha, "alpha");
+        }
       data_out->build_patches(mapping, dof_handler.get_fe().degree);
       return std::unique_ptr<dealii::DataOut<3>>(data_out.release());
     }

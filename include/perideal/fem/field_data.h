@@ -16,14 +16,16 @@ namespace perideal
     /**
      * The fields of the finite element side as a DataOut with its patches
      * built: displacement, velocity, Cauchy stress and von Mises stress
-     * (from @p law), and the subdomain. @p u and @p v with ghost values.
+     * (from @p law), the subdomain and, in a coupling, alpha = 1 - @p weight
+     * at the cell centres. @p u and @p v with ghost values.
      */
     std::unique_ptr<dealii::DataOut<3>>
     build_field_data(const dealii::Mapping<3>    &mapping,
                      const dealii::DoFHandler<3> &dof_handler,
                      const ElasticLaw            &law,
                      const VectorType            &u,
-                     const VectorType            &v);
+                     const VectorType            &v,
+                     const WeightFunction        &weight = WeightFunction());
   } // namespace FEM
 } // namespace perideal
 

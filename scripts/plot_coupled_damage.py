@@ -1,0 +1,97 @@
+#!/usr/bin/python3
+"""Damage of a coupled run in the mid-thickness plane, with the PD zone, the
+overlap and the finite element mesh outlined, as PNG.
+
+Usage: scripts/plot_coupled_damage.py OUTPUT_DIR [TIME ...] [--out FILE.png]
+
+Like plot_damage.py (whose frame list it uses): the peridynamic nodes of the
+layer nearest to mid-thickness coloured by damage; on top, the edges of the
+finite element cells that cross that plane (grey), and the extent of the PD
+zone (alpha = 1, solid) and of the overlap (0 < alpha < 1, dashed) from the
+nodes' alpha field.
+"""
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot_damage import frames  # noqa: E402
+
+
+def fe_frames(directory):
+    """The finite element frames, from fe_fields.xdmf as plot_damage reads pd_fields."""
+    text = open(directory + "/fe_fields.xdmf").read()
+    import re
+    grids = re.findall(r'<Time Value="([^"]+)"/>.*?([\w.-]+\.h5):/nodes', text, re.S)
+    return [(float(t), directory + "/" + f) for t, f in grids]
+
+
+def draw_mesh(ax, name, z_mid):
+    with h5py.File(name, "r") as h5:
+        nodes = np.asarray(h5["nodes"])
+        cells = np.asarray(h5["cells"])
+    corner = nodes[cells]  # cells x 8 x 3
+    lo, hi = corner.min(axis=1), corner.max(axis=1)
+    cut = (lo[:, 2] <= z_mid) & (hi[:, 2] >= z_mid)
+    for a, b in zip(lo[cut], hi[cut]):
+        ax.add_patch(plt.Rectangle((1e3 * a[0], 1e3 * a[1]), 1e3 * (b[0] - a[0]),
+                                   1e3 * (b[1] - a[1]), fill=False, lw=0.3,
+                                   ec="0.55"))
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    out = "coupled_damage.png"
+    if "--out" in sys.argv:
+        out = sys.argv[sys.argv.index("--out") + 1]
+        args.remove(out)
+    if not args:
+        print(__doc__)
+        sys.exit(1)
+    directory = args[0]
+    available, fe_available = frames(directory), fe_frames(directory)
+    if not available or not fe_available:
+        sys.exit("no pd and fe frames in " + directory)
+    times = [float(t) for t in args[1:]]
+    if not times:
+        n = len(available)
+        times = [available[i][0] for i in sorted({0, n // 3, 2 * n // 3, n - 1})]
+    fig, axes = plt.subplots(len(times), 1, figsize=(11, 1.7 * len(times) + 0.6),
+                             squeeze=False)
+    for ax, t in zip(axes[:, 0], times):
+        time, name = min(available, key=lambda f: abs(f[0] - t))
+        with h5py.File(name, "r") as h5:
+            x = np.asarray(h5["nodes"])
+            damage = np.asarray(h5["damage"])[:, 0]
+            alpha = np.asarray(h5["alpha"])[:, 0]
+        z_mid = 0.5 * (x[:, 2].min() + x[:, 2].max())
+        layer = np.abs(x[:, 2] - z_mid)
+        plane = layer <= layer.min() + 1e-9
+        draw_mesh(ax, min(fe_available, key=lambda f: abs(f[0] - t))[1], z_mid)
+        sc = ax.scatter(1e3 * x[plane, 0], 1e3 * x[plane, 1], c=damage[plane],
+                        cmap="jet", vmin=0, vmax=1, s=6, marker="s", zorder=2)
+        h = np.diff(np.unique(np.round(x[:, 0], 9))).min() / 2
+        for sel, style in ((alpha == 1, "-"), (alpha > 0, "--")):
+            for side in (x[sel, 0] < 0, x[sel, 0] > 0):
+                xs = x[sel, 0][side]
+                if xs.size:
+                    edge = xs.min() - h if xs.mean() < 0 else xs.max() + h
+                    ax.axvline(1e3 * edge, color="k", ls=style, lw=0.8, zorder=3)
+        ax.set_aspect("equal")
+        ax.set_title("t = %.2f us (solid: PD zone, dashed: end of the overlap, "
+                     "grey: finite element cells)" % (1e6 * time), fontsize=8)
+        ax.set_ylabel("y [mm]")
+    axes[-1, 0].set_xlabel("x [mm]")
+    fig.colorbar(sc, ax=axes[:, 0].tolist(), label="damage", shrink=0.8)
+    fig.savefig(out, dpi=120)
+    print("wrote", out)
+
+
+if __name__ == "__main__":
+    main()

@@ -843,8 +843,8 @@ namespace perideal
     FiniteElementRegion::field_frame() const
     {
       TimeIntegration::FieldFrame frame;
-      frame.mesh =
-        build_field_data(mapping, dof_handler, *law, displacement, velocity, weight);
+      frame.mesh = build_field_data(
+        mapping, dof_handler, *law, displacement, velocity, weight);
       return frame;
     }
 

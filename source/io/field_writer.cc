@@ -159,18 +159,26 @@ namespace perideal
     {
       if (!vtu && !hdf5)
         return;
+      // zlib's fastest level: the files are a third larger than with its
+      // best, and written several times faster.
+      dealii::DataOutBase::VtkFlags flags;
+      flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;
       if (frame.mesh)
-        write_frame(*frame.mesh, time, comm, true);
+        {
+          frame.mesh->set_flags(flags);
+          write_frame(*frame.mesh, time, comm, true);
+        }
       else
         {
           std::vector<dealii::Point<3>> points;
           std::vector<double>           values;
           gather_cloud(frame, comm, points, values);
           if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
-            write_frame(PointCloud(points, frame.names, values),
-                        time,
-                        MPI_COMM_SELF,
-                        false);
+            {
+              PointCloud cloud(points, frame.names, values);
+              cloud.set_flags(flags);
+              write_frame(cloud, time, MPI_COMM_SELF, false);
+            }
         }
       ++n_frames;
     }

@@ -21,15 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_damage import frames  # noqa: E402
-
-
-def fe_frames(directory):
-    """The finite element frames, from fe_fields.xdmf as plot_damage reads pd_fields."""
-    text = open(directory + "/fe_fields.xdmf").read()
-    import re
-    grids = re.findall(r'<Time Value="([^"]+)"/>.*?([\w.-]+\.h5):/nodes', text, re.S)
-    return [(float(t), directory + "/" + f) for t, f in grids]
+from plot_damage import arguments, frames  # noqa: E402
 
 
 def draw_mesh(ax, name, z_mid):
@@ -46,22 +38,10 @@ def draw_mesh(ax, name, z_mid):
 
 
 def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    out = "coupled_damage.png"
-    if "--out" in sys.argv:
-        out = sys.argv[sys.argv.index("--out") + 1]
-        args.remove(out)
-    if not args:
-        print(__doc__)
-        sys.exit(1)
-    directory = args[0]
-    available, fe_available = frames(directory), fe_frames(directory)
-    if not available or not fe_available:
-        sys.exit("no pd and fe frames in " + directory)
-    times = [float(t) for t in args[1:]]
-    if not times:
-        n = len(available)
-        times = [available[i][0] for i in sorted({0, n // 3, 2 * n // 3, n - 1})]
+    directory, available, times, out = arguments(__doc__, "coupled_damage.png")
+    fe_available = frames(directory, "fe_fields")
+    if not fe_available:
+        sys.exit("no frames in " + directory + "/fe_fields.xdmf")
     fig, axes = plt.subplots(len(times), 1, figsize=(11, 1.7 * len(times) + 0.6),
                              squeeze=False)
     for ax, t in zip(axes[:, 0], times):

@@ -20,20 +20,22 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-def frames(directory):
-    text = open(directory + "/pd_fields.xdmf").read()
+def frames(directory, series="pd_fields"):
+    text = open(directory + "/" + series + ".xdmf").read()
     grids = re.findall(r'<Time Value="([^"]+)"/>.*?([\w.-]+\.h5):/nodes', text, re.S)
     return [(float(t), directory + "/" + f) for t, f in grids]
 
 
-def main():
+def arguments(usage, default_out):
+    """OUTPUT_DIR [TIME ...] [--out FILE]: the directory, its frames, the
+    times (default: first, last and two between) and the output file."""
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    out = "damage.png"
+    out = default_out
     if "--out" in sys.argv:
         out = sys.argv[sys.argv.index("--out") + 1]
         args.remove(out)
     if not args:
-        print(__doc__)
+        print(usage)
         sys.exit(1)
     directory = args[0]
     available = frames(directory)
@@ -43,6 +45,11 @@ def main():
     if not times:
         n = len(available)
         times = [available[i][0] for i in sorted({0, n // 3, 2 * n // 3, n - 1})]
+    return directory, available, times, out
+
+
+def main():
+    directory, available, times, out = arguments(__doc__, "damage.png")
     fig, axes = plt.subplots(len(times), 1, figsize=(10, 1.6 * len(times) + 0.6),
                              squeeze=False)
     for ax, t in zip(axes[:, 0], times):

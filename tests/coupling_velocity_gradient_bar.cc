@@ -38,25 +38,8 @@ main(int argc, char **argv)
   const auto   rows = perideal_tests::read_csv("bar/probes.csv");
   for (unsigned int p = 0; p < 3; ++p)
     {
-      double       eu = 0, ev = 0, mu = 0, mv = 0, x = 0;
-      unsigned int n = 0;
-      for (const auto &r : rows)
-        if (r.at("probe") == p)
-          {
-            x = r.at("x");
-            const auto exact =
-              perideal_tests::bar_series(x, r.at("time"), c, l);
-            eu += std::pow(r.at("u_x") - exact.first, 2);
-            ev += std::pow(r.at("v_x") - exact.second, 2);
-            mu = std::max(mu, std::abs(exact.first));
-            mv = std::max(mv, std::abs(exact.second));
-            ++n;
-          }
-      const double rms_u = std::sqrt(eu / n) / mu,
-                   rms_v = std::sqrt(ev / n) / mv;
-      std::cout << "probe at x = " << x << ": RMS error u_x " << 100 * rms_u
-                << "%, v_x " << 100 * rms_v << "% of max" << std::endl;
-      perideal_tests::check(n == 161 && rms_u <= 0.03 && rms_v <= 0.03,
+      const auto e = perideal_tests::bar_probe_errors(rows, p, c, l);
+      perideal_tests::check(e.n == 161 && e.rms_u <= 0.03 && e.rms_v <= 0.03,
                             "probe " + std::to_string(p) +
                               ": RMS error of u_x and v_x within 3%");
     }

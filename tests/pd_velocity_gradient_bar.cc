@@ -31,20 +31,13 @@ main(int argc, char **argv)
   const auto   rows = perideal_tests::read_csv("bar/probes.csv");
   for (unsigned int p = 0; p < 3; ++p)
     {
-      double       eu = 0, ev = 0, mu = 0, mv = 0, x = 0;
-      unsigned int n       = 0;
-      double       sxx_max = 0, lateral_max = 0, see = 0, sss = 0;
+      const auto         err = perideal_tests::bar_probe_errors(rows, p, c, l);
+      const unsigned int n   = err.n;
+      const double       rms_u = err.rms_u, rms_v = err.rms_v;
+      double             sxx_max = 0, lateral_max = 0, see = 0, sss = 0;
       for (const auto &r : rows)
         if (r.at("probe") == p)
           {
-            x = r.at("x");
-            const auto exact =
-              perideal_tests::bar_series(x, r.at("time"), c, l);
-            eu += std::pow(r.at("u_x") - exact.first, 2);
-            ev += std::pow(r.at("v_x") - exact.second, 2);
-            mu = std::max(mu, std::abs(exact.first));
-            mv = std::max(mv, std::abs(exact.second));
-            ++n;
             sxx_max     = std::max(sxx_max, std::abs(r.at("sigma_xx")));
             lateral_max = std::max({lateral_max,
                                     std::abs(r.at("sigma_yy")),
@@ -52,10 +45,6 @@ main(int argc, char **argv)
             see += r.at("E_xx") * r.at("E_xx");
             sss += r.at("sigma_xx") * r.at("E_xx");
           }
-      const double rms_u = std::sqrt(eu / n) / mu,
-                   rms_v = std::sqrt(ev / n) / mv;
-      std::cout << "probe at x = " << x << ": RMS error u_x " << 100 * rms_u
-                << "%, v_x " << 100 * rms_v << "% of max" << std::endl;
       const std::string at = " at x = " + std::to_string(p == 0 ? 0.051 :
                                                          p == 1 ? 0.127 :
                                                                   0.254);

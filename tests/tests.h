@@ -10,11 +10,13 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -123,6 +125,44 @@ namespace perideal_tests
         v += a * omega * std::cos(omega * t);
       }
     return {u, v};
+  }
+
+  /** RMS errors of u_x and v_x of one probe against bar_series(). */
+  struct BarProbeErrors
+  {
+    double       x = 0, rms_u = 0, rms_v = 0;
+    unsigned int n = 0;
+  };
+
+  /**
+   * The RMS difference over time of u_x and v_x of probe @p p in the rows
+   * of a probes.csv from bar_series() at the probe's reference x, each
+   * relative to the series' maximum magnitude; printed.
+   */
+  inline BarProbeErrors
+  bar_probe_errors(const std::vector<std::map<std::string, double>> &rows,
+                   const unsigned int                                p,
+                   const double                                      c,
+                   const double                                      l)
+  {
+    BarProbeErrors e;
+    double         eu = 0, ev = 0, mu = 0, mv = 0;
+    for (const auto &r : rows)
+      if (r.at("probe") == p)
+        {
+          e.x              = r.at("x");
+          const auto exact = bar_series(e.x, r.at("time"), c, l);
+          eu += std::pow(r.at("u_x") - exact.first, 2);
+          ev += std::pow(r.at("v_x") - exact.second, 2);
+          mu = std::max(mu, std::abs(exact.first));
+          mv = std::max(mv, std::abs(exact.second));
+          ++e.n;
+        }
+    e.rms_u = std::sqrt(eu / e.n) / mu;
+    e.rms_v = std::sqrt(ev / e.n) / mv;
+    std::cout << "probe at x = " << e.x << ": RMS error u_x " << 100 * e.rms_u
+              << "%, v_x " << 100 * e.rms_v << "% of max" << std::endl;
+    return e;
   }
 } // namespace perideal_tests
 

@@ -4,7 +4,11 @@
 // the overlap, where bonds may not break (issue 10): the run must warn
 // exactly once, within 0.5 us of 6 us, naming a node outside the PD zone
 // (|x| > 20.528 mm) and inside the overlap and ghost layer (3 horizons of
-// 7.737 mm beyond it), and count such bonds in statistics.csv.
+// 7.737 mm beyond it), and count such bonds in statistics.csv. Before
+// that, the bulk reaches the yield strength at sigma_xx = E L_xx t = 255 MPa,
+// t = 4.69 us (uniaxial stress: L has the lateral ratio nu), which the
+// elastic finite elements cannot follow: one warning within 0.3 us of it
+// (output steps are 0.25 us apart).
 
 #include <perideal/app/application.h>
 
@@ -60,6 +64,20 @@ main(int argc, char **argv)
   perideal_tests::check(std::abs(x) > 20.528e-3 &&
                           std::abs(x) < 20.528e-3 + 3 * 7.737e-3,
                         "it names a node of the overlap or the ghost layer");
+  const std::regex yield(
+    "Warning: at t = ([-+.e0-9]+) s the von Mises stress of the finite elements");
+  unsigned int n_yield = 0;
+  double       t_yield = -1;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), yield);
+       it != std::sregex_iterator();
+       ++it, ++n_yield)
+    t_yield = std::stod((*it)[1]);
+  std::cout << n_yield << " yield warning(s), at t = " << t_yield << " s"
+            << std::endl;
+  perideal_tests::check(n_yield == 1 &&
+                          std::abs(t_yield - 255e6 / (69e9 * 787.4)) <= 0.3e-6,
+                        "the finite elements' yield warning appears once, at "
+                        "the homogeneous yield time");
   const auto rows = perideal_tests::read_csv("paper_rate/statistics.csv");
   perideal_tests::check(rows.back().at("overlap_critical_bonds") > 0,
                         "statistics.csv counts the overlap bonds at their "

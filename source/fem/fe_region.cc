@@ -695,6 +695,7 @@ namespace perideal
     void
     FiniteElementRegion::compute_forces(const double t)
     {
+      time_of_forces = t;
       {
         dealii::TimerOutput::Scope scope(timer, "fe: internal forces");
         internal_force->compute(displacement, velocity, force);
@@ -827,6 +828,43 @@ namespace perideal
           samples[p].von_mises = in[18];
         }
       return samples;
+    }
+
+
+
+    TimeIntegration::DamageStatistics
+    FiniteElementRegion::damage_statistics()
+    {
+      if (coupled && material.model != "elastic" && !yield_warning_given)
+        {
+          const auto   local   = internal_force->max_von_mises(displacement);
+          const double largest = dealii::Utilities::MPI::max(local.first, comm);
+          if (largest > material.yield_strength)
+            {
+              yield_warning_given = true;
+              // The place reported is that of the lowest rank with it.
+              const unsigned int rank =
+                dealii::Utilities::MPI::this_mpi_process(comm);
+              const unsigned int from = dealii::Utilities::MPI::min(
+                local.first == largest ? rank :
+                                         dealii::numbers::invalid_unsigned_int,
+                comm);
+              Point<3> where;
+              for (unsigned int d = 0; d < 3; ++d)
+                where[d] = dealii::Utilities::MPI::sum(
+                  rank == from ? local.second[d] : 0., comm);
+              if (rank == 0)
+                std::cout << "Warning: at t = " << time_of_forces
+                          << " s the von Mises stress of the finite elements "
+                             "where they carry most of the energy ("
+                          << largest << " Pa) exceeds the yield strength ("
+                          << material.yield_strength << " Pa) near (" << where
+                          << "); they are elastic and cannot yield: extend "
+                             "Coupling/PD zone over the plastic region."
+                          << std::endl;
+            }
+        }
+      return {};
     }
 
 

@@ -144,8 +144,10 @@ namespace perideal
                 const double w =
                   weight ? weight(fe_values.quadrature_point(q)) : 1.;
                 weighted_jxw.push_back(fe_values.JxW(q) * w);
+                point_weight.push_back(w);
               }
             length.push_back(cell->minimum_vertex_distance() / fe.degree);
+            centre.push_back(cell->center());
             ++n_cells;
           }
       cell_force.resize(static_cast<std::size_t>(n_cells) * n_dofs);
@@ -275,6 +277,37 @@ namespace perideal
         cells, 0u, n_cells, 64);
       return dealii::Utilities::MPI::sum(energy,
                                          dof_handler.get_communicator());
+    }
+
+
+
+    std::pair<double, dealii::Point<3>>
+    InternalForce::max_von_mises(const VectorType &u) const
+    {
+      std::pair<double, dealii::Point<3>> largest(0., dealii::Point<3>());
+      std::vector<double>                 cu(n_dofs);
+      for (unsigned int c = 0; c < n_cells; ++c)
+        {
+          for (unsigned int i = 0; i < n_dofs; ++i)
+            cu[i] = u.local_element(local_dof[c * n_dofs + i]);
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              if (point_weight[c * n_q + q] < 0.5)
+                continue;
+              const double *g =
+                &gradient[(static_cast<std::size_t>(c) * n_q + q) * n_base * 3];
+              Tensor<2, 3> H;
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                for (unsigned int d = 0; d < 3; ++d)
+                  H[component[i]][d] += cu[i] * g[3 * base[i] + d];
+              const SymmetricTensor<2, 3> s =
+                dealii::deviator(law.cauchy_stress(H));
+              const double von_mises = std::sqrt(1.5 * (s * s));
+              if (von_mises > largest.first)
+                largest = {von_mises, centre[c]};
+            }
+        }
+      return largest;
     }
   } // namespace FEM
 } // namespace perideal

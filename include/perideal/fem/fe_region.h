@@ -104,6 +104,11 @@ namespace perideal
       probe_samples() const override;
       double
       strain_energy() const override;
+      /** No bonds here; but in a coupling with a plastic material it warns
+       * once when the (elastic) finite elements exceed the yield strength
+       * where 1 - alpha >= 1/2, since they cannot yield (collective). */
+      TimeIntegration::DamageStatistics
+      damage_statistics() override;
       std::string
       describe_node(const unsigned int k) const override;
       TimeIntegration::FieldFrame
@@ -217,6 +222,10 @@ namespace perideal
       /** Part of a coupling: 1 - alpha weights energy and mass. */
       bool           coupled = false;
       WeightFunction weight;
+      /** Time of the latest forces, and whether the yield warning was
+       * given. */
+      double time_of_forces      = 0;
+      bool   yield_warning_given = false;
     };
   } // namespace FEM
 } // namespace perideal

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <utility>
 #include <vector>
 
 namespace perideal
@@ -122,6 +123,13 @@ namespace perideal
       double
       strain_energy(const VectorType &u) const;
 
+      /** The largest von Mises stress at the quadrature points of this
+       * process's cells where the weight w is at least 1/2 (where the finite
+       * elements carry most of the energy) at displacement @p u, and the
+       * centre of its cell (not collective). */
+      std::pair<double, dealii::Point<3>>
+      max_von_mises(const VectorType &u) const;
+
     private:
       const dealii::Mapping<3>                &mapping;
       const dealii::DoFHandler<3>             &dof_handler;
@@ -140,10 +148,12 @@ namespace perideal
       std::vector<std::uint8_t> constrained;
       /** grad N_a at point q: [((c * n_q + q) * n_base + a) * 3 + d]. */
       std::vector<double> gradient;
-      /** JxW times the weight w: [c * n_q + q]. */
-      std::vector<double> weighted_jxw;
+      /** JxW times the weight w, and w: [c * n_q + q]. */
+      std::vector<double> weighted_jxw, point_weight;
       /** Smallest vertex distance / degree (bulk viscosity length). */
       std::vector<double> length;
+      /** Cell centres (for messages). */
+      std::vector<dealii::Point<3>> centre;
       /** Cell forces of a step [c * n_dofs + i] (work array). */
       mutable std::vector<double> cell_force;
       /** @} */

@@ -406,14 +406,6 @@ namespace perideal
 
 
 
-    unsigned long
-    PeridynamicRegion::n_critical_overlap_bonds() const
-    {
-      return breaking.n_critical_protected_bonds();
-    }
-
-
-
     std::vector<unsigned int>
     PeridynamicRegion::slaved_nodes() const
     {

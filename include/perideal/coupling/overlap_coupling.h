@@ -75,12 +75,6 @@ namespace perideal
         return probe_is_pd;
       }
 
-      const BlendingWeight &
-      get_weight() const
-      {
-        return *weight;
-      }
-
       /** One line per item for the header. */
       std::string
       size_summary() const;

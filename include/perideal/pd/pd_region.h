@@ -147,10 +147,6 @@ namespace perideal
       {
         return force;
       }
-      /** Protected (overlap) bonds at their criterion in the latest step,
-       * over all processes. */
-      unsigned long
-      n_critical_overlap_bonds() const;
       /** @} */
 
     private:

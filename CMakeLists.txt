@@ -46,6 +46,12 @@ set(PERIDEAL_DEPENDS_coupling base geometry materials damage time_integration pd
 set(PERIDEAL_DEPENDS_io base time_integration)
 set(PERIDEAL_DEPENDS_app base geometry materials damage time_integration pd fem coupling io)
 
+# Off by default so that binaries run on any x86-64 machine and give the
+# same bits everywhere; on the build machine itself -O3 with its own vector
+# units (and fused multiply-add, which changes the last bits) pays, see
+# doc/performance.md.
+option(PERIDEAL_NATIVE "Compile PeriDeal with -O3 -march=native" OFF)
+
 foreach(_module ${PERIDEAL_MODULES})
   set(_view ${CMAKE_BINARY_DIR}/module_includes/${_module})
   file(REMOVE_RECURSE ${_view})
@@ -62,6 +68,9 @@ foreach(_module ${PERIDEAL_MODULES})
   endforeach()
   target_link_libraries(perideal_${_module} Eigen3::Eigen)
   deal_ii_setup_target(perideal_${_module})
+  if(PERIDEAL_NATIVE)
+    target_compile_options(perideal_${_module} PRIVATE -O3 -march=native)
+  endif()
 endforeach()
 target_include_directories(perideal_app PUBLIC ${CMAKE_BINARY_DIR}/include)
 

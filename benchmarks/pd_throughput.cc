@@ -1,14 +1,25 @@
-// Throughput of the correspondence core on the paper's 16,770-node notched
-// bar lattice (prm/notched_bar.prm, delta = 3.015 x 2.566 mm): 200 steps
-// with 1 and with 2 threads. Prints directed bonds per second (each i->j
-// entry counts once per step), node-steps per second and peak memory per
-// node, each for the two bond strains of the failure check (the endpoint
-// average, and the same with the bond stretch, which no bound lets skip
-// most bonds). Usage: [mpirun -np P] pd_throughput [file.prm] [steps];
-// with P processes the figures are for all of them together, threads per
-// process.
+// Throughput, set-up time and memory of the correspondence core, one
+// configuration per run (peak memory is a process's lifetime maximum, so
+// each configuration needs a process of its own; benchmarks/pd_scaling.sh
+// runs the set and prints the parallel efficiencies).
+//
+// Usage: [mpirun -np P] pd_throughput [options]
+//   --prm FILE          scene (default prm/notched_bar.prm, 16,770 nodes)
+//   --refine K          K times the scene's Geometry/Subdivisions in every
+//                       direction, same horizon factor (K = 4: 1.07 M nodes)
+//   --steps N           time steps timed (default 200)
+//   --threads T         threads per process (default 1)
+//   --bond-strain S     'average' or 'stretch' (the failure check with the
+//                       bond's own stretch; default: the scene's)
+//
+// Prints directed bonds per second (each i->j entry counts once per step),
+// node-steps per second, the set-up time (nodes, families, ghosts, shape
+// tensors), the seconds per section, and the peak resident memory of all
+// processes together per node and per directed bond. Scratch output goes to
+// a temporary directory that is removed at the end.
 
 #include <perideal/app/application.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/pd/pd_region.h>
 #include <perideal/time_integration/integrator.h>
 #include <perideal/time_integration/time_loop.h>
@@ -17,6 +28,8 @@
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/timer.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -43,80 +56,132 @@ int
 main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const std::string                file =
-    argc > 1 ? argv[1] :
-                              std::string(PERIDEAL_SOURCE_DIR) + "/prm/notched_bar.prm";
-  const unsigned int n_steps = argc > 2 ? std::stoi(argv[2]) : 200;
+  const MPI_Comm                   comm = MPI_COMM_WORLD;
+  const bool root = Utilities::MPI::this_mpi_process(comm) == 0;
 
-  for (const unsigned int n_threads : {1u, 2u})
-    for (const std::string bond_strain :
-         {"endpoint average", "endpoint average with bond stretch"})
-      {
-        MultithreadInfo::set_thread_limit(n_threads);
-        ParameterHandler prm;
-        App::declare_all_parameters(prm);
-        App::read_parameter_file(prm, file);
-        prm.enter_subsection("Damage");
-        prm.set("Bond strain", bond_strain);
-        prm.leave_subsection();
-        prm.enter_subsection("Output");
-        prm.set("Field formats", "none");
-        prm.set("Directory", "benchmark_output");
-        prm.leave_subsection();
-        TimeIntegration::TimeLoopParameters run;
-        run.parse_parameters(prm);
-        std::ostringstream sink;
-        TimerOutput timer(sink, TimerOutput::never, TimerOutput::wall_times);
-        PD::PeridynamicRegion       region(prm, timer);
-        TimeIntegration::Integrator integrator({&region});
-        const double                dt = run.time_step;
-        integrator.initialize(dt);
+  std::string  file = std::string(PERIDEAL_SOURCE_DIR) + "/prm/notched_bar.prm";
+  unsigned int refine = 1, n_steps = 200, n_threads = 1;
+  std::string  bond_strain;
+  for (int a = 1; a + 1 < argc; a += 2)
+    {
+      const std::string key = argv[a], value = argv[a + 1];
+      if (key == "--prm")
+        file = value;
+      else if (key == "--refine")
+        refine = std::stoi(value);
+      else if (key == "--steps")
+        n_steps = std::stoi(value);
+      else if (key == "--threads")
+        n_threads = std::stoi(value);
+      else if (key == "--bond-strain")
+        bond_strain = value;
+      else
+        {
+          if (root)
+            std::cerr << "unknown option " << key << "\n";
+          return 1;
+        }
+    }
+  MultithreadInfo::set_thread_limit(n_threads);
 
-        MPI_Barrier(MPI_COMM_WORLD);
-        Timer clock;
-        for (unsigned int n = 0; n < n_steps; ++n)
-          integrator.advance(n * dt, dt);
-        MPI_Barrier(MPI_COMM_WORLD);
-        const double seconds = clock.wall_time();
+  // Scratch directory, the same name on every process.
+  std::string scratch;
+  if (root)
+    {
+      char name[] = "/tmp/perideal_benchmark_XXXXXX";
+      scratch     = mkdtemp(name);
+    }
+  scratch = Utilities::MPI::broadcast(comm, scratch, 0);
 
-        // Figures for all processes together.
-        const auto  &model   = region.get_model();
-        const double n_nodes = model.get_nodes().n_global;
-        const double n_bonds =
-          Utilities::MPI::sum(double(model.get_bonds().n_bonds()),
-                              MPI_COMM_WORLD);
-        const double memory =
-          Utilities::MPI::sum(peak_memory(), MPI_COMM_WORLD);
-        const double pd_memory =
-          Utilities::MPI::sum(double(model.memory_consumption()),
-                              MPI_COMM_WORLD);
-        const unsigned long broken = region.n_broken_bonds();
-        const auto          sections =
-          timer.get_summary_data(TimerOutput::total_wall_time);
-        const auto failure_time = sections.find("pd: bond failure");
-        if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
-          continue;
-        std::cout << "processes "
-                  << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
-                  << ", threads per process " << n_threads << ": " << n_nodes
-                  << " nodes, " << n_bonds << " directed bonds, " << n_steps
-                  << " steps in " << seconds
-                  << " s; bond strain: " << bond_strain << ", failure check "
-                  << (failure_time == sections.end() ? 0. :
-                                                       failure_time->second)
-                  << " s\n"
-                  << "  directed bonds per second  "
-                  << n_bonds * n_steps / seconds / 1e6 << " million\n"
-                  << "  node-steps per second      "
-                  << n_nodes * n_steps / seconds / 1e6 << " million\n"
-                  << "  broken bonds at the end    " << broken << "\n"
-                  << "  peak memory per node       " << memory / n_nodes
-                  << " bytes (all processes' peaks " << memory / 1048576.
-                  << " MiB, with the deal.II mesh used in set-up and the MPI "
-                     "runtime)\n"
-                  << "  PD data per node           " << pd_memory / n_nodes
-                  << " bytes (nodes, ghosts, bonds, kinematic and material "
-                     "state; critical values add 8 bytes per bond)"
-                  << std::endl;
-      }
+  ParameterHandler prm;
+  App::declare_all_parameters(prm);
+  App::read_parameter_file(prm, file);
+  prm.enter_subsection("Geometry");
+  {
+    const auto n =
+      Base::parse_doubles(prm.get("Subdivisions"), "Geometry/Subdivisions", 3);
+    std::ostringstream s;
+    s << n[0] * refine << ", " << n[1] * refine << ", " << n[2] * refine;
+    prm.set("Subdivisions", s.str());
+  }
+  prm.leave_subsection();
+  prm.enter_subsection("Damage");
+  if (bond_strain == "average")
+    prm.set("Bond strain", "endpoint average");
+  else if (bond_strain == "stretch")
+    prm.set("Bond strain", "endpoint average with bond stretch");
+  bond_strain = prm.get("Bond strain");
+  prm.leave_subsection();
+  prm.enter_subsection("Simulation");
+  // The scene's step refined with the lattice (the same Courant number).
+  const double scene_step = prm.get_double("Time step");
+  prm.set("Time step", Base::to_string(scene_step / refine));
+  prm.leave_subsection();
+  if (!(scene_step > 0))
+    {
+      if (root)
+        std::cerr << "the scene must set Simulation/Time step > 0\n";
+      return 1;
+    }
+  prm.enter_subsection("Output");
+  prm.set("Field formats", "none");
+  prm.set("Directory", scratch);
+  prm.leave_subsection();
+  TimeIntegration::TimeLoopParameters run;
+  run.parse_parameters(prm);
+
+  std::ostringstream sink;
+  TimerOutput        timer(sink, TimerOutput::never, TimerOutput::wall_times);
+  MPI_Barrier(comm);
+  Timer                       setup_clock;
+  PD::PeridynamicRegion       region(prm, timer, comm);
+  TimeIntegration::Integrator integrator({&region}, comm);
+  const double                dt = run.time_step;
+  integrator.initialize(dt);
+  MPI_Barrier(comm);
+  const double setup_seconds = setup_clock.wall_time();
+  timer.reset();
+
+  Timer clock;
+  for (unsigned int n = 0; n < n_steps; ++n)
+    integrator.advance(n * dt, dt);
+  MPI_Barrier(comm);
+  const double seconds = clock.wall_time();
+
+  // Figures for all processes together.
+  const auto  &model   = region.get_model();
+  const double n_nodes = model.get_nodes().n_global;
+  const double n_bonds =
+    Utilities::MPI::sum(double(model.get_bonds().n_bonds()), comm);
+  const double memory     = Utilities::MPI::sum(peak_memory(), comm);
+  const double max_memory = Utilities::MPI::max(peak_memory(), comm);
+  const double pd_memory =
+    Utilities::MPI::sum(double(model.memory_consumption()), comm);
+  const unsigned long broken = region.n_broken_bonds();
+  const auto sections = timer.get_summary_data(TimerOutput::total_wall_time);
+  if (root)
+    {
+      const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+      std::cout << "processes " << n_ranks << ", threads per process "
+                << n_threads << ": " << n_nodes << " nodes, " << n_bonds
+                << " directed bonds, " << n_steps << " steps in " << seconds
+                << " s; bond strain: " << bond_strain << "\n"
+                << "  directed bonds per second  "
+                << n_bonds * n_steps / seconds / 1e6 << " million\n"
+                << "  node-steps per second      "
+                << n_nodes * n_steps / seconds / 1e6 << " million\n"
+                << "  set-up                     " << setup_seconds << " s\n"
+                << "  broken bonds at the end    " << broken << "\n"
+                << "  peak memory, all processes " << memory / 1048576.
+                << " MiB (largest process " << max_memory / 1048576.
+                << " MiB) = " << memory / n_nodes << " B per node, "
+                << memory / n_bonds << " B per directed bond\n"
+                << "  PD data                    " << pd_memory / n_nodes
+                << " B per node, " << pd_memory / n_bonds
+                << " B per directed bond\n";
+      for (const auto &[name, t] : sections)
+        std::cout << "    " << name << ": " << t << " s\n";
+      std::cout << std::flush;
+      std::filesystem::remove_all(scratch);
+    }
 }

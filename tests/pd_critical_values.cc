@@ -52,17 +52,21 @@ namespace
                                   pd,
                                   material);
     PD::initialize_critical_values(failure, model, material.bulk_modulus());
-    const auto &values = failure.critical_values("equivalent strain");
-    const auto &bonds  = model.get_bonds();
-    const auto &gid    = model.get_nodes().global_id;
+    const auto &bonds = model.get_bonds();
+    const auto  values =
+      failure.critical_values("equivalent strain", bonds.n_bonds());
+    const auto &gid = model.get_nodes().global_id;
     std::map<std::pair<std::uint64_t, std::uint64_t>, double> by_bond;
     symmetric = true;
     for (unsigned int i = 0; i < model.get_nodes().n_owned; ++i)
       for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
         {
-          const auto key = std::make_pair(gid[i], gid[bonds.neighbor[b]]);
-          by_bond[key]   = values[b];
-          symmetric &= (values[b] == values[bonds.reverse[b]]);
+          const auto key       = std::make_pair(gid[i], gid[bonds.neighbor[b]]);
+          by_bond[key]         = values[b];
+          const unsigned int j = bonds.neighbor[b];
+          for (unsigned int r = bonds.offset[j]; r < bonds.offset[j + 1]; ++r)
+            if (bonds.neighbor[r] == i)
+              symmetric &= (values[b] == values[r]);
         }
     return by_bond;
   }

@@ -49,7 +49,7 @@ main(int argc, char **argv)
         if (nodes.reference_position[i][0] *
               nodes.reference_position[bonds.neighbor[b]][0] <
             0)
-          bonds.break_bond(b);
+          bonds.break_bond(i, b, nodes.n_owned);
     std::vector<unsigned int> all(nodes.n_owned);
     for (unsigned int i = 0; i < nodes.n_owned; ++i)
       all[i] = i;

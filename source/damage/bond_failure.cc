@@ -256,8 +256,12 @@ namespace perideal
         stretch.mean = critical_stretch_from_fracture_energy(fracture_energy,
                                                              bulk_modulus,
                                                              horizon);
+      // A constant critical value needs no per-bond copy.
       auto draw = [&](const CriticalValueDistribution &dist,
                       std::vector<double>             &values) {
+        values.clear();
+        if (dist.kind == "constant")
+          return;
         values.resize(bonds.n_bonds);
         for (unsigned int i = 0; i < bonds.n_owned; ++i)
           for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
@@ -273,14 +277,21 @@ namespace perideal
 
 
 
-    const std::vector<double> &
-    BondFailure::critical_values(const std::string &criterion) const
+    std::vector<double>
+    BondFailure::critical_values(const std::string &criterion,
+                                 const unsigned int n_bonds) const
     {
-      if (criterion == "volumetric strain")
-        return volumetric_crit;
-      if (criterion == "critical stretch")
-        return stretch_crit;
-      return equivalent_crit;
+      const bool volumetric_asked       = criterion == "volumetric strain";
+      const bool stretch_asked          = criterion == "critical stretch";
+      const std::vector<double> &values = volumetric_asked ? volumetric_crit :
+                                          stretch_asked    ? stretch_crit :
+                                                             equivalent_crit;
+      const CriticalValueDistribution &dist = volumetric_asked ? volumetric :
+                                              stretch_asked    ? stretch :
+                                                                 equivalent;
+      if (values.empty())
+        return std::vector<double>(n_bonds, dist.mean);
+      return values;
     }
 
 
@@ -325,14 +336,15 @@ namespace perideal
       // (this direction only; node j decides the reverse bond identically,
       // as every test is symmetric in i and j) if test(j, b) says so, where
       // test = test_for(i) holds what the bonds of node i share.
-      auto break_bonds_where = [&](const auto &test_for) {
+      auto break_bonds_where = [&](const auto &test_for,
+                                   const auto &passes_over_node) {
         dealii::parallel::apply_to_subranges(
           0u,
           n_owned,
           [&](const unsigned int begin, const unsigned int end) {
             for (unsigned int i = begin; i < end; ++i)
               {
-                if (bonds.detached[i])
+                if (bonds.detached[i] || passes_over_node(i))
                   continue;
                 const auto test = test_for(i);
                 for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
@@ -347,14 +359,25 @@ namespace perideal
           256);
       };
 
+      // The largest bound of all local nodes: a node i whose own bound
+      // with it, (b_i + b_max)/2 (+ S_i/3 with the bond stretch), stays
+      // below the floor has no bond to test.
+      double b_max = 0;
+      for (unsigned int i = 0; i < n_local; ++i)
+        b_max = std::max(b_max, node_bound[i]);
+      const double *S = bonds.stretch_bound;
+
       // The equivalent strain with the bond stretch on raw arrays (twice as
       // fast as through the tensor classes).
       static_assert(sizeof(SymmetricTensor<2, 3>) == 6 * sizeof(double),
                     "raw access to the six strain entries");
       const double *E =
         strain.empty() ? nullptr : &strain[0].access_raw_entry(0);
-      const double           *bnd      = node_bound.data();
-      const double           *crit     = equivalent_crit.data();
+      const double *bnd = node_bound.data();
+      // Per-bond critical values, or one for all (constant distribution).
+      const double *crit =
+        equivalent_crit.empty() ? nullptr : equivalent_crit.data();
+      const double            crit_all = equivalent.mean;
       const dealii::Point<3> *Xp       = X;
       const dealii::Point<3> *yp       = y;
       auto equivalent_with_stretch_for = [=](const unsigned int i) {
@@ -362,25 +385,35 @@ namespace perideal
         const double  y0 = yp[i][0], y1 = yp[i][1], y2 = yp[i][2];
         const double *Ei = E + 6 * i;
         const double  bi = bnd[i];
+        // S_i bounds |Y^2 - xi^2| / xi^2 = 2 |s| of every bond of i.
+        const double stretch_term = S ? S[i] / 3. : 0;
         return [=](const unsigned int j, const unsigned int b) {
+          if (S && 0.5 * (bi + bnd[j]) + stretch_term <= eq_floor)
+            return false;
           const double x0 = Xp[j][0] - X0, x1 = Xp[j][1] - X1,
                        x2 = Xp[j][2] - X2;
           const double Y0 = yp[j][0] - y0, Y1 = yp[j][1] - y1,
                        Y2  = yp[j][2] - y2;
           const double xi2 = x0 * x0 + x1 * x1 + x2 * x2;
-          const double inv = 1. / xi2;
-          const double s   = 0.5 * (Y0 * Y0 + Y1 * Y1 + Y2 * Y2 - xi2) * inv;
-          if (0.5 * (bi + bnd[j]) + 2. / 3. * std::abs(s) <= eq_floor)
+          const double Y2s = Y0 * Y0 + Y1 * Y1 + Y2 * Y2;
+          // The pass-over bound (b_i + b_j)/2 + 2/3 |s| <= floor times
+          // |xi|^2 > 0: no division for the bonds it passes over.
+          if ((0.5 * (bi + bnd[j]) - eq_floor) * xi2 +
+                1. / 3. * std::abs(Y2s - xi2) <=
+              0)
             return false;
+          const double inv = 1. / xi2;
+          const double s   = 0.5 * (Y2s - xi2) * inv;
+          const double c   = crit ? crit[b] : crit_all;
           return equivalent_strain_squared_with_stretch(
-                   Ei, E + 6 * j, x0, x1, x2, inv, s) > crit[b] * crit[b];
+                   Ei, E + 6 * j, x0, x1, x2, inv, s) > c * c;
         };
       };
       auto equivalent_for = [&](const unsigned int i) {
         return [&, i](const unsigned int j, const unsigned int b) {
           return 0.5 * (node_bound[i] + node_bound[j]) > eq_floor &&
                  equivalent_strain(0.5 * (strain[i] + strain[j])) >
-                   equivalent_crit[b];
+                   (crit ? crit[b] : crit_all);
         };
       };
 
@@ -388,41 +421,53 @@ namespace perideal
       if (use_equivalent && !use_volumetric && !use_stretch)
         {
           if (with_bond_stretch)
-            break_bonds_where(equivalent_with_stretch_for);
+            break_bonds_where(equivalent_with_stretch_for,
+                              [&](const unsigned int i) {
+                                return S && 0.5 * (node_bound[i] + b_max) +
+                                                S[i] / 3. <=
+                                              eq_floor;
+                              });
           else
-            break_bonds_where(equivalent_for);
+            break_bonds_where(equivalent_for, [&](const unsigned int i) {
+              return 0.5 * (node_bound[i] + b_max) <= eq_floor;
+            });
         }
       else
-        break_bonds_where([&](const unsigned int i) {
-          return [&,
-                  i,
-                  equivalent_with_stretch = equivalent_with_stretch_for(i),
-                  equivalent = equivalent_for(i)](const unsigned int j,
-                                                  const unsigned int b) {
-            if (use_equivalent &&
-                (with_bond_stretch ? equivalent_with_stretch(j, b) :
-                                     equivalent(j, b)))
-              return true;
-            if (use_volumetric)
-              {
-                const SymmetricTensor<2, 3> E_b =
-                  with_bond_stretch ?
-                    bond_strain_with_stretch(0.5 * (strain[i] + strain[j]),
-                                             X[j] - X[i],
-                                             y[j] - y[i]) :
-                    0.5 * (strain[i] + strain[j]);
-                if (volumetric_strain(E_b, small_strain) > volumetric_crit[b])
-                  return true;
-              }
-            if (use_stretch)
-              {
-                const double r = X[i].distance(X[j]);
-                if ((y[i].distance(y[j]) - r) / r > stretch_crit[b])
-                  return true;
-              }
-            return false;
-          };
-        });
+        break_bonds_where(
+          [&](const unsigned int i) {
+            return [&,
+                    i,
+                    equivalent_with_stretch = equivalent_with_stretch_for(i),
+                    equivalent = equivalent_for(i)](const unsigned int j,
+                                                    const unsigned int b) {
+              if (use_equivalent &&
+                  (with_bond_stretch ? equivalent_with_stretch(j, b) :
+                                       equivalent(j, b)))
+                return true;
+              if (use_volumetric)
+                {
+                  const SymmetricTensor<2, 3> E_b =
+                    with_bond_stretch ?
+                      bond_strain_with_stretch(0.5 * (strain[i] + strain[j]),
+                                               X[j] - X[i],
+                                               y[j] - y[i]) :
+                      0.5 * (strain[i] + strain[j]);
+                  if (volumetric_strain(E_b, small_strain) >
+                      (volumetric_crit.empty() ? volumetric.mean :
+                                                 volumetric_crit[b]))
+                    return true;
+                }
+              if (use_stretch)
+                {
+                  const double r = X[i].distance(X[j]);
+                  if ((y[i].distance(y[j]) - r) / r >
+                      (stretch_crit.empty() ? stretch.mean : stretch_crit[b]))
+                    return true;
+                }
+              return false;
+            };
+          },
+          [](const unsigned int) { return false; });
     }
   } // namespace Damage
 } // namespace perideal

@@ -90,6 +90,7 @@ namespace perideal
 
       BondFamilies bonds;
       bonds.offset.resize(nodes.n_owned + 1, 0);
+      bonds.family_volume.resize(nodes.n_owned);
       const double              limit2 = std::pow(horizon * (1 + 1e-10), 2);
       std::vector<unsigned int> family;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
@@ -130,32 +131,19 @@ namespace perideal
                     [&](const unsigned int a, const unsigned int b) {
                       return nodes.position(a) < nodes.position(b);
                     });
+          double sum = 0;
           for (const unsigned int j : family)
             {
               bonds.neighbor.push_back(j);
-              const double w = influence(X[i].distance(X[j]));
-              bonds.influence_volume.push_back(w * nodes.volume[j]);
+              const double wv =
+                influence(X[i].distance(X[j])) * nodes.volume[j];
+              bonds.weight.push_back(wv);
+              sum += wv;
             }
-          bonds.offset[i + 1] = bonds.neighbor.size();
+          bonds.family_volume[i] = sum;
+          bonds.offset[i + 1]    = bonds.neighbor.size();
         }
-      bonds.weight = bonds.influence_volume;
       bonds.intact.assign(bonds.n_bonds(), 1);
-
-      bonds.reverse.assign(bonds.n_bonds(), static_cast<unsigned int>(-1));
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-          {
-            const unsigned int j = bonds.neighbor[b];
-            if (j >= nodes.n_owned)
-              continue;
-            const auto first = bonds.neighbor.begin() + bonds.offset[j];
-            const auto last  = bonds.neighbor.begin() + bonds.offset[j + 1];
-            const auto it    = std::lower_bound(
-              first, last, i, [&](const unsigned int a, const unsigned int b) {
-                return nodes.position(a) < nodes.position(b);
-              });
-            bonds.reverse[b] = it - bonds.neighbor.begin();
-          }
       return bonds;
     }
   } // namespace PD

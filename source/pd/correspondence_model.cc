@@ -6,6 +6,7 @@
 #include <deal.II/base/parallel.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -20,6 +21,29 @@ namespace perideal
     {
       /** Nodes per task in the threaded node loops. */
       constexpr unsigned int grain_size = 256;
+
+      /**
+       * Two doubles in one SSE2 register (GCC/Clang vector extension). The
+       * bond loops keep two of the three components of each sum in one:
+       * every lane does exactly the scalar operations, so the results are
+       * the scalar loop's bits, with half the arithmetic instructions and
+       * few enough live registers that nothing spills.
+       */
+      using Pair = double __attribute__((vector_size(16)));
+
+      inline Pair
+      load_pair(const double *p)
+      {
+        Pair r;
+        std::memcpy(&r, p, sizeof(Pair));
+        return r;
+      }
+
+      inline Pair
+      splat(const double a)
+      {
+        return Pair{a, a};
+      }
     } // namespace
 
 
@@ -122,6 +146,18 @@ namespace perideal
     void
     CorrespondenceModel::compute_deformation_gradients()
     {
+      if (stretch_bound.empty())
+        compute_deformation_gradients_impl<false>();
+      else
+        compute_deformation_gradients_impl<true>();
+    }
+
+
+
+    template <bool track_stretch>
+    void
+    CorrespondenceModel::compute_deformation_gradients_impl()
+    {
       const auto *X   = nodes.reference_position.data();
       const auto *y   = current_position.data();
       const auto *v   = velocity.data();
@@ -133,50 +169,62 @@ namespace perideal
           {
             if (detached[i])
               continue;
-            // N = sum w V Y (x) xi,  N' = sum w V (v_j - v_i) (x) xi
-            double       n[9] = {}, nd[9] = {};
-            const double xi0 = X[i][0], xi1 = X[i][1], xi2 = X[i][2];
+            // N = sum w V Y (x) xi,  N' = sum w V (v_j - v_i) (x) xi; row
+            // a as (N_a0, N_a1) in a pair and N_a2 alone.
+            Pair         n01[3] = {}, nd01[3] = {};
+            double       n2[3] = {}, nd2[3] = {};
+            const Pair   x01 = load_pair(&X[i][0]);
+            const double x2  = X[i][2];
             const double yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
             const double vi0 = v[i][0], vi1 = v[i][1], vi2 = v[i][2];
+            double       max_stretch = 0;
             for (unsigned int b = off[i]; b < off[i + 1]; ++b)
               {
-                const unsigned int j  = nb[b];
-                const double       w  = wgt[b];
-                const double       e0 = w * (X[j][0] - xi0);
-                const double       e1 = w * (X[j][1] - xi1);
-                const double       e2 = w * (X[j][2] - xi2);
-                const double       Y0 = y[j][0] - yi0, Y1 = y[j][1] - yi1,
-                             Y2 = y[j][2] - yi2;
-                const double V0 = v[j][0] - vi0, V1 = v[j][1] - vi1,
-                             V2 = v[j][2] - vi2;
-                n[0] += Y0 * e0;
-                n[1] += Y0 * e1;
-                n[2] += Y0 * e2;
-                n[3] += Y1 * e0;
-                n[4] += Y1 * e1;
-                n[5] += Y1 * e2;
-                n[6] += Y2 * e0;
-                n[7] += Y2 * e1;
-                n[8] += Y2 * e2;
-                nd[0] += V0 * e0;
-                nd[1] += V0 * e1;
-                nd[2] += V0 * e2;
-                nd[3] += V1 * e0;
-                nd[4] += V1 * e1;
-                nd[5] += V1 * e2;
-                nd[6] += V2 * e0;
-                nd[7] += V2 * e1;
-                nd[8] += V2 * e2;
+                const unsigned int j    = nb[b];
+                const double       w    = wgt[b];
+                const Pair         d01  = load_pair(&X[j][0]) - x01;
+                const double       d2   = X[j][2] - x2;
+                const Pair         e01  = splat(w) * d01;
+                const double       e2   = w * d2;
+                const double       Y[3] = {y[j][0] - yi0,
+                                           y[j][1] - yi1,
+                                           y[j][2] - yi2};
+                const double       V[3] = {v[j][0] - vi0,
+                                           v[j][1] - vi1,
+                                           v[j][2] - vi2};
+                if (track_stretch)
+                  {
+                    // |(|Y|^2 - |xi|^2)| / |xi|^2, dividing only when the
+                    // maximum grows.
+                    const double xi2 =
+                      d01[0] * d01[0] + d01[1] * d01[1] + d2 * d2;
+                    const double r =
+                      std::abs(Y[0] * Y[0] + Y[1] * Y[1] + Y[2] * Y[2] - xi2);
+                    if (r > max_stretch * xi2)
+                      max_stretch = r / xi2;
+                  }
+                for (unsigned int r = 0; r < 3; ++r)
+                  {
+                    n01[r] += splat(Y[r]) * e01;
+                    n2[r] += Y[r] * e2;
+                    nd01[r] += splat(V[r]) * e01;
+                    nd2[r] += V[r] * e2;
+                  }
               }
             Tensor<2, 3> N, Nd;
-            for (unsigned int a = 0; a < 3; ++a)
-              for (unsigned int c = 0; c < 3; ++c)
-                {
-                  N[a][c]  = n[3 * a + c];
-                  Nd[a][c] = nd[3 * a + c];
-                }
+            for (unsigned int r = 0; r < 3; ++r)
+              {
+                N[r][0]  = n01[r][0];
+                N[r][1]  = n01[r][1];
+                N[r][2]  = n2[r];
+                Nd[r][0] = nd01[r][0];
+                Nd[r][1] = nd01[r][1];
+                Nd[r][2] = nd2[r];
+              }
             deformation_gradient[i]      = N * shape_tensor_inverse[i];
             deformation_gradient_rate[i] = Nd * shape_tensor_inverse[i];
+            if (track_stretch)
+              stretch_bound[i] = max_stretch;
           }
       };
       dealii::parallel::apply_to_subranges(0u,
@@ -200,8 +248,9 @@ namespace perideal
       const Tensor<2, 3> P = dealii::determinant(F) *
                              Tensor<2, 3>(cauchy_stress[i]) *
                              dealii::transpose(dealii::invert(F));
-      force_operator[i] =
-        P * shape_tensor_inverse[i] - stabilization_modulus * F;
+      // Stored transposed: the force loop reads B's columns as pairs.
+      force_operator[i] = dealii::transpose(P * shape_tensor_inverse[i] -
+                                            stabilization_modulus * F);
     }
 
 
@@ -267,46 +316,64 @@ namespace perideal
       const auto  *wgt = bonds.weight.data();
       const auto  *B   = force_operator.data();
       const double g   = stabilization_modulus;
-      // Blended: alpha_i T_i<xi> - alpha_j T_j<-xi>, i.e. B_i, B_j scaled
-      // by their weights and the control term by alpha_i + alpha_j.
+      // f_i = sum_j w [(alpha_i B_i + alpha_j B_j) xi + (alpha_i + alpha_j)
+      // g Y]: alpha_i B_i acts on sum_j w xi once per node, so a bond costs
+      // B_j (w xi) and the sums of w xi and w Y (blended: weighted).
       const double *alpha = blended ? weight.data() : nullptr;
       auto chunk = [&](const unsigned int begin, const unsigned int end) {
         for (unsigned int i = begin; i < end; ++i)
           {
-            double              f0 = 0, f1 = 0, f2 = 0;
-            const double        xi0 = X[i][0], xi1 = X[i][1], xi2 = X[i][2];
-            const double        yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
-            const double        ai  = blended ? alpha[i] : 1.;
-            const Tensor<2, 3> &Bi  = B[i];
-            const double        b00 = ai * Bi[0][0], b01 = ai * Bi[0][1],
-                         b02 = ai * Bi[0][2], b10 = ai * Bi[1][0],
-                         b11 = ai * Bi[1][1], b12 = ai * Bi[1][2],
-                         b20 = ai * Bi[2][0], b21 = ai * Bi[2][1],
-                         b22 = ai * Bi[2][2];
+            // Components 0 and 1 in a pair, 2 alone: sum alpha_j B_j (w xi),
+            // sum w xi and sum (alpha_i + alpha_j) w Y.
+            Pair         f01 = {}, s01 = {}, t01 = {};
+            double       f2 = 0, s2 = 0, t2 = 0;
+            const Pair   x01 = load_pair(&X[i][0]), y01 = load_pair(&y[i][0]);
+            const double x2 = X[i][2], y2 = y[i][2];
+            const double ai = blended ? alpha[i] : 1.;
             for (unsigned int b = off[i]; b < off[i + 1]; ++b)
               {
-                const unsigned int  j  = nb[b];
-                const double        aj = blended ? alpha[j] : 1.;
-                const double        w  = wgt[b];
-                const Tensor<2, 3> &Bj = B[j];
-                const double        e0 = X[j][0] - xi0, e1 = X[j][1] - xi1,
-                             e2 = X[j][2] - xi2;
-                const double Y0 = y[j][0] - yi0, Y1 = y[j][1] - yi1,
-                             Y2 = y[j][2] - yi2;
-                const double gy = (ai + aj) * g;
-                f0 +=
-                  w * ((b00 + aj * Bj[0][0]) * e0 + (b01 + aj * Bj[0][1]) * e1 +
-                       (b02 + aj * Bj[0][2]) * e2 + gy * Y0);
-                f1 +=
-                  w * ((b10 + aj * Bj[1][0]) * e0 + (b11 + aj * Bj[1][1]) * e1 +
-                       (b12 + aj * Bj[1][2]) * e2 + gy * Y1);
-                f2 +=
-                  w * ((b20 + aj * Bj[2][0]) * e0 + (b21 + aj * Bj[2][1]) * e1 +
-                       (b22 + aj * Bj[2][2]) * e2 + gy * Y2);
+                const unsigned int j = nb[b];
+                const double       w = wgt[b];
+                // B^T: row c holds column c of B_j.
+                const double *Bj  = &B[j][0][0];
+                const Pair    e01 = splat(w) * (load_pair(&X[j][0]) - x01);
+                const double  e0 = e01[0], e1 = e01[1];
+                const double  e2  = w * (X[j][2] - x2);
+                const double  c   = blended ? w * (ai + alpha[j]) : w;
+                const Pair    Y01 = load_pair(&y[j][0]) - y01;
+                const double  Y2  = y[j][2] - y2;
+                s01 += e01;
+                s2 += e2;
+                t01 += splat(c) * Y01;
+                t2 += c * Y2;
+                // (B_j w xi)_a = (B_a0 e0 + B_a1 e1) + B_a2 e2.
+                const Pair g01 =
+                  (load_pair(Bj) * splat(e0) + load_pair(Bj + 3) * splat(e1)) +
+                  load_pair(Bj + 6) * splat(e2);
+                const double g2 = (Bj[2] * e0 + Bj[5] * e1) + Bj[8] * e2;
+                if (blended)
+                  {
+                    f01 += splat(alpha[j]) * g01;
+                    f2 += alpha[j] * g2;
+                  }
+                else
+                  {
+                    f01 += g01;
+                    f2 += g2;
+                  }
               }
-            force_density[i][0] = f0;
-            force_density[i][1] = f1;
-            force_density[i][2] = f2;
+            const double *Bi = &B[i][0][0];
+            const double  s0 = s01[0], s1 = s01[1];
+            // Unblended, alpha_i + alpha_j = 2.
+            const double gt     = blended ? g : 2. * g;
+            force_density[i][0] = f01[0] +
+                                  ai * (Bi[0] * s0 + Bi[3] * s1 + Bi[6] * s2) +
+                                  gt * t01[0];
+            force_density[i][1] = f01[1] +
+                                  ai * (Bi[1] * s0 + Bi[4] * s1 + Bi[7] * s2) +
+                                  gt * t01[1];
+            force_density[i][2] =
+              f2 + ai * (Bi[2] * s0 + Bi[5] * s1 + Bi[8] * s2) + gt * t2;
           }
       };
       dealii::parallel::apply_to_subranges(0u,
@@ -340,7 +407,7 @@ namespace perideal
           for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
             if (bonds.intact[b])
               {
-                bonds.break_bond(b);
+                bonds.break_bond(i, b, nodes.n_owned);
                 if (bonds.neighbor[b] < nodes.n_owned)
                   queue.push_back(bonds.neighbor[b]);
               }
@@ -366,12 +433,10 @@ namespace perideal
     double
     CorrespondenceModel::damage(const unsigned int i) const
     {
-      double intact = 0, all = 0;
+      double intact = 0;
       for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-        {
-          intact += bonds.weight[b];
-          all += bonds.influence_volume[b];
-        }
+        intact += bonds.weight[b];
+      const double all = bonds.family_volume[i];
       return all > 0 ? 1. - intact / all : 1.;
     }
 
@@ -411,10 +476,9 @@ namespace perideal
              memory_consumption(nodes.global_id) +
              memory_consumption(bonds.offset) +
              memory_consumption(bonds.neighbor) +
-             memory_consumption(bonds.influence_volume) +
              memory_consumption(bonds.weight) +
              memory_consumption(bonds.intact) +
-             memory_consumption(bonds.reverse) +
+             memory_consumption(bonds.family_volume) +
              memory_consumption(displacement) + memory_consumption(velocity) +
              memory_consumption(current_position) +
              memory_consumption(force_density) +
@@ -425,7 +489,8 @@ namespace perideal
              material_state.size() * sizeof(Materials::MaterialState) +
              memory_consumption(cauchy_stress) +
              memory_consumption(strain_energy_density) +
-             memory_consumption(detached) + memory_consumption(force_operator);
+             memory_consumption(detached) + memory_consumption(force_operator) +
+             memory_consumption(stretch_bound);
     }
 
 

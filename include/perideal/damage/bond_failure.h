@@ -32,6 +32,9 @@ namespace perideal
       const dealii::Point<3> *current_position   = nullptr;
       /** Nodes whose bonds are all gone: nothing to test. */
       const std::uint8_t *detached = nullptr;
+      /** Per owned node, an upper bound of |(|Y|^2 - |xi|^2)| / |xi|^2
+       * over its bonds, or nullptr (then every bond computes its own). */
+      const double *stretch_bound = nullptr;
     };
 
     /** Equivalent (distortional) strain sqrt(2/3 E':E'), E' = dev E
@@ -133,9 +136,18 @@ namespace perideal
         const std::vector<dealii::SymmetricTensor<2, 3>> &strain,
         std::vector<std::uint8_t>                        &lost_bond);
 
-      /** Critical values of a criterion, per directed bond (tests). */
-      const std::vector<double> &
-      critical_values(const std::string &criterion) const;
+      /** Critical values of a criterion, per directed bond of the
+       * @p n_bonds (tests; a constant one is stored only once). */
+      std::vector<double>
+      critical_values(const std::string &criterion,
+                      const unsigned int n_bonds) const;
+
+      /** Whether the strain criteria use the bond's own stretch. */
+      bool
+      uses_bond_stretch() const
+      {
+        return with_bond_stretch;
+      }
 
       /** Fragments must have more nodes than this to be counted. */
       unsigned int minimum_fragment_size = 10;
@@ -156,7 +168,8 @@ namespace perideal
       bool                      with_bond_stretch = false;
       double                    fracture_energy   = 0;
       CriticalValueDistribution equivalent, volumetric, stretch;
-      std::vector<double>       equivalent_crit, volumetric_crit, stretch_crit;
+      /** Per directed bond; empty for a constant distribution. */
+      std::vector<double> equivalent_crit, volumetric_crit, stretch_crit;
 
       /** Per local node, the pass-over bound of the failure loop:
        * E_eq(E_i), plus 2/3 |E_i| with the bond stretch (a work array). */

@@ -25,8 +25,6 @@ namespace perideal
       std::vector<unsigned int> offset;
       /** Local index of the other end j. */
       std::vector<unsigned int> neighbor;
-      /** w(|xi|) V_j of the intact bond. */
-      std::vector<double> influence_volume;
       /**
        * mu w(|xi|) V_j: the weight every bond sum uses. Breaking a bond
        * sets it to zero, so the hot loops need no branch on bond status.
@@ -34,8 +32,12 @@ namespace perideal
       std::vector<double> weight;
       /** Bond status mu (1 intact, 0 broken; breaking is irreversible). */
       std::vector<std::uint8_t> intact;
-      /** Index of the reverse bond j->i, or invalid if j is a ghost. */
-      std::vector<unsigned int> reverse;
+      /**
+       * Per owned node, sum_j w(|xi|) V_j over the initial family (the
+       * denominator of the damage); per node, so that no per-bond copy of
+       * the intact weights is kept.
+       */
+      std::vector<double> family_volume;
 
       std::size_t
       n_bonds() const
@@ -43,18 +45,28 @@ namespace perideal
         return neighbor.size();
       }
 
-      /** Break bond @p b and its reverse. */
+      /**
+       * Break bond @p b of owned node @p i and, if j is owned, its reverse
+       * j->i, found in j's family (breaking is rare: a scan of one family
+       * costs less than a reverse index kept for every bond).
+       */
       void
-      break_bond(const unsigned int b)
+      break_bond(const unsigned int i,
+                 const unsigned int b,
+                 const unsigned int n_owned)
       {
         intact[b]            = 0;
         weight[b]            = 0;
-        const unsigned int r = reverse[b];
-        if (r != static_cast<unsigned int>(-1))
-          {
-            intact[r] = 0;
-            weight[r] = 0;
-          }
+        const unsigned int j = neighbor[b];
+        if (j >= n_owned)
+          return;
+        for (unsigned int r = offset[j]; r < offset[j + 1]; ++r)
+          if (neighbor[r] == i)
+            {
+              intact[r] = 0;
+              weight[r] = 0;
+              return;
+            }
       }
     };
 

@@ -51,9 +51,12 @@ namespace perideal
       const unsigned int n_local = nodes.n_local();
       const auto        &X       = nodes.reference_position;
 
-      // Cell list: bins of one horizon, counting sort of the nodes.
-      dealii::Point<3> lo = X.empty() ? dealii::Point<3>() : X[0];
-      dealii::Point<3> hi = lo;
+      // Cell list: bins of half a horizon (a neighbour is at most two bins
+      // away: 125 bins hold fewer candidates than 27 of one horizon),
+      // counting sort of the nodes.
+      const double     bin_size = 0.5 * horizon;
+      dealii::Point<3> lo       = X.empty() ? dealii::Point<3>() : X[0];
+      dealii::Point<3> hi       = lo;
       for (const auto &p : X)
         for (unsigned int d = 0; d < 3; ++d)
           {
@@ -63,15 +66,15 @@ namespace perideal
       std::array<long, 3> n_bins;
       for (unsigned int d = 0; d < 3; ++d)
         n_bins[d] = std::max(
-          1L, static_cast<long>(std::floor((hi[d] - lo[d]) / horizon)) + 1);
+          1L, static_cast<long>(std::floor((hi[d] - lo[d]) / bin_size)) + 1);
       auto bin_of = [&](const dealii::Point<3> &p, const unsigned int d) {
         return std::min(n_bins[d] - 1,
                         static_cast<long>(
-                          std::floor((p[d] - lo[d]) / horizon)));
+                          std::floor((p[d] - lo[d]) / bin_size)));
       };
       const std::size_t         total_bins = n_bins[0] * n_bins[1] * n_bins[2];
       std::vector<unsigned int> bin_start(total_bins + 1, 0);
-      std::vector<std::size_t>  node_bin(n_local);
+      std::vector<unsigned int> node_bin(n_local);
       for (unsigned int i = 0; i < n_local; ++i)
         {
           node_bin[i] =
@@ -87,52 +90,77 @@ namespace perideal
         for (unsigned int i = 0; i < n_local; ++i)
           bin_nodes[fill[node_bin[i]]++] = i;
       }
+      std::vector<unsigned int>().swap(node_bin);
 
       BondFamilies bonds;
       bonds.offset.resize(nodes.n_owned + 1, 0);
       bonds.family_volume.resize(nodes.n_owned);
-      const double              limit2 = std::pow(horizon * (1 + 1e-10), 2);
-      std::vector<unsigned int> family;
+      const double limit2 = std::pow(horizon * (1 + 1e-10), 2);
+      // Capacity for a full family everywhere (the volume of the horizon
+      // sphere in nodes, plus a margin): pages that are never written cost
+      // no memory, and the arrays are not copied while they grow.
+      const double per_node =
+        4. / 3. * M_PI * std::pow(horizon / std::max(nodes.spacing, 1e-300), 3);
+      if (nodes.spacing > 0 && per_node < 1e4)
+        {
+          const std::size_t capacity =
+            static_cast<std::size_t>(1.1 * per_node + 8) * nodes.n_owned;
+          bonds.neighbor.reserve(capacity);
+          bonds.weight.reserve(capacity);
+        }
+      std::vector<std::pair<unsigned int, unsigned int>> family;
+      std::vector<const dealii::BoundingBox<3> *>        near_voids;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
+          // Only a void within a horizon of i can cut one of its bonds.
+          near_voids.clear();
+          for (const auto &v : voids)
+            {
+              const auto &[vlo, vhi] = v.get_boundary_points();
+              double d2              = 0;
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  const double out =
+                    std::max({vlo[d] - X[i][d], 0., X[i][d] - vhi[d]});
+                  d2 += out * out;
+                }
+              if (d2 <= 1.01 * limit2)
+                near_voids.push_back(&v);
+            }
           family.clear();
           const long bx = bin_of(X[i], 0), by = bin_of(X[i], 1),
                      bz = bin_of(X[i], 2);
-          for (long z = std::max(0L, bz - 1);
-               z <= std::min(n_bins[2] - 1, bz + 1);
+          for (long z = std::max(0L, bz - 2);
+               z <= std::min(n_bins[2] - 1, bz + 2);
                ++z)
-            for (long y = std::max(0L, by - 1);
-                 y <= std::min(n_bins[1] - 1, by + 1);
+            for (long y = std::max(0L, by - 2);
+                 y <= std::min(n_bins[1] - 1, by + 2);
                  ++y)
-              for (long x = std::max(0L, bx - 1);
-                   x <= std::min(n_bins[0] - 1, bx + 1);
-                   ++x)
-                {
-                  const std::size_t b = x + n_bins[0] * (y + n_bins[1] * z);
-                  for (unsigned int k = bin_start[b]; k < bin_start[b + 1]; ++k)
-                    {
-                      const unsigned int j = bin_nodes[k];
-                      if (j != i && X[i].distance_square(X[j]) <= limit2 &&
-                          std::none_of(voids.begin(),
-                                       voids.end(),
-                                       [&](const dealii::BoundingBox<3> &v) {
-                                         return segment_crosses_box(X[i],
-                                                                    X[j],
-                                                                    v);
-                                       }))
-                        family.push_back(j);
-                    }
-                }
+              {
+                const std::size_t row   = n_bins[0] * (y + n_bins[1] * z);
+                const std::size_t first = bin_start[row + std::max(0L, bx - 2)];
+                const std::size_t last =
+                  bin_start[row + std::min(n_bins[0] - 1, bx + 2) + 1];
+                for (std::size_t k = first; k < last; ++k)
+                  {
+                    const unsigned int j = bin_nodes[k];
+                    if (j != i && X[i].distance_square(X[j]) <= limit2 &&
+                        std::none_of(near_voids.begin(),
+                                     near_voids.end(),
+                                     [&](const dealii::BoundingBox<3> *v) {
+                                       return segment_crosses_box(X[i],
+                                                                  X[j],
+                                                                  *v);
+                                     }))
+                      family.emplace_back(nodes.position(j), j);
+                  }
+              }
           // Families in Morton order of the neighbours, independent of the
           // partition: sums over a family add in the same order on any
           // number of processes.
-          std::sort(family.begin(),
-                    family.end(),
-                    [&](const unsigned int a, const unsigned int b) {
-                      return nodes.position(a) < nodes.position(b);
-                    });
+          std::sort(family.begin(), family.end());
           double sum = 0;
-          for (const unsigned int j : family)
+          for (const auto &[position, j] : family)
             {
               bonds.neighbor.push_back(j);
               const double wv =

@@ -91,17 +91,40 @@ namespace perideal
     bool
     CorrespondenceModel::compute_shape_tensor(const unsigned int i)
     {
-      const auto           &X = nodes.reference_position;
-      SymmetricTensor<2, 3> K;
+      const auto &X = nodes.reference_position;
+      // The six entries on raw doubles (00, 11, 22, 01, 02, 12).
+      double k[6] = {};
       for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
         {
           const Tensor<1, 3> xi = X[bonds.neighbor[b]] - X[i];
-          K +=
-            bonds.weight[b] * dealii::symmetrize(dealii::outer_product(xi, xi));
+          const double       w  = bonds.weight[b];
+          k[0] += w * (xi[0] * xi[0]);
+          k[1] += w * (xi[1] * xi[1]);
+          k[2] += w * (xi[2] * xi[2]);
+          k[3] += w * (xi[0] * xi[1]);
+          k[4] += w * (xi[0] * xi[2]);
+          k[5] += w * (xi[1] * xi[2]);
         }
-      const std::array<double, 3> lambda = dealii::eigenvalues(K);
-      if (!(lambda[2] > 0) || lambda[0] > max_condition * lambda[2])
-        return false;
+      SymmetricTensor<2, 3> K;
+      for (unsigned int e = 0; e < 6; ++e)
+        K.access_raw_entry(e) = k[e];
+      // Gershgorin's discs bound the eigenvalues: when they already show
+      // K positive definite and well enough conditioned (every node with a
+      // full family), the eigenvalues are not needed.
+      double lower = std::numeric_limits<double>::max(), upper = 0;
+      for (unsigned int r = 0; r < 3; ++r)
+        {
+          const double radius =
+            std::abs(K[r][(r + 1) % 3]) + std::abs(K[r][(r + 2) % 3]);
+          lower = std::min(lower, K[r][r] - radius);
+          upper = std::max(upper, K[r][r] + radius);
+        }
+      if (!(lower > 0 && upper <= max_condition * lower))
+        {
+          const std::array<double, 3> lambda = dealii::eigenvalues(K);
+          if (!(lambda[2] > 0) || lambda[0] > max_condition * lambda[2])
+            return false;
+        }
       shape_tensor_inverse[i] = dealii::invert(Tensor<2, 3>(K));
       return true;
     }

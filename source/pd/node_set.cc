@@ -10,26 +10,22 @@ namespace perideal
 {
   namespace PD
   {
-    namespace
+    std::uint64_t
+    morton_code(const std::uint64_t a,
+                const std::uint64_t b,
+                const std::uint64_t c)
     {
-      /** Interleave the low 21 bits of three integers (Morton code). */
-      std::uint64_t
-      morton_code(const std::uint64_t a,
-                  const std::uint64_t b,
-                  const std::uint64_t c)
-      {
-        auto spread = [](std::uint64_t x) {
-          x &= 0x1fffff;
-          x = (x | x << 32) & 0x1f00000000ffffULL;
-          x = (x | x << 16) & 0x1f0000ff0000ffULL;
-          x = (x | x << 8) & 0x100f00f00f00f00fULL;
-          x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-          x = (x | x << 2) & 0x1249249249249249ULL;
-          return x;
-        };
-        return spread(a) | (spread(b) << 1) | (spread(c) << 2);
-      }
-    } // namespace
+      auto spread = [](std::uint64_t x) {
+        x &= 0x1fffff;
+        x = (x | x << 32) & 0x1f00000000ffffULL;
+        x = (x | x << 16) & 0x1f0000ff0000ffULL;
+        x = (x | x << 8) & 0x100f00f00f00f00fULL;
+        x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+        x = (x | x << 2) & 0x1249249249249249ULL;
+        return x;
+      };
+      return spread(a) | (spread(b) << 1) | (spread(c) << 2);
+    }
 
 
 

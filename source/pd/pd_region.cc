@@ -1,5 +1,6 @@
 #include <perideal/base/input_error.h>
 #include <perideal/geometry/probe_points.h>
+#include <perideal/pd/lattice_nodes.h>
 #include <perideal/pd/pd_region.h>
 
 #include <deal.II/base/mpi.h>
@@ -62,34 +63,18 @@ namespace perideal
                 "Material/Yield strength",
                 "must be set for the von Mises model");
 
-      // Every process builds the same node list and keeps its block of
-      // it; checks below therefore give the same verdict everywhere.
-      dealii::Triangulation<3> tria;
-      scene.create_triangulation(tria);
-      NodeSet all = coupled ? create_nodes(tria, false, subdomain->contains) :
-                              create_nodes(tria);
-      std::vector<int> imposed_owner;
-      if (coupled)
-        {
-          // Zones: pd where only peridynamics acts, overlap where the
-          // weight blends, fe for the ghost layer (weight 0).
-          imposed_owner.resize(all.n_global);
-          for (unsigned int p = 0; p < all.n_global; ++p)
-            {
-              const auto c     = all.global_id[p];
-              imposed_owner[p] = subdomain->owner[c];
-              all.zone[p]      = static_cast<std::uint8_t>(
-                !subdomain->slaved[c]    ? Geometry::Zone::pd :
-                     subdomain->weight[c] > 0 ? Geometry::Zone::overlap :
-                                                Geometry::Zone::fe);
-            }
-        }
-      NodeSet nodes =
-        distribute_nodes(all,
-                         dealii::Utilities::MPI::this_mpi_process(comm),
-                         dealii::Utilities::MPI::n_mpi_processes(comm),
-                         pd_parameters.horizon_for_spacing(all.spacing),
-                         imposed_owner);
+      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      const unsigned int n_ranks =
+        dealii::Utilities::MPI::n_mpi_processes(comm);
+      NodeSet nodes;
+      if (!coupled && is_lattice_scene(scene))
+        // A box lattice: each process makes its own nodes and ghosts.
+        nodes =
+          create_lattice_nodes(scene, rank, n_ranks, [&](const double spacing) {
+            return pd_parameters.horizon_for_spacing(spacing);
+          });
+      else
+        nodes = create_distributed_nodes(subdomain, rank, n_ranks);
       boundary.parse_parameters(prm, nodes.spacing);
       model = std::make_unique<CorrespondenceModel>(std::move(nodes),
                                                     pd_parameters,
@@ -303,6 +288,43 @@ namespace perideal
         body_acceleration.empty() ? nullptr : body_acceleration.data();
       s.prescribed = prescribed_component.data();
       return s;
+    }
+
+
+
+    NodeSet
+    PeridynamicRegion::create_distributed_nodes(
+      const Subdomain   *subdomain,
+      const unsigned int rank,
+      const unsigned int n_ranks) const
+    {
+      // Every process builds the same node list from the mesh of the whole
+      // body and keeps its block of it.
+      dealii::Triangulation<3> tria;
+      scene.create_triangulation(tria);
+      NodeSet all = coupled ? create_nodes(tria, false, subdomain->contains) :
+                              create_nodes(tria);
+      std::vector<int> imposed_owner;
+      if (coupled)
+        {
+          // Zones: pd where only peridynamics acts, overlap where the
+          // weight blends, fe for the ghost layer (weight 0).
+          imposed_owner.resize(all.n_global);
+          for (unsigned int p = 0; p < all.n_global; ++p)
+            {
+              const auto c     = all.global_id[p];
+              imposed_owner[p] = subdomain->owner[c];
+              all.zone[p]      = static_cast<std::uint8_t>(
+                !subdomain->slaved[c]    ? Geometry::Zone::pd :
+                     subdomain->weight[c] > 0 ? Geometry::Zone::overlap :
+                                                Geometry::Zone::fe);
+            }
+        }
+      return distribute_nodes(all,
+                              rank,
+                              n_ranks,
+                              pd_parameters.horizon_for_spacing(all.spacing),
+                              imposed_owner);
     }
 
 

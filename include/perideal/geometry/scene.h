@@ -62,6 +62,13 @@ namespace perideal
         this->zone = zone;
       }
 
+      /** The zone of every cell. */
+      Zone
+      get_zone() const
+      {
+        return zone;
+      }
+
       /** Boxes removed from the body. */
       const std::vector<dealii::BoundingBox<3>> &
       get_notches() const

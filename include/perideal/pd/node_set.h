@@ -89,6 +89,13 @@ namespace perideal
                      const double            horizon,
                      const std::vector<int> &imposed_owner = {});
 
+    /** Interleave the low 21 bits of three lattice coordinates (Morton
+     * code): the order of the node positions. */
+    std::uint64_t
+    morton_code(const std::uint64_t a,
+                const std::uint64_t b,
+                const std::uint64_t c);
+
     /** First Morton position owned by @p rank: blocks of near-equal size. */
     inline unsigned int
     block_begin(const unsigned int n,

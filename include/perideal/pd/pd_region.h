@@ -150,6 +150,18 @@ namespace perideal
       /** @} */
 
     private:
+      /**
+       * The nodes of process @p rank from the node list of the whole body,
+       * which every process builds from the scene's mesh (mesh files,
+       * refined meshes and coupled scenes; a box lattice alone needs none,
+       * see create_lattice_nodes()). Coupled: the nodes of @p subdomain,
+       * the slaved ones owned where their finite element cell is.
+       */
+      NodeSet
+      create_distributed_nodes(const Subdomain   *subdomain,
+                               const unsigned int rank,
+                               const unsigned int n_ranks) const;
+
       /** Shape tensors, F, R, V and force operators of the current state,
        * with the ghosts brought up to date; input errors are collective. */
       void

@@ -1,0 +1,44 @@
+#ifndef perideal_pd_lattice_nodes_h
+#define perideal_pd_lattice_nodes_h
+
+#include <perideal/geometry/scene.h>
+#include <perideal/pd/node_set.h>
+
+#include <functional>
+
+namespace perideal
+{
+  namespace PD
+  {
+    /**
+     * Whether create_lattice_nodes() can build the nodes of @p scene: a
+     * box without global refinement, whose cells form a regular lattice.
+     */
+    bool
+    is_lattice_scene(const Geometry::Scene &scene);
+
+    /**
+     * The nodes of process @p rank out of @p n_ranks for a lattice scene,
+     * without building the mesh or the node list of the whole body: the
+     * same NodeSet as distribute_nodes(create_nodes(tria), rank, n_ranks,
+     * horizon) with the scene's triangulation (same Morton positions,
+     * global identities, blocks and ghosts; centres and volumes from the
+     * same vertices), at the cost of a few bytes per lattice cell on each
+     * process (its Morton code while the positions are counted) instead of
+     * a mesh and a node list of the whole body.
+     *
+     * Owned nodes follow from the Morton blocks; ghosts are the lattice
+     * cells within @p horizon of an owned node that another process owns,
+     * found through the lattice offsets within the horizon, which
+     * @p horizon_of_spacing gives for the lattice spacing.
+     */
+    NodeSet
+    create_lattice_nodes(
+      const Geometry::Scene               &scene,
+      const unsigned int                   rank,
+      const unsigned int                   n_ranks,
+      const std::function<double(double)> &horizon_of_spacing);
+  } // namespace PD
+} // namespace perideal
+
+#endif

@@ -1,0 +1,105 @@
+// A process's nodes made from the box lattice alone (create_lattice_nodes(),
+// no mesh, no node list of the whole body) are exactly those it keeps of the
+// whole body's node list built from the scene's mesh
+// (distribute_nodes(create_nodes(tria))): the same Morton positions, global
+// identities, owners, owned block and ghosts, and the same centres and
+// volumes to the bit, for 1, 2 and 3 processes, on the notched bar's lattice
+// and on a lattice of unequal cell edges with two notches.
+
+#include <perideal/geometry/scene.h>
+#include <perideal/pd/lattice_nodes.h>
+#include <perideal/pd/node_set.h>
+
+#include <deal.II/grid/tria.h>
+
+#include "tests.h"
+
+using namespace dealii;
+using namespace perideal;
+
+namespace
+{
+  /** Empty if equal, else the first field that differs. */
+  std::string
+  difference(const PD::NodeSet &a, const PD::NodeSet &b)
+  {
+    if (a.n_owned != b.n_owned || a.n_ghost != b.n_ghost ||
+        a.n_global != b.n_global)
+      return "node counts";
+    if (a.spacing != b.spacing)
+      return "spacing";
+    if (a.owned_position != b.owned_position ||
+        a.ghost_position != b.ghost_position)
+      return "positions";
+    if (a.owner != b.owner)
+      return "owners";
+    if (a.global_id != b.global_id)
+      return "global ids";
+    if (a.zone != b.zone)
+      return "zones";
+    if (a.volume != b.volume)
+      return "volumes";
+    for (unsigned int l = 0; l < a.n_local(); ++l)
+      if (a.reference_position[l] != b.reference_position[l])
+        return "centres";
+    return "";
+  }
+} // namespace
+
+int
+main()
+{
+  perideal_tests::initlog();
+  struct Case
+  {
+    std::string                 name;
+    Point<3>                    lower, upper;
+    std::vector<unsigned int>   n;
+    std::vector<BoundingBox<3>> notches;
+  };
+  const std::vector<Case> cases = {
+    {"notched bar lattice",
+     Point<3>(-128.3e-3, -16.679e-3, -16.679e-3),
+     Point<3>(128.3e-3, 16.679e-3, 16.679e-3),
+     {100, 13, 13},
+     {BoundingBox<3>(std::make_pair(Point<3>(-2.566e-3, -6.415e-3, -1),
+                                    Point<3>(2.566e-3, 6.415e-3, 1)))}},
+    {"unequal cells, two notches",
+     Point<3>(-0.01, 0, 0.002),
+     Point<3>(0.027, 0.011, 0.009),
+     {29, 9, 6},
+     {BoundingBox<3>(
+        std::make_pair(Point<3>(0, -1, -1), Point<3>(0.003, 0.005, 1))),
+      BoundingBox<3>(
+        std::make_pair(Point<3>(0.015, 0.006, 0.004), Point<3>(0.02, 1, 1)))}}};
+  const double horizon_factor = 3.015;
+  for (const Case &c : cases)
+    {
+      Geometry::Scene scene;
+      scene.set_box(c.lower, c.upper, c.n, c.notches);
+      Triangulation<3> tria;
+      scene.create_triangulation(tria);
+      const PD::NodeSet all = PD::create_nodes(tria);
+      for (const unsigned int n_ranks : {1u, 2u, 3u})
+        {
+          std::string differs;
+          for (unsigned int rank = 0; rank < n_ranks && differs.empty(); ++rank)
+            {
+              const PD::NodeSet from_mesh = PD::distribute_nodes(
+                all, rank, n_ranks, horizon_factor * all.spacing);
+              const PD::NodeSet from_lattice = PD::create_lattice_nodes(
+                scene, rank, n_ranks, [&](const double spacing) {
+                  return horizon_factor * spacing;
+                });
+              differs = difference(from_mesh, from_lattice);
+              if (!differs.empty())
+                differs += " (rank " + std::to_string(rank) + ")";
+            }
+          perideal_tests::check(differs.empty(),
+                                c.name + ", " + std::to_string(n_ranks) +
+                                  " processes: the same nodes" +
+                                  (differs.empty() ? "" :
+                                                     "; differ: " + differs));
+        }
+    }
+}

@@ -53,34 +53,13 @@ namespace
       }
   }
 
-  /** The quantity a probes.csv column belongs to. */
-  std::string
-  quantity(const std::string &column)
-  {
-    if (column.rfind("sigma_", 0) == 0 || column == "von_mises")
-      return "stress";
-    for (const std::string prefix : {"u_", "v_", "E_"})
-      if (column.rfind(prefix, 0) == 0)
-        return prefix;
-    return column;
-  }
-
   void
   compare(const std::string &name)
   {
-    const auto a    = perideal_tests::read_csv(name + "_one/probes.csv");
-    const auto b    = perideal_tests::read_csv(name + "_two/probes.csv");
-    bool       same = !a.empty() && a.size() == b.size();
-    std::map<std::string, double> scale;
-    for (const auto &row : a)
-      for (const auto &[key, value] : row)
-        scale[quantity(key)] = std::max(scale[quantity(key)], std::abs(value));
-    double worst = 0;
-    for (unsigned int k = 0; same && k < a.size(); ++k)
-      for (const auto &[key, value] : a[k])
-        worst = std::max(worst,
-                         std::abs(value - b[k].at(key)) /
-                           std::max(scale[quantity(key)], 1e-300));
+    const double worst =
+      perideal_tests::probe_difference(name + "_one/probes.csv",
+                                       name + "_two/probes.csv");
+    const bool same = std::isfinite(worst);
     std::cout << name << ": largest probe difference " << worst
               << " of the quantity's scale" << std::endl;
     perideal_tests::check(same && worst <= 1e-10,

@@ -108,6 +108,27 @@ main(int argc, char **argv)
                   x == y;
       }
   perideal_tests::check(same, "statistics.csv the same on 1 and 2 processes");
+  // The figures a fracture study reads, explicitly: broken bonds at 5 us
+  // (step 100) and the separation, the first output with more than one
+  // fragment.
+  auto at_5us = [](const auto &table) {
+    for (const auto &row : table)
+      if (row.at("step") == 100)
+        return row.at("broken_bonds");
+    return -1.;
+  };
+  auto separation = [](const auto &table) {
+    for (const auto &row : table)
+      if (row.at("fragments") > 1)
+        return row.at("time");
+    return -1.;
+  };
+  perideal_tests::check(at_5us(one) > 0 && at_5us(one) == at_5us(rows),
+                        "broken bonds at 5 us identical on 1 and 2 processes");
+  perideal_tests::check(separation(one) > 0 &&
+                          separation(one) == separation(rows),
+                        "separation (first output with two fragments) at the "
+                        "same time on 1 and 2 processes");
   std::cout << "broken bonds at 10 us: " << rows.back().at("broken_bonds")
             << ", fragments " << rows.back().at("fragments") << std::endl;
   perideal_tests::check(rows.back().at("broken_bonds") > 1000,

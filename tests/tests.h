@@ -17,6 +17,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -163,6 +164,46 @@ namespace perideal_tests
     std::cout << "probe at x = " << e.x << ": RMS error u_x " << 100 * e.rms_u
               << "%, v_x " << 100 * e.rms_v << "% of max" << std::endl;
     return e;
+  }
+
+  /** The quantity a probes.csv column belongs to: its scale is the largest
+   * magnitude of all its components (a component zero by symmetry carries
+   * only round-off). */
+  inline std::string
+  probe_quantity(const std::string &column)
+  {
+    if (column.rfind("sigma_", 0) == 0 || column == "von_mises")
+      return "stress";
+    for (const std::string prefix : {"u_", "v_", "E_"})
+      if (column.rfind(prefix, 0) == 0)
+        return prefix;
+    return column;
+  }
+
+  /**
+   * The largest difference between two probes.csv tables, relative to the
+   * scale of each column's quantity; infinity if the tables differ in
+   * size or one is empty.
+   */
+  inline double
+  probe_difference(const std::string &file_a, const std::string &file_b)
+  {
+    const auto a = read_csv(file_a);
+    const auto b = read_csv(file_b);
+    if (a.empty() || a.size() != b.size())
+      return std::numeric_limits<double>::infinity();
+    std::map<std::string, double> scale;
+    for (const auto &row : a)
+      for (const auto &[key, value] : row)
+        scale[probe_quantity(key)] =
+          std::max(scale[probe_quantity(key)], std::abs(value));
+    double worst = 0;
+    for (unsigned int k = 0; k < a.size(); ++k)
+      for (const auto &[key, value] : a[k])
+        worst = std::max(worst,
+                         std::abs(value - b[k].at(key)) /
+                           std::max(scale[probe_quantity(key)], 1e-300));
+    return worst;
   }
 } // namespace perideal_tests
 

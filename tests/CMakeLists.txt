@@ -21,11 +21,13 @@ add_test(NAME bad_input/missing_file
           "cannot open the parameter file"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-# Command line: help, unknown option, printed parameters, instability.
-foreach(_case help unknown_option print_parameters unstable fields)
+# Command line: help, unknown option, printed parameters, instability,
+# field series, and the field pieces of a run on two processes.
+foreach(_case help unknown_option print_parameters unstable fields parallel_fields)
   add_test(NAME cli/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_CURRENT_SOURCE_DIR}/cli
+            ${DEAL_II_MPIEXEC}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 

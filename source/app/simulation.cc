@@ -210,6 +210,8 @@ namespace perideal
       for (unsigned int p = 0; p < samples.size(); ++p)
         probes.write(time, p, samples[p]);
       statistics.write(row);
+      probes.flush();
+      statistics.flush();
     }
   } // namespace App
 } // namespace perideal

@@ -492,6 +492,29 @@ namespace perideal
             }
           probe.owner = static_cast<unsigned int>(owner) ==
                         dealii::Utilities::MPI::this_mpi_process(comm);
+          if (probe.owner)
+            {
+              const dealii::Quadrature<3> at(
+                std::vector<Point<3>>{probe.unit_point});
+              dealii::FEValues<3> fe_values(mapping,
+                                            *fe,
+                                            at,
+                                            dealii::update_values |
+                                              dealii::update_gradients);
+              fe_values.reinit(probe.cell);
+              const unsigned int n_dofs = fe->n_dofs_per_cell();
+              probe.dofs.resize(n_dofs);
+              probe.cell->get_dof_indices(probe.dofs);
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  const unsigned int c = fe->system_to_component_index(i).first;
+                  probe.component.push_back(c);
+                  probe.shape_value.push_back(
+                    fe_values.shape_value_component(i, 0, c));
+                  probe.shape_gradient.push_back(
+                    fe_values.shape_grad_component(i, 0, c));
+                }
+            }
           probes.push_back(probe);
         }
     }
@@ -675,6 +698,7 @@ namespace perideal
     void
     FiniteElementRegion::update_configuration()
     {
+      energy_current = false;
       // Hanging nodes follow their masters.
       constraints.distribute(displacement);
       constraints.distribute(velocity);
@@ -698,7 +722,13 @@ namespace perideal
       time_of_forces = t;
       {
         dealii::TimerOutput::Scope scope(timer, "fe: internal forces");
-        internal_force->compute(displacement, velocity, force);
+        internal_force->compute(displacement,
+                                velocity,
+                                force,
+                                energy_requested ? &local_strain_energy :
+                                                   nullptr);
+        energy_current   = energy_requested;
+        energy_requested = false;
       }
       if (has_tractions)
         {
@@ -768,23 +798,27 @@ namespace perideal
     {
       const unsigned int  n_values = 19;
       std::vector<double> local(probes.size() * n_values, 0.);
-      const dealii::FEValuesExtractors::Vector extract(0);
       for (unsigned int p = 0; p < probes.size(); ++p)
         if (probes[p].owner)
           {
-            const dealii::Quadrature<3> point(
-              std::vector<Point<3>>{probes[p].unit_point});
-            dealii::FEValues<3> fe_values(mapping,
-                                          *fe,
-                                          point,
-                                          dealii::update_values |
-                                            dealii::update_gradients);
-            fe_values.reinit(probes[p].cell);
+            // The sums of FEValues::get_function_values/gradients, in its
+            // order, with the shape functions stored at set-up.
+            const Probe              &probe = probes[p];
             std::vector<Tensor<1, 3>> u(1), v(1);
             std::vector<Tensor<2, 3>> H(1);
-            fe_values[extract].get_function_values(displacement, u);
-            fe_values[extract].get_function_values(velocity, v);
-            fe_values[extract].get_function_gradients(displacement, H);
+            for (unsigned int i = 0; i < probe.dofs.size(); ++i)
+              {
+                const unsigned int c  = probe.component[i];
+                const double       ui = displacement(probe.dofs[i]);
+                const double       vi = velocity(probe.dofs[i]);
+                if (ui != 0)
+                  {
+                    u[0][c] += ui * probe.shape_value[i];
+                    H[0][c] += ui * probe.shape_gradient[i];
+                  }
+                if (vi != 0)
+                  v[0][c] += vi * probe.shape_value[i];
+              }
             const SymmetricTensor<2, 3> sigma = law->cauchy_stress(H[0]);
             const SymmetricTensor<2, 3> E =
               dealii::symmetrize(H[0] + 0.5 * dealii::transpose(H[0]) * H[0]);
@@ -872,6 +906,8 @@ namespace perideal
     double
     FiniteElementRegion::strain_energy() const
     {
+      if (energy_current)
+        return dealii::Utilities::MPI::sum(local_strain_energy, comm);
       return internal_force->strain_energy(displacement);
     }
 

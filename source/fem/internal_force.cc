@@ -158,9 +158,13 @@ namespace perideal
     void
     InternalForce::compute(const VectorType &u,
                            const VectorType &v,
-                           VectorType       &f) const
+                           VectorType       &f,
+                           double           *local_energy) const
     {
-      const bool damped = damping.active();
+      const bool damped      = damping.active();
+      const bool with_energy = local_energy != nullptr;
+      if (with_energy)
+        cell_energy.resize(n_cells);
       auto       cells = [&](const unsigned int begin, const unsigned int end) {
         std::vector<double> cu(n_dofs), cv(n_dofs);
         for (unsigned int c = begin; c < end; ++c)
@@ -174,6 +178,7 @@ namespace perideal
             double *cf = &cell_force[static_cast<std::size_t>(c) * n_dofs];
             for (unsigned int i = 0; i < n_dofs; ++i)
               cf[i] = 0;
+            double energy = 0;
             for (unsigned int q = 0; q < n_q; ++q)
               {
                 const double *g =
@@ -192,6 +197,8 @@ namespace perideal
                         G[component[i]][d] += cv[i] * ga[d];
                   }
                 Tensor<2, 3> P = law.first_piola(H);
+                if (with_energy)
+                  energy += law.energy_density(H) * weighted_jxw[c * n_q + q];
                 if (damped)
                   {
                     const SymmetricTensor<2, 3> D = dealii::symmetrize(G);
@@ -218,9 +225,17 @@ namespace perideal
                       (Pc[0] * ga[0] + Pc[1] * ga[1] + Pc[2] * ga[2]) * JxW;
                   }
               }
+            if (with_energy)
+              cell_energy[c] = energy;
           }
       };
       dealii::parallel::apply_to_subranges(0u, n_cells, cells, 64);
+      if (with_energy)
+        {
+          *local_energy = 0;
+          for (unsigned int c = 0; c < n_cells; ++c)
+            *local_energy += cell_energy[c];
+        }
 
       // Scatter: cells without hanging nodes add directly, the others are
       // condensed by the constraints.

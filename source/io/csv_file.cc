@@ -1,6 +1,7 @@
 #include <perideal/base/input_error.h>
 #include <perideal/io/csv_file.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -24,18 +25,53 @@ namespace perideal
     void
     CsvFile::write_row(const std::vector<double> &values)
     {
+      // std::to_chars writes what the stream did with std::scientific and
+      // precision 12 (and nan, inf like printf), several times faster.
+      char buffer[32];
       for (unsigned int i = 0; i < values.size(); ++i)
         {
           if (i > 0)
-            out << ',';
-          const double v = values[i];
+            pending += ',';
+          const double          v = values[i];
+          std::to_chars_result r;
           if (v == std::floor(v) && std::abs(v) < 1e15)
-            out << static_cast<long long>(v);
+            r = std::to_chars(buffer,
+                              buffer + sizeof(buffer),
+                              static_cast<long long>(v));
           else
-            out << std::setprecision(12) << std::scientific << v
-                << std::defaultfloat;
+            r = std::to_chars(buffer,
+                              buffer + sizeof(buffer),
+                              v,
+                              std::chars_format::scientific,
+                              12);
+          pending.append(buffer, r.ptr);
         }
-      out << '\n' << std::flush;
+      pending += '\n';
+    }
+
+
+
+    void
+    CsvFile::flush()
+    {
+      if (pending.empty() || !out.is_open())
+        return;
+      out.write(pending.data(), pending.size());
+      out.flush();
+      pending.clear();
+      if (!out)
+        throw std::runtime_error("cannot write a table");
+    }
+
+
+
+    CsvFile::~CsvFile()
+    {
+      if (!pending.empty() && out.is_open())
+        {
+          out.write(pending.data(), pending.size());
+          out.flush();
+        }
     }
 
 

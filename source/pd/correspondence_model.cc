@@ -249,16 +249,29 @@ namespace perideal
     CorrespondenceModel::compute_force_densities()
     {
       if (weight.empty())
-        compute_force_densities_impl<false>();
+        compute_force_densities_impl<false, false>(nullptr);
       else
-        compute_force_densities_impl<true>();
+        compute_force_densities_impl<true, false>(nullptr);
     }
 
 
 
-    template <bool blended>
     void
-    CorrespondenceModel::compute_force_densities_impl()
+    CorrespondenceModel::compute_force_densities(
+      std::vector<double> &family_sums)
+    {
+      family_sums.resize(nodes.n_owned);
+      if (weight.empty())
+        compute_force_densities_impl<false, true>(family_sums.data());
+      else
+        compute_force_densities_impl<true, true>(family_sums.data());
+    }
+
+
+
+    template <bool blended, bool with_energy>
+    void
+    CorrespondenceModel::compute_force_densities_impl(double *family_sums)
     {
       const auto  *X   = nodes.reference_position.data();
       const auto  *y   = current_position.data();
@@ -278,6 +291,8 @@ namespace perideal
             const double        yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
             const double        ai  = blended ? alpha[i] : 1.;
             const Tensor<2, 3> &Bi  = B[i];
+            const Tensor<2, 3> &Fi  = deformation_gradient[i];
+            double              energy = 0;
             const double        b00 = ai * Bi[0][0], b01 = ai * Bi[0][1],
                          b02 = ai * Bi[0][2], b10 = ai * Bi[1][0],
                          b11 = ai * Bi[1][1], b12 = ai * Bi[1][2],
@@ -303,7 +318,20 @@ namespace perideal
                 f2 +=
                   w * ((b20 + aj * Bj[2][0]) * e0 + (b21 + aj * Bj[2][1]) * e1 +
                        (b22 + aj * Bj[2][2]) * e2 + gy * Y2);
+                if (with_energy)
+                  {
+                    // z = Y - F_i xi, as in stabilization_energy().
+                    const double z0 =
+                      Y0 - (Fi[0][0] * e0 + Fi[0][1] * e1 + Fi[0][2] * e2);
+                    const double z1 =
+                      Y1 - (Fi[1][0] * e0 + Fi[1][1] * e1 + Fi[1][2] * e2);
+                    const double z2 =
+                      Y2 - (Fi[2][0] * e0 + Fi[2][1] * e1 + Fi[2][2] * e2);
+                    energy += w * (z0 * z0 + z1 * z1 + z2 * z2);
+                  }
               }
+            if (with_energy)
+              family_sums[i] = energy;
             force_density[i][0] = f0;
             force_density[i][1] = f1;
             force_density[i][2] = f2;
@@ -378,25 +406,49 @@ namespace perideal
 
 
     double
-    CorrespondenceModel::stabilization_energy() const
+    CorrespondenceModel::stabilization_energy(
+      const std::vector<double> *family_sums) const
     {
       if (stabilization_modulus == 0)
         return 0;
-      const auto &X = nodes.reference_position;
-      double      e = 0;
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+      // The sum over each family on threads, the sum over the nodes in
+      // their order: the same figure as a serial loop, on any number of
+      // threads.
+      const auto         &X = nodes.reference_position;
+      std::vector<double> family_sum;
+      if (family_sums != nullptr)
         {
-          double sum = 0;
-          for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-            {
-              const unsigned int j = bonds.neighbor[b];
-              const Tensor<1, 3> z =
-                (current_position[j] - current_position[i]) -
-                deformation_gradient[i] * (X[j] - X[i]);
-              sum += bonds.weight[b] * z.norm_square();
-            }
-          e += (weight.empty() ? 1. : weight[i]) * nodes.volume[i] * sum;
+          double e = 0;
+          for (unsigned int i = 0; i < nodes.n_owned; ++i)
+            e += (weight.empty() ? 1. : weight[i]) * nodes.volume[i] *
+                 (*family_sums)[i];
+          return 0.5 * stabilization_modulus * e;
         }
+      family_sum.resize(nodes.n_owned);
+      auto chunk = [&](const unsigned int begin, const unsigned int end) {
+        for (unsigned int i = begin; i < end; ++i)
+          {
+            double sum = 0;
+            for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
+                 ++b)
+              {
+                const unsigned int j = bonds.neighbor[b];
+                const Tensor<1, 3> z =
+                  (current_position[j] - current_position[i]) -
+                  deformation_gradient[i] * (X[j] - X[i]);
+                sum += bonds.weight[b] * z.norm_square();
+              }
+            family_sum[i] = sum;
+          }
+      };
+      dealii::parallel::apply_to_subranges(0u,
+                                           nodes.n_owned,
+                                           chunk,
+                                           grain_size);
+      double e = 0;
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        e += (weight.empty() ? 1. : weight[i]) * nodes.volume[i] *
+             family_sum[i];
       return 0.5 * stabilization_modulus * e;
     }
 

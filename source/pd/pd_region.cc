@@ -342,6 +342,7 @@ namespace perideal
     PeridynamicRegion::update_configuration()
     {
       dealii::TimerOutput::Scope scope(timer, "pd: configuration");
+      energy_current                   = false;
       const NodeSet             &nodes = model->get_nodes();
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         model->current_position[i] =
@@ -424,7 +425,12 @@ namespace perideal
       time_of_forces = t;
       dealii::TimerOutput::Scope scope(timer, "pd: force state");
       ghosts->update(model->get_force_operators());
-      model->compute_force_densities();
+      if (energy_requested)
+        model->compute_force_densities(stabilization_sums);
+      else
+        model->compute_force_densities();
+      energy_current   = energy_requested;
+      energy_requested = false;
       // Nodal force V_i f_i, the integrator's convention.
       const NodeSet &nodes = model->get_nodes();
       dealii::parallel::apply_to_subranges(
@@ -448,8 +454,10 @@ namespace perideal
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         e += (coupled ? model->weight[i] : 1.) * nodes.volume[i] *
              model->strain_energy_density[i];
-      return dealii::Utilities::MPI::sum(e + model->stabilization_energy(),
-                                         comm);
+      return dealii::Utilities::MPI::sum(
+        e + model->stabilization_energy(energy_current ? &stabilization_sums :
+                                                         nullptr),
+        comm);
     }
 
 
@@ -457,18 +465,26 @@ namespace perideal
     TimeIntegration::DamageStatistics
     PeridynamicRegion::damage_statistics()
     {
-      const NodeSet &nodes         = model->get_nodes();
-      unsigned long  damaged_nodes = 0;
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        damaged_nodes += (model->damage(i) > 0);
-      fragments = find_fragments(nodes,
-                                 model->get_bonds(),
-                                 failure.minimum_fragment_size,
-                                 ghosts.get());
+      // Bonds only break: with no new broken bond (of the whole body) the
+      // damaged nodes and the fragments are those of the last call, and
+      // the search over all bonds is skipped.
+      const NodeSet &nodes = model->get_nodes();
+      if (!damage_known || breaking.n_broken_bonds() != broken_at_damage)
+        {
+          unsigned long damaged = 0;
+          for (unsigned int i = 0; i < nodes.n_owned; ++i)
+            damaged += (model->damage(i) > 0);
+          damaged_nodes = dealii::Utilities::MPI::sum(damaged, comm);
+          fragments     = find_fragments(nodes,
+                                     model->get_bonds(),
+                                     failure.minimum_fragment_size,
+                                     ghosts.get());
+          broken_at_damage = breaking.n_broken_bonds();
+          damage_known     = true;
+        }
       TimeIntegration::DamageStatistics statistics;
-      statistics.broken_bonds = breaking.n_broken_bonds();
-      statistics.damaged_nodes =
-        dealii::Utilities::MPI::sum(damaged_nodes, comm);
+      statistics.broken_bonds           = breaking.n_broken_bonds();
+      statistics.damaged_nodes          = damaged_nodes;
       statistics.fragments              = fragments.n_fragments;
       statistics.overlap_critical_bonds = breaking.n_critical_protected_bonds();
       return statistics;

@@ -90,6 +90,15 @@ namespace perideal
 
 
 
+    void
+    Integrator::request_strain_energy()
+    {
+      for (Region *region : regions)
+        region->request_strain_energy();
+    }
+
+
+
     double
     Integrator::external_work(const Region &region) const
     {

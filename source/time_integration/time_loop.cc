@@ -176,15 +176,22 @@ namespace perideal
       };
 
       dealii::Timer wall;
+      integrator.request_strain_energy();
       integrator.initialize(dt);
       output(0, 0., dt, wall.wall_time());
 
       double time = 0;
       for (unsigned int step = 1; step <= schedule.n_steps; ++step)
         {
-          const double          step_dt = schedule.step_size(step);
-          const StabilityReport report  = integrator.advance(time, step_dt);
-          time                          = schedule.time(step, end_time);
+          const double step_dt = schedule.step_size(step);
+          // An output step ahead: the regions evaluate their strain
+          // energy with the forces of this step, not in a pass of its own.
+          const double time_after = schedule.time(step, end_time);
+          if (step == schedule.n_steps ||
+              time_after >= next_output - 1e-9 * step_dt)
+            integrator.request_strain_energy();
+          const StabilityReport report = integrator.advance(time, step_dt);
+          time                         = time_after;
 
           const bool output_now = step == schedule.n_steps || !report.stable ||
                                   time >= next_output - 1e-9 * step_dt;

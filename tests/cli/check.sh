@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Command-line behaviour of perideal (see README in this folder).
-# Usage: check.sh PERIDEAL CASE PRM_DIR
+# Usage: check.sh PERIDEAL CASE PRM_DIR [MPIEXEC]
 set -u
 exe="$1"; case="$2"; prm_dir="$3"
 work=$(mktemp -d); cd "$work"
@@ -43,17 +43,31 @@ case "$case" in
     "$exe" "$prm_dir/fields.prm" >stdout 2>stderr || fail "exit code $?"
     cd fields
     for f in input.prm parameters.prm probes.csv statistics.csv pd_fields.pvd pd_fields.xdmf \
-             pd_fields-00000.vtu pd_fields-00002.vtu pd_fields-00000.h5 pd_fields-00002.h5; do
+             pd_fields-00000.pvtu pd_fields-00000.0000.vtu pd_fields-00002.pvtu pd_fields-00002.0000.vtu \
+             pd_fields-00000.h5 pd_fields-00002.h5; do
       [[ -s $f ]] || fail "missing $f"
     done
-    [[ -e pd_fields-00003.vtu ]] && fail "more than three frames"
+    [[ -e pd_fields-00003.pvtu ]] && fail "more than three frames"
     ls | grep -q '\.tmp$' && fail "temporary files left"
     [[ $(grep -c '<DataSet' pd_fields.pvd) -eq 3 ]] || fail "PVD does not list 3 frames"
     [[ $(grep -c '<Time Value' pd_fields.xdmf) -eq 3 ]] || fail "XDMF does not list 3 frames"
     grep -q 'NumberOfElements="192"' pd_fields.xdmf || fail "XDMF does not hold 192 nodes (6 x 2 x 2 cells refined once)"
-    grep -q 'Name="damage"' pd_fields.vtu 2>/dev/null || grep -q 'Name="damage"' pd_fields-00001.vtu || fail "VTU lacks damage"
+    grep -q 'Name="damage"' pd_fields-00001.pvtu || fail "PVTU record lacks damage"
+    grep -q 'Name="damage"' pd_fields-00001.0000.vtu || fail "VTU piece lacks damage"
+    grep -q 'file="pd_fields-00001.pvtu"' pd_fields.pvd || fail "PVD does not name the .pvtu records"
     [[ $(wc -l < statistics.csv) -eq 6 ]] || fail "statistics.csv should have a header and 5 rows"
     cd .. ;;
+  parallel_fields)
+    # The same coupled run on one and on two processes: the pieces of the
+    # two-process frames together hold what the one-process files hold,
+    # and every XDMF reference resolves (check_parallel_fields.py).
+    mpiexec="${4:-mpiexec}"
+    mkdir one two
+    (cd one && "$exe" "$prm_dir/parallel_fields.prm" >../stdout 2>../stderr) || fail "one process: exit code $?"
+    (cd two && "$mpiexec" -n 2 "$exe" "$prm_dir/parallel_fields.prm" >../stdout 2>../stderr) || fail "two processes: exit code $?"
+    ls one/parallel_fields two/parallel_fields | grep -q '\.tmp$' && fail "temporary files left"
+    /usr/bin/python3 "$prm_dir/check_parallel_fields.py" one/parallel_fields two/parallel_fields >stdout 2>stderr ||
+      fail "$(cat stdout)" ;;
   *) fail "unknown case $case" ;;
 esac
 echo "$case: OK"

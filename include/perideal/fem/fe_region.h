@@ -102,8 +102,15 @@ namespace perideal
        * rank). */
       std::vector<TimeIntegration::ProbeSample>
       probe_samples() const override;
+      /** From the latest forces if they were asked for it and u has not
+       * changed since, else a pass over the cells. */
       double
       strain_energy() const override;
+      void
+      request_strain_energy() override
+      {
+        energy_requested = true;
+      }
       /** No bonds here; but in a coupling with a plastic material it warns
        * once when the (elastic) finite elements exceed the yield strength
        * where 1 - alpha >= 1/2, since they cannot yield (collective). */
@@ -208,12 +215,20 @@ namespace perideal
        * step or without a body force). */
       std::vector<double> body_acceleration;
 
+      /** A probe point, located once: on its owner the dofs of its cell
+       * with the value and real-space gradient of each shape function
+       * there (the mesh does not move), so that a sample is a sum over
+       * them in the order FEValues would take. */
       struct Probe
       {
         dealii::Point<3>                            point;
         bool                                        owner = false;
         dealii::DoFHandler<3>::active_cell_iterator cell;
         dealii::Point<3>                            unit_point;
+        std::vector<dealii::types::global_dof_index> dofs;
+        std::vector<unsigned int>                    component;
+        std::vector<double>                          shape_value;
+        std::vector<dealii::Tensor<1, 3>>            shape_gradient;
       };
       std::vector<Probe> probes;
 
@@ -226,6 +241,11 @@ namespace perideal
        * given. */
       double time_of_forces      = 0;
       bool   yield_warning_given = false;
+      /** Strain energy of this process's cells with the latest forces
+       * (valid while energy_current). */
+      double local_strain_energy = 0;
+      bool   energy_requested    = false;
+      bool   energy_current      = false;
     };
   } // namespace FEM
 } // namespace perideal

@@ -114,9 +114,15 @@ namespace perideal
        * f = internal force at displacement @p u and velocity @p v (both
        * with ghost values; v is only read if damping is active). @p f must
        * have the ghost layout of u; it is zeroed, assembled and compressed.
+       * With @p local_energy, also this process's part of the strain
+       * energy at @p u, from the same gradients (what strain_energy()
+       * sums, without a pass of its own).
        */
       void
-      compute(const VectorType &u, const VectorType &v, VectorType &f) const;
+      compute(const VectorType &u,
+              const VectorType &v,
+              VectorType       &f,
+              double           *local_energy = nullptr) const;
 
       /** Strain energy int w W(grad u) dV over the whole body
        * (collective). */
@@ -156,6 +162,8 @@ namespace perideal
       std::vector<dealii::Point<3>> centre;
       /** Cell forces of a step [c * n_dofs + i] (work array). */
       mutable std::vector<double> cell_force;
+      /** Strain energy per cell of the latest compute() that asked. */
+      mutable std::vector<double> cell_energy;
       /** @} */
     };
   } // namespace FEM

@@ -10,9 +10,10 @@ namespace perideal
   namespace IO
   {
     /**
-     * A comma-separated table that grows by rows. Every row is flushed when
-     * written, so a run that stops early keeps everything up to its last
-     * output step.
+     * A comma-separated table that grows by rows. Rows are collected in
+     * memory and written to the file by flush(), which the writer calls
+     * at the end of every output step, so a run that stops early keeps
+     * everything up to its last output step. The destructor flushes too.
      */
     class CsvFile
     {
@@ -27,12 +28,20 @@ namespace perideal
         return out.is_open();
       }
 
-      /** Write one row; integers are printed without exponent. */
+      /** Add one row; integers are printed without exponent, other values
+       * with 12 digits after the point in scientific notation. */
       void
       write_row(const std::vector<double> &values);
 
+      /** Write the rows added since the last flush to the file. */
+      void
+      flush();
+
+      ~CsvFile();
+
     private:
       std::ofstream out;
+      std::string   pending;
     };
 
     /** Write @p content to @p filename through a temporary file and a rename.

@@ -21,6 +21,12 @@ namespace perideal
       write(const double                        time,
             const unsigned int                  probe,
             const TimeIntegration::ProbeSample &s);
+      /** Write the rows so far to the file (at every output step). */
+      void
+      flush()
+      {
+        file.flush();
+      }
 
     private:
       CsvFile file;
@@ -69,6 +75,12 @@ namespace perideal
            const bool                      overlap_column = false);
       void
       write(const StatisticsRow &row);
+      /** Write the rows so far to the file (at every output step). */
+      void
+      flush()
+      {
+        file.flush();
+      }
 
     private:
       CsvFile      file;

@@ -75,6 +75,12 @@ namespace perideal
       void
       compute_force_densities();
 
+      /** The same, and per owned node the family sum
+       * sum_j mu w V_j |Y - F_i xi|^2 of stabilization_energy() into
+       * @p family_sums, in the same pass over the bonds. */
+      void
+      compute_force_densities(std::vector<double> &family_sums);
+
       /**
        * After bonds broke: recompute K of the listed nodes and detach the
        * nodes whose families no longer span 3D (their remaining bonds
@@ -103,10 +109,13 @@ namespace perideal
        * Energy of the zero-energy-mode control,
        * W = C_s c / (2 delta) sum_i V_i sum_j mu w V_j |Y - F_i xi|^2: its
        * negative gradient is the control force (F minimises the sum, so
-       * F's own variation drops out).
+       * F's own variation drops out). With @p family_sums (from
+       * compute_force_densities() of the current configuration), the sums
+       * over the families are taken from there.
        */
       double
-      stabilization_energy() const;
+      stabilization_energy(
+        const std::vector<double> *family_sums = nullptr) const;
 
       /** Bytes held by the nodes, bonds and per-node state. */
       std::size_t
@@ -171,10 +180,11 @@ namespace perideal
       std::vector<double> weight;
 
     private:
-      /** compute_force_densities() without or with the weights. */
-      template <bool blended>
+      /** compute_force_densities() without or with the weights, and
+       * with the family sums of the control energy if @p family_sums. */
+      template <bool blended, bool with_energy>
       void
-      compute_force_densities_impl();
+      compute_force_densities_impl(double *family_sums);
 
       /** B_i = P_i K_i^-1 - C_s (c/delta) F_i: with it the force of a
        * bond is mu w V_j [(B_i + B_j) xi + 2 C_s (c/delta) Y]. */

@@ -92,6 +92,11 @@ namespace perideal
       /** Stress work plus the energy of the zero-energy-mode control. */
       double
       strain_energy() const override;
+      void
+      request_strain_energy() override
+      {
+        energy_requested = true;
+      }
       /** Broken bonds, damaged nodes and fragments (the fragments are
        * kept for the fields). */
       TimeIntegration::DamageStatistics
@@ -179,6 +184,16 @@ namespace perideal
 
       BondBreaking breaking;
       Fragments    fragments;
+      /** Damaged nodes (all processes) at the latest damage_statistics()
+       * that searched, and the broken bonds then. */
+      unsigned long damaged_nodes    = 0;
+      unsigned long broken_at_damage = 0;
+      bool          damage_known     = false;
+      /** Family sums of the control energy from the latest forces, valid
+       * while energy_current (see request_strain_energy()). */
+      std::vector<double> stabilization_sums;
+      bool                energy_requested = false;
+      bool                energy_current   = false;
 
       /** Coupled: part of a Subdomain, with slaved[l] per local node. */
       const bool                coupled;

@@ -48,6 +48,11 @@ namespace perideal
       double
       kinetic_energy(Region &region, const double dt) const;
 
+      /** The step that advance() makes next ends at an output step: every
+       * region may evaluate its strain energy with the forces. */
+      void
+      request_strain_energy();
+
       /** Work of body force, applied forces and reactions on @p region so
        * far (collective). */
       double

@@ -144,6 +144,13 @@ namespace perideal
       virtual double
       strain_energy() const = 0;
 
+      /** The next compute_forces() is that of an output step: a region
+       * may evaluate its strain energy along with the forces there, for
+       * strain_energy() to return until the configuration changes. */
+      virtual void
+      request_strain_energy()
+      {}
+
       /** Damage figures (collective). */
       virtual DamageStatistics
       damage_statistics()

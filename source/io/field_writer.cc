@@ -19,15 +19,8 @@ namespace perideal
   {
     namespace
     {
-      /** A field of a point cloud: a name and its columns in the frame's
-       * values (three in a row named NAME_x, NAME_y, NAME_z make a vector
-       * NAME). */
-      struct CloudArray
-      {
-        std::string  name;
-        unsigned int first_column = 0;
-        unsigned int n_components = 1;
-      };
+      using CloudArray = internal::FieldArray;
+      using Geometry   = internal::FieldGeometry;
 
       std::vector<CloudArray>
       cloud_arrays(const std::vector<std::string> &names)
@@ -51,14 +44,15 @@ namespace perideal
         return arrays;
       }
 
-      /** The values of @p frame as Float32, array by array (each n x
-       * n_components, row major), in one pass over the frame. */
+      /** @p n points' values (n_values per point, point by point) as
+       * Float32, array by array (each n x n_components, row major), in
+       * one pass. */
       std::vector<float>
-      transpose_values(const TimeIntegration::FieldFrame &frame,
-                       const std::vector<CloudArray>     &arrays)
+      transpose_values(const std::size_t              n,
+                       const unsigned int             n_values,
+                       const double                  *values,
+                       const std::vector<CloudArray> &arrays)
       {
-        const std::size_t  n        = frame.points.size();
-        const unsigned int n_values = frame.names.size();
         std::vector<std::size_t>  base(n_values);
         std::vector<unsigned int> stride(n_values);
         for (const CloudArray &a : arrays)
@@ -70,11 +64,111 @@ namespace perideal
         std::vector<float> out(n * n_values);
         for (std::size_t i = 0; i < n; ++i)
           {
-            const double *v = &frame.values[i * n_values];
+            const double *v = &values[i * n_values];
             for (unsigned int c = 0; c < n_values; ++c)
               out[base[c] + i * stride[c]] = static_cast<float>(v[c]);
           }
         return out;
+      }
+
+      /** The arrays of a mesh: equal names in a row are a vector. */
+      std::vector<CloudArray>
+      mesh_arrays(const std::vector<std::string> &names)
+      {
+        std::vector<CloudArray> arrays;
+        for (unsigned int c = 0; c < names.size();)
+          {
+            unsigned int k = 1;
+            while (c + k < names.size() && names[c + k] == names[c] && k < 3)
+              ++k;
+            arrays.push_back({names[c], c, k});
+            c += k;
+          }
+        return arrays;
+      }
+
+      /** Gives access to DataOut's names of its data sets. */
+      struct DataSetNames : dealii::DataOut<3>
+      {
+        using dealii::DataOut<3>::get_dataset_names;
+      };
+
+      /**
+       * The patches of @p data as points (each patch's (s+1)^3 points in
+       * lexicographic order), hexahedra and point values (point by point).
+       */
+      void
+      mesh_geometry(const dealii::DataOut<3> &data,
+                    Geometry                 &geometry,
+                    std::vector<double>      &values,
+                    unsigned int             &n_values)
+      {
+        const auto &patches     = data.get_patches();
+        const auto  names       = (data.*(&DataSetNames::get_dataset_names))();
+        n_values                = names.size();
+        geometry.nodes_per_cell = 8;
+        std::size_t n_points = 0, n_cells = 0;
+        for (const auto &patch : patches)
+          {
+            const unsigned int s = patch.n_subdivisions;
+            n_points += (s + 1) * (s + 1) * (s + 1);
+            n_cells += s * s * s;
+          }
+        geometry.points.resize(n_points);
+        geometry.connectivity.resize(8 * n_cells);
+        values.resize(n_points * n_values);
+        std::size_t first = 0, cell = 0;
+        for (const auto &patch : patches)
+          {
+            const unsigned int s = patch.n_subdivisions, m = s + 1;
+            for (unsigned int k = 0; k < m; ++k)
+              for (unsigned int j = 0; j < m; ++j)
+                for (unsigned int i = 0; i < m; ++i)
+                  {
+                    const unsigned int q = i + m * (j + m * k);
+                    dealii::Point<3>  &x = geometry.points[first + q];
+                    if (patch.points_are_available)
+                      for (unsigned int d = 0; d < 3; ++d)
+                        x[d] = patch.data(n_values + d, q);
+                    else
+                      {
+                        const double xi[3] = {double(i) / s,
+                                              double(j) / s,
+                                              double(k) / s};
+                        x                  = dealii::Point<3>();
+                        for (unsigned int v = 0; v < 8; ++v)
+                          {
+                            double phi = 1;
+                            for (unsigned int d = 0; d < 3; ++d)
+                              phi *= (v >> d) & 1 ? xi[d] : 1 - xi[d];
+                            x += phi * patch.vertices[v];
+                          }
+                      }
+                    for (unsigned int c = 0; c < n_values; ++c)
+                      values[(first + q) * n_values + c] = patch.data(c, q);
+                  }
+            for (unsigned int k = 0; k < s; ++k)
+              for (unsigned int j = 0; j < s; ++j)
+                for (unsigned int i = 0; i < s; ++i, ++cell)
+                  {
+                    auto at = [&](const unsigned int a,
+                                  const unsigned int b,
+                                  const unsigned int c) {
+                      return static_cast<std::uint32_t>(first + a +
+                                                        m * (b + m * c));
+                    };
+                    std::uint32_t *h = &geometry.connectivity[8 * cell];
+                    h[0]             = at(i, j, k);
+                    h[1]             = at(i + 1, j, k);
+                    h[2]             = at(i + 1, j + 1, k);
+                    h[3]             = at(i, j + 1, k);
+                    h[4]             = at(i, j, k + 1);
+                    h[5]             = at(i + 1, j, k + 1);
+                    h[6]             = at(i + 1, j + 1, k + 1);
+                    h[7]             = at(i, j + 1, k + 1);
+                  }
+            first += m * m * m;
+          }
       }
 
       /** Throw on every process if @p ok is false on one (collective). */
@@ -97,22 +191,24 @@ namespace perideal
       }
 
       /**
-       * This process's points as a VTU piece in raw appended binary
-       * (header_type UInt64): Float32 points, one vertex cell per point,
-       * Float32 point data.
+       * This process's part as a VTU piece in raw appended binary
+       * (header_type UInt64): Float32 points, Int32 cells (vertices or
+       * hexahedra), Float32 point data.
        */
       void
-      write_cloud_piece(const std::string                 &filename,
-                        const TimeIntegration::FieldFrame &frame,
-                        const std::vector<CloudArray>     &arrays,
-                        const std::vector<float>          &values)
+      write_piece(const std::string             &filename,
+                  const Geometry                &geometry,
+                  const std::vector<CloudArray> &arrays,
+                  const std::vector<float>      &values)
       {
-        const std::uint64_t n = frame.points.size();
+        const std::uint64_t n       = geometry.points.size();
+        const std::uint64_t n_cells = geometry.n_cells();
+        const unsigned int  k       = geometry.nodes_per_cell;
         std::ostringstream  xml;
-        std::uint64_t       offset = 0;
-        auto data_array = [&](const std::string &type,
-                              const std::string &name,
-                              const unsigned int n_components,
+        std::uint64_t       offset     = 0;
+        auto                data_array = [&](const std::string  &type,
+                              const std::string  &name,
+                              const unsigned int  n_components,
                               const std::uint64_t bytes) {
           xml << "        <DataArray type=\"" << type << "\"";
           if (!name.empty())
@@ -127,13 +223,13 @@ namespace perideal
                "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
             << "  <UnstructuredGrid>\n"
             << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\""
-            << n << "\">\n"
+            << n_cells << "\">\n"
             << "      <Points>\n";
         data_array("Float32", "", 3, 12 * n);
         xml << "      </Points>\n      <Cells>\n";
-        data_array("Int32", "connectivity", 1, 4 * n);
-        data_array("Int32", "offsets", 1, 4 * n);
-        data_array("UInt8", "types", 1, n);
+        data_array("Int32", "connectivity", 1, 4 * n_cells * k);
+        data_array("Int32", "offsets", 1, 4 * n_cells);
+        data_array("UInt8", "types", 1, n_cells);
         xml << "      </Cells>\n      <PointData>\n";
         for (const CloudArray &a : arrays)
           data_array("Float32", a.name, a.n_components, 4 * n * a.n_components);
@@ -155,19 +251,26 @@ namespace perideal
           std::vector<float> points(3 * n);
           for (std::uint64_t i = 0; i < n; ++i)
             for (unsigned int d = 0; d < 3; ++d)
-              points[3 * i + d] = static_cast<float>(frame.points[i][d]);
+              points[3 * i + d] = static_cast<float>(geometry.points[i][d]);
           block(points.data(), 12 * n);
         }
         {
-          std::vector<std::int32_t> index(n);
-          for (std::uint64_t i = 0; i < n; ++i)
-            index[i] = static_cast<std::int32_t>(i);
-          block(index.data(), 4 * n);
-          for (std::uint64_t i = 0; i < n; ++i)
-            index[i] = static_cast<std::int32_t>(i + 1);
-          block(index.data(), 4 * n);
-          const std::vector<std::uint8_t> types(n, 1); // VTK_VERTEX
-          block(types.data(), n);
+          if (k == 1)
+            {
+              std::vector<std::int32_t> index(n);
+              for (std::uint64_t i = 0; i < n; ++i)
+                index[i] = static_cast<std::int32_t>(i);
+              block(index.data(), 4 * n);
+            }
+          else
+            block(geometry.connectivity.data(), 4 * n_cells * k);
+          std::vector<std::int32_t> offsets(n_cells);
+          for (std::uint64_t c = 0; c < n_cells; ++c)
+            offsets[c] = static_cast<std::int32_t>((c + 1) * k);
+          block(offsets.data(), 4 * n_cells);
+          // VTK_VERTEX or VTK_HEXAHEDRON
+          const std::vector<std::uint8_t> types(n_cells, k == 1 ? 1 : 12);
+          block(types.data(), n_cells);
         }
         for (const CloudArray &a : arrays)
           block(&values[n * a.first_column], 4 * n * a.n_components);
@@ -176,6 +279,8 @@ namespace perideal
         if (!out)
           throw std::runtime_error("cannot write '" + filename + "'");
       }
+
+
 
       /** Throw if an HDF5 call failed. */
       template <typename T>
@@ -188,25 +293,27 @@ namespace perideal
       }
 
       /**
-       * The cloud of all processes into one HDF5 file through MPI-IO
-       * (collective): each process writes its rows from @p offset on.
+       * The part of every process into one HDF5 file through MPI-IO
+       * (collective): each process writes its rows of "nodes", "cells"
+       * (global point indices) and the arrays from @p offset (points) and
+       * @p cell_offset on.
        */
       void
-      write_cloud_hdf5(const std::string                 &filename,
-                       const TimeIntegration::FieldFrame &frame,
-                       const std::vector<CloudArray>     &arrays,
-                       const std::vector<float>          &values,
-                       const std::uint64_t                offset,
-                       const std::uint64_t                n_total,
-                       const MPI_Comm                     comm)
+      write_hdf5(const std::string             &filename,
+                 const Geometry                &geometry,
+                 const std::vector<CloudArray> &arrays,
+                 const std::vector<float>      &values,
+                 const std::uint64_t            offset,
+                 const std::uint64_t            n_total,
+                 const std::uint64_t            cell_offset,
+                 const std::uint64_t            n_cells_total,
+                 const MPI_Comm                 comm)
       {
-        const hsize_t n    = frame.points.size();
+        const hsize_t n    = geometry.points.size();
         const hid_t   fapl = h5_check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate");
         h5_check(H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL), "set MPI-IO");
-        const hid_t file = H5Fcreate(filename.c_str(),
-                                     H5F_ACC_TRUNC,
-                                     H5P_DEFAULT,
-                                     fapl);
+        const hid_t file =
+          H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
         H5Pclose(fapl);
         h5_check(file, ("creating '" + filename + "'").c_str());
         // Each process writes one contiguous block per dataset: the
@@ -215,11 +322,14 @@ namespace perideal
         h5_check(H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_INDEPENDENT), "set dxpl");
         auto dataset = [&](const std::string &name,
                            const hid_t        type,
+                           const hsize_t      n_rows_total,
+                           const hsize_t      first_row,
+                           const hsize_t      n_rows,
                            const hsize_t      n_columns,
                            const void        *data) {
-          const hsize_t dims[2]  = {n_total, n_columns};
-          const hsize_t start[2] = {offset, 0};
-          const hsize_t count[2] = {n, n_columns};
+          const hsize_t dims[2]  = {n_rows_total, n_columns};
+          const hsize_t start[2] = {first_row, 0};
+          const hsize_t count[2] = {n_rows, n_columns};
           const hid_t   file_space =
             h5_check(H5Screate_simple(2, dims, nullptr), "H5Screate");
           const hid_t set = h5_check(H5Dcreate2(file,
@@ -232,14 +342,11 @@ namespace perideal
                                      "H5Dcreate");
           const hid_t memory_space =
             h5_check(H5Screate_simple(2, count, nullptr), "H5Screate");
-          if (n > 0)
-            h5_check(H5Sselect_hyperslab(file_space,
-                                         H5S_SELECT_SET,
-                                         start,
-                                         nullptr,
-                                         count,
-                                         nullptr),
-                     "H5Sselect_hyperslab");
+          if (n_rows > 0)
+            h5_check(
+              H5Sselect_hyperslab(
+                file_space, H5S_SELECT_SET, start, nullptr, count, nullptr),
+              "H5Sselect_hyperslab");
           else
             {
               H5Sselect_none(file_space);
@@ -251,34 +358,55 @@ namespace perideal
           H5Dclose(set);
           H5Sclose(file_space);
         };
-        dataset("nodes", H5T_NATIVE_DOUBLE, 3, frame.points.data());
-        std::vector<std::uint32_t> cells(n);
-        for (hsize_t i = 0; i < n; ++i)
-          cells[i] = static_cast<std::uint32_t>(offset + i);
-        dataset("cells", H5T_NATIVE_UINT32, 1, cells.data());
+        dataset("nodes",
+                H5T_NATIVE_DOUBLE,
+                n_total,
+                offset,
+                n,
+                3,
+                geometry.points.data());
+        const unsigned int         k = geometry.nodes_per_cell;
+        const std::uint64_t        m = geometry.n_cells();
+        std::vector<std::uint32_t> cells(m * k);
+        for (std::uint64_t c = 0; c < m * k; ++c)
+          cells[c] = static_cast<std::uint32_t>(
+            offset + (k == 1 ? c : geometry.connectivity[c]));
+        dataset("cells",
+                H5T_NATIVE_UINT32,
+                n_cells_total,
+                cell_offset,
+                m,
+                k,
+                cells.data());
         for (const CloudArray &a : arrays)
           dataset(a.name,
                   H5T_NATIVE_FLOAT,
+                  n_total,
+                  offset,
+                  n,
                   a.n_components,
                   &values[n * a.first_column]);
         H5Pclose(dxpl);
         h5_check(H5Fclose(file), "H5Fclose");
       }
 
-      /** The <Grid> of a cloud frame in the XDMF series. */
+      /** The <Grid> of a frame in the XDMF series. */
       std::string
-      cloud_xdmf_grid(const std::string             &h5_name,
-                      const double                   time,
-                      const std::uint64_t            n,
-                      const std::vector<CloudArray> &arrays)
+      xdmf_grid(const std::string             &h5_name,
+                const double                   time,
+                const std::uint64_t            n,
+                const std::uint64_t            n_cells,
+                const unsigned int             nodes_per_cell,
+                const std::vector<CloudArray> &arrays)
       {
         std::ostringstream out;
         out << std::setprecision(16);
         const std::string indent = "      ";
-        auto item = [&](const std::string &path,
-                        const unsigned int n_columns,
-                        const std::string &type) {
-          out << indent << "    <DataItem Dimensions=\"" << n << " "
+        auto              item   = [&](const std::string  &path,
+                        const std::uint64_t n_rows,
+                        const unsigned int  n_columns,
+                        const std::string  &type) {
+          out << indent << "    <DataItem Dimensions=\"" << n_rows << " "
               << n_columns << "\" " << type << " Format=\"HDF\">\n"
               << indent << "      " << h5_name << ":/" << path << "\n"
               << indent << "    </DataItem>\n";
@@ -286,11 +414,16 @@ namespace perideal
         out << indent << "<Grid Name=\"mesh\" GridType=\"Uniform\">\n"
             << indent << "  <Time Value=\"" << time << "\"/>\n"
             << indent << "  <Geometry GeometryType=\"XYZ\">\n";
-        item("nodes", 3, "NumberType=\"Float\" Precision=\"8\"");
+        item("nodes", n, 3, "NumberType=\"Float\" Precision=\"8\"");
         out << indent << "  </Geometry>\n"
-            << indent << "  <Topology TopologyType=\"Polyvertex\" "
-            << "NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n";
-        item("cells", 1, "NumberType=\"UInt\" Precision=\"4\"");
+            << indent << "  <Topology TopologyType=\""
+            << (nodes_per_cell == 1 ? "Polyvertex" : "Hexahedron")
+            << "\" NumberOfElements=\"" << n_cells << "\" NodesPerElement=\""
+            << nodes_per_cell << "\">\n";
+        item("cells",
+             n_cells,
+             nodes_per_cell,
+             "NumberType=\"UInt\" Precision=\"4\"");
         out << indent << "  </Topology>\n";
         for (const CloudArray &a : arrays)
           {
@@ -298,7 +431,10 @@ namespace perideal
                 << "\" AttributeType=\""
                 << (a.n_components == 3 ? "Vector" : "Scalar")
                 << "\" Center=\"Node\">\n";
-            item(a.name, a.n_components, "NumberType=\"Float\" Precision=\"4\"");
+            item(a.name,
+                 n,
+                 a.n_components,
+                 "NumberType=\"Float\" Precision=\"4\"");
             out << indent << "  </Attribute>\n";
           }
         out << indent << "</Grid>\n";
@@ -330,24 +466,46 @@ namespace perideal
         return;
       const std::string stem =
         base_name + "-" + dealii::Utilities::int_to_string(n_frames, 5);
+      Geometry                geometry;
+      std::vector<CloudArray> arrays;
+      std::vector<float>      values;
       if (frame.mesh)
-        write_mesh(*frame.mesh, time, stem);
+        {
+          std::vector<double> point_values;
+          unsigned int        n_values = 0;
+          mesh_geometry(*frame.mesh, geometry, point_values, n_values);
+          arrays = mesh_arrays(
+            (frame.mesh.get()->*(&DataSetNames::get_dataset_names))());
+          values = transpose_values(geometry.points.size(),
+                                    n_values,
+                                    point_values.data(),
+                                    arrays);
+        }
       else
-        write_cloud(frame, time, stem);
+        {
+          geometry.points = frame.points;
+          arrays          = cloud_arrays(frame.names);
+          values          = transpose_values(frame.points.size(),
+                                    frame.names.size(),
+                                    frame.values.data(),
+                                    arrays);
+        }
+      write_parts(geometry, arrays, values, time, stem);
       ++n_frames;
     }
 
 
 
     void
-    FieldWriter::write_cloud(const TimeIntegration::FieldFrame &frame,
-                             const double                       time,
-                             const std::string                 &stem)
+    FieldWriter::write_parts(const Geometry                &geometry,
+                             const std::vector<CloudArray> &arrays,
+                             const std::vector<float>      &values,
+                             const double                   time,
+                             const std::string             &stem)
     {
-      const std::vector<CloudArray> arrays = cloud_arrays(frame.names);
-      const std::vector<float>      values = transpose_values(frame, arrays);
-      const std::uint64_t           n      = frame.points.size();
-      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      const std::uint64_t n       = geometry.points.size();
+      const std::uint64_t n_cells = geometry.n_cells();
+      const unsigned int  rank = dealii::Utilities::MPI::this_mpi_process(comm);
       if (vtu)
         {
           bool ok = true;
@@ -357,7 +515,7 @@ namespace perideal
                 const std::string piece =
                   directory + "/" + stem + "." +
                   dealii::Utilities::int_to_string(rank, 4) + ".vtu";
-                write_cloud_piece(piece + ".tmp", frame, arrays, values);
+                write_piece(piece + ".tmp", geometry, arrays, values);
                 rename_file(piece + ".tmp", piece);
               }
             catch (const std::exception &)
@@ -365,60 +523,40 @@ namespace perideal
                 ok = false;
               }
           check_all(ok, "the VTU pieces of " + stem, comm);
-          publish_vtu(stem,
-                      time,
-                      n > 0,
-                      [&](std::ostream                   &out,
-                          const std::vector<std::string> &pieces) {
-                        out << "<?xml version=\"1.0\"?>\n"
-                            << "<VTKFile type=\"PUnstructuredGrid\" "
-                               "version=\"1.0\" byte_order=\"LittleEndian\" "
-                               "header_type=\"UInt64\">\n"
-                            << "  <PUnstructuredGrid GhostLevel=\"0\">\n"
-                            << "    <PPointData>\n";
-                        for (const CloudArray &a : arrays)
-                          {
-                            out << "      <PDataArray type=\"Float32\" Name=\""
-                                << a.name << "\"";
-                            if (a.n_components > 1)
-                              out << " NumberOfComponents=\""
-                                  << a.n_components << "\"";
-                            out << "/>\n";
-                          }
-                        out << "    </PPointData>\n"
-                            << "    <PPoints>\n"
-                            << "      <PDataArray type=\"Float32\" "
-                               "NumberOfComponents=\"3\"/>\n"
-                            << "    </PPoints>\n";
-                        for (const std::string &p : pieces)
-                          out << "    <Piece Source=\"" << p << "\"/>\n";
-                        out << "  </PUnstructuredGrid>\n</VTKFile>\n";
-                      });
+          publish_vtu(stem, time, n > 0, arrays);
         }
       if (hdf5)
         {
-          std::uint64_t offset = 0;
-          int           ierr =
-            MPI_Exscan(&n, &offset, 1, MPI_UINT64_T, MPI_SUM, comm);
+          std::uint64_t local[2] = {n, n_cells}, offsets[2] = {0, 0};
+          const int     ierr =
+            MPI_Exscan(local, offsets, 2, MPI_UINT64_T, MPI_SUM, comm);
           AssertThrowMPI(ierr);
           if (rank == 0)
-            offset = 0;
+            offsets[0] = offsets[1] = 0;
           const std::uint64_t n_total = dealii::Utilities::MPI::sum(n, comm);
-          const std::string   name    = stem + ".h5";
-          write_cloud_hdf5(directory + "/" + name + ".tmp",
-                           frame,
-                           arrays,
-                           values,
-                           offset,
-                           n_total,
-                           comm);
+          const std::uint64_t n_cells_total =
+            dealii::Utilities::MPI::sum(n_cells, comm);
+          const std::string name = stem + ".h5";
+          write_hdf5(directory + "/" + name + ".tmp",
+                     geometry,
+                     arrays,
+                     values,
+                     offsets[0],
+                     n_total,
+                     offsets[1],
+                     n_cells_total,
+                     comm);
           check_all(true, name, comm);
           if (rank == 0)
             {
               rename_file(directory + "/" + name + ".tmp",
                           directory + "/" + name);
-              xdmf_grids.push_back(
-                cloud_xdmf_grid(name, time, n_total, arrays));
+              xdmf_grids.push_back(xdmf_grid(name,
+                                             time,
+                                             n_total,
+                                             n_cells_total,
+                                             geometry.nodes_per_cell,
+                                             arrays));
               write_xdmf();
             }
         }
@@ -427,95 +565,39 @@ namespace perideal
 
 
     void
-    FieldWriter::write_mesh(dealii::DataOut<3> &data,
-                            const double        time,
-                            const std::string  &stem)
-    {
-      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
-      const bool         has_cells = !data.get_patches().empty();
-      if (vtu)
-        {
-          // zlib's fastest level: the files are a third larger than with
-          // its best, and written several times faster.
-          dealii::DataOutBase::VtkFlags flags;
-          flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;
-          data.set_flags(flags);
-          bool ok = true;
-          if (has_cells)
-            try
-              {
-                const std::string piece =
-                  directory + "/" + stem + "." +
-                  dealii::Utilities::int_to_string(rank, 4) + ".vtu";
-                {
-                  std::ofstream out(piece + ".tmp",
-                                    std::ios::binary | std::ios::trunc);
-                  data.write_vtu(out);
-                  out.close();
-                  if (!out)
-                    throw std::runtime_error("cannot write " + piece);
-                }
-                rename_file(piece + ".tmp", piece);
-              }
-            catch (const std::exception &)
-              {
-                ok = false;
-              }
-          check_all(ok, "the VTU pieces of " + stem, comm);
-          publish_vtu(stem,
-                      time,
-                      has_cells,
-                      [&](std::ostream                   &out,
-                          const std::vector<std::string> &pieces) {
-                        data.write_pvtu_record(out, pieces);
-                      });
-        }
-      if (hdf5)
-        {
-          const std::string                  name = stem + ".h5";
-          dealii::DataOutBase::DataOutFilter filter(
-            dealii::DataOutBase::DataOutFilterFlags(true, true));
-          data.write_filtered_data(filter);
-          data.write_hdf5_parallel(filter,
-                                   directory + "/" + name + ".tmp",
-                                   comm);
-          check_all(true, name, comm);
-          const dealii::XDMFEntry entry =
-            data.create_xdmf_entry(filter, name, time, comm);
-          if (rank == 0)
-            {
-              rename_file(directory + "/" + name + ".tmp",
-                          directory + "/" + name);
-              xdmf_grids.push_back(entry.get_xdmf_content(
-                3, dealii::ReferenceCells::get_hypercube<3>()));
-              write_xdmf();
-            }
-        }
-    }
-
-
-
-    void
-    FieldWriter::publish_vtu(
-      const std::string &stem,
-      const double       time,
-      const bool         has_piece,
-      const std::function<void(std::ostream &, const std::vector<std::string> &)>
-        &record)
+    FieldWriter::publish_vtu(const std::string             &stem,
+                             const double                   time,
+                             const bool                     has_piece,
+                             const std::vector<CloudArray> &arrays)
     {
       const std::vector<unsigned int> has =
         dealii::Utilities::MPI::gather(comm, has_piece ? 1u : 0u, 0);
       if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
         return;
-      std::vector<std::string> pieces;
+      std::ostringstream out;
+      out << "<?xml version=\"1.0\"?>\n"
+          << "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
+             "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+          << "  <PUnstructuredGrid GhostLevel=\"0\">\n"
+          << "    <PPointData>\n";
+      for (const CloudArray &a : arrays)
+        {
+          out << "      <PDataArray type=\"Float32\" Name=\"" << a.name << "\"";
+          if (a.n_components > 1)
+            out << " NumberOfComponents=\"" << a.n_components << "\"";
+          out << "/>\n";
+        }
+      out << "    </PPointData>\n"
+          << "    <PPoints>\n"
+          << "      <PDataArray type=\"Float32\" NumberOfComponents=\"3\"/>\n"
+          << "    </PPoints>\n";
       for (unsigned int r = 0; r < has.size(); ++r)
         if (has[r])
-          pieces.push_back(stem + "." + dealii::Utilities::int_to_string(r, 4) +
-                           ".vtu");
+          out << "    <Piece Source=\"" << stem << "."
+              << dealii::Utilities::int_to_string(r, 4) << ".vtu\"/>\n";
+      out << "  </PUnstructuredGrid>\n</VTKFile>\n";
       const std::string name = stem + ".pvtu";
-      std::ostringstream pvtu;
-      record(pvtu, pieces);
-      write_file_atomically(directory + "/" + name, pvtu.str());
+      write_file_atomically(directory + "/" + name, out.str());
       vtu_series.emplace_back(time, name);
       std::ostringstream pvd;
       dealii::DataOutBase::write_pvd_record(pvd, vtu_series);

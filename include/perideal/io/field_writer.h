@@ -5,10 +5,9 @@
 
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
-#include <deal.II/numerics/data_out.h>
+#include <deal.II/base/point.h>
 
-#include <functional>
-#include <ostream>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,6 +16,35 @@ namespace perideal
 {
   namespace IO
   {
+    namespace internal
+    {
+      /** A field: its name and its first column in a frame's values, one
+       * or three components. */
+      struct FieldArray
+      {
+        std::string  name;
+        unsigned int first_column = 0;
+        unsigned int n_components = 1;
+      };
+
+      /** Points with cells: a point cloud (vertex cells, no connectivity
+       * stored) or the hexahedra of mesh patches (8 local point indices
+       * per cell, in VTK order). */
+      struct FieldGeometry
+      {
+        std::vector<dealii::Point<3>> points;
+        std::vector<std::uint32_t>    connectivity;
+        unsigned int                  nodes_per_cell = 1;
+
+        std::uint64_t
+        n_cells() const
+        {
+          return nodes_per_cell == 1 ? points.size() :
+                                       connectivity.size() / nodes_per_cell;
+        }
+      };
+    } // namespace internal
+
     /**
      * The field series of one region, for ParaView: per frame a VTU piece
      * from every process that holds part of the region with a .pvtu record
@@ -24,12 +52,13 @@ namespace perideal
      * by all processes together (parallel HDF5, each its own rows) with an
      * XDMF series. No field data travels between processes.
      *
-     * A point cloud (peridynamic nodes) is written directly: raw binary
-     * VTU pieces (Float32 values, vertex cells) and HDF5 datasets "nodes"
-     * (N x 3 doubles), "cells" (N x 1) and one N x 1 or N x 3 Float32
-     * dataset per field, rows in the order of the processes. A mesh
-     * (finite elements) goes through deal.II's DataOut: zlib-compressed
-     * VTU pieces and write_hdf5_parallel().
+     * Both a point cloud (peridynamic nodes, vertex cells) and the
+     * patches of a mesh (finite elements: each patch's points, not merged,
+     * and its hexahedra) are written in one pass, without compression:
+     * raw binary VTU pieces (Float32 points and values, Int32 cells) and
+     * HDF5 datasets "nodes" (N x 3 doubles), "cells" (global point
+     * indices, one or eight per cell) and one N x 1 or N x 3 Float32
+     * dataset per field, rows in the order of the processes.
      *
      * Every file is written under a temporary name and renamed once
      * complete; a frame's records (.pvtu, the .pvd and .xdmf series) are
@@ -50,29 +79,23 @@ namespace perideal
       write(const TimeIntegration::FieldFrame &frame, const double time);
 
     private:
-      /** The files of a point cloud frame. */
+      /** This process's VTU piece and rows of the HDF5 file of frame
+       * @p stem, then the records (collective). */
       void
-      write_cloud(const TimeIntegration::FieldFrame &frame,
-                  const double                       time,
-                  const std::string                 &stem);
-
-      /** The files of a mesh frame. */
-      void
-      write_mesh(dealii::DataOut<3> &data,
-                 const double        time,
-                 const std::string  &stem);
+      write_parts(const internal::FieldGeometry           &geometry,
+                  const std::vector<internal::FieldArray> &arrays,
+                  const std::vector<float>                &values,
+                  const double                             time,
+                  const std::string                       &stem);
 
       /** After every process wrote its piece of frame @p stem (or none if
-       * @p has_piece is false): the .pvtu record that @p record writes
-       * for the list of pieces, and the .pvd series, by rank 0
-       * (collective). */
+       * @p has_piece is false): the .pvtu record listing @p arrays and the
+       * .pvd series, by rank 0 (collective). */
       void
-      publish_vtu(const std::string &stem,
-                  const double       time,
-                  const bool         has_piece,
-                  const std::function<void(std::ostream &,
-                                           const std::vector<std::string> &)>
-                    &record);
+      publish_vtu(const std::string                       &stem,
+                  const double                             time,
+                  const bool                               has_piece,
+                  const std::vector<internal::FieldArray> &arrays);
 
       /** Rewrite the XDMF series on rank 0 (temporary name, rename). */
       void

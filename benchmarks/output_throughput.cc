@@ -21,8 +21,8 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <iostream>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 using namespace dealii;
@@ -82,7 +82,7 @@ main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const MPI_Comm                   comm = MPI_COMM_WORLD;
-  const bool root = Utilities::MPI::this_mpi_process(comm) == 0;
+  const bool        root = Utilities::MPI::this_mpi_process(comm) == 0;
   const std::string subdivisions =
     argc > 3 ? std::string(argv[1]) + ", " + argv[2] + ", " + argv[3] :
                std::string("250, 63, 63");
@@ -92,9 +92,9 @@ main(int argc, char **argv)
   std::string directory;
   if (root)
     {
-      std::string pattern = (std::filesystem::temp_directory_path() /
-                             "perideal_output_XXXXXX")
-                              .string();
+      std::string pattern =
+        (std::filesystem::temp_directory_path() / "perideal_output_XXXXXX")
+          .string();
       if (mkdtemp(pattern.data()) == nullptr)
         {
           std::cerr << "cannot create a temporary directory\n";
@@ -116,9 +116,9 @@ main(int argc, char **argv)
   prm.set("Directory", directory);
   prm.leave_subsection();
 
-  Timer setup_clock;
+  Timer              setup_clock;
   std::ostringstream sink;
-  TimerOutput timer(sink, TimerOutput::never, TimerOutput::wall_times);
+  TimerOutput        timer(sink, TimerOutput::never, TimerOutput::wall_times);
   PD::PeridynamicRegion       region(prm, timer, comm);
   TimeIntegration::Integrator integrator({&region}, comm);
   integrator.initialize(5e-8);
@@ -144,7 +144,7 @@ main(int argc, char **argv)
   const double bytes_vtu = root ? bytes_of(directory, "pd_fields-00000.") -
                                     bytes_of(directory, "pd_fields-00000.h5") :
                                   0;
-  const double bytes_h5 = root ? bytes_of(directory, "pd_fields-00000.h5") : 0;
+  const double bytes_h5  = root ? bytes_of(directory, "pd_fields-00000.h5") : 0;
 
   // deal.II's writers on the same cloud (no gather: each process its part).
   const TimeIntegration::FieldFrame frame = region.field_frame();
@@ -182,8 +182,8 @@ main(int argc, char **argv)
 
   if (root)
     {
-      std::cout << "processes " << Utilities::MPI::n_mpi_processes(comm)
-                << ", " << n_nodes << " nodes (subdivisions " << subdivisions
+      std::cout << "processes " << Utilities::MPI::n_mpi_processes(comm) << ", "
+                << n_nodes << " nodes (subdivisions " << subdivisions
                 << "), set-up " << setup_seconds << " s, " << n_frames
                 << " frames\n"
                 << "  build a frame from the state   " << build / n_frames
@@ -192,8 +192,7 @@ main(int argc, char **argv)
                 << " s mean, " << best_write << " s best\n"
                 << "  written per frame              "
                 << (bytes_vtu + bytes_h5) / 1e6 << " MB (VTU pieces + pvtu "
-                << bytes_vtu / 1e6 << " MB, HDF5 " << bytes_h5 / 1e6
-                << " MB)\n"
+                << bytes_vtu / 1e6 << " MB, HDF5 " << bytes_h5 / 1e6 << " MB)\n"
                 << "  deal.II write_vtu_in_parallel  " << single_vtu << " s, "
                 << bytes_single / 1e6 << " MB (one file, zlib best_speed)\n"
                 << "  deal.II write_vtu per process  " << pieces_vtu << " s, "

@@ -165,7 +165,7 @@ namespace perideal
       const bool with_energy = local_energy != nullptr;
       if (with_energy)
         cell_energy.resize(n_cells);
-      auto       cells = [&](const unsigned int begin, const unsigned int end) {
+      auto cells = [&](const unsigned int begin, const unsigned int end) {
         std::vector<double> cu(n_dofs), cv(n_dofs);
         for (unsigned int c = begin; c < end; ++c)
           {

@@ -32,7 +32,7 @@ namespace perideal
         {
           if (i > 0)
             pending += ',';
-          const double          v = values[i];
+          const double         v = values[i];
           std::to_chars_result r;
           if (v == std::floor(v) && std::abs(v) < 1e15)
             r = std::to_chars(buffer,

@@ -289,9 +289,9 @@ namespace perideal
             double              f0 = 0, f1 = 0, f2 = 0;
             const double        xi0 = X[i][0], xi1 = X[i][1], xi2 = X[i][2];
             const double        yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
-            const double        ai  = blended ? alpha[i] : 1.;
-            const Tensor<2, 3> &Bi  = B[i];
-            const Tensor<2, 3> &Fi  = deformation_gradient[i];
+            const double        ai     = blended ? alpha[i] : 1.;
+            const Tensor<2, 3> &Bi     = B[i];
+            const Tensor<2, 3> &Fi     = deformation_gradient[i];
             double              energy = 0;
             const double        b00 = ai * Bi[0][0], b01 = ai * Bi[0][1],
                          b02 = ai * Bi[0][2], b10 = ai * Bi[1][0],
@@ -429,8 +429,7 @@ namespace perideal
         for (unsigned int i = begin; i < end; ++i)
           {
             double sum = 0;
-            for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
-                 ++b)
+            for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
               {
                 const unsigned int j = bonds.neighbor[b];
                 const Tensor<1, 3> z =
@@ -447,8 +446,8 @@ namespace perideal
                                            grain_size);
       double e = 0;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        e += (weight.empty() ? 1. : weight[i]) * nodes.volume[i] *
-             family_sum[i];
+        e +=
+          (weight.empty() ? 1. : weight[i]) * nodes.volume[i] * family_sum[i];
       return 0.5 * stabilization_modulus * e;
     }
 

@@ -342,8 +342,8 @@ namespace perideal
     PeridynamicRegion::update_configuration()
     {
       dealii::TimerOutput::Scope scope(timer, "pd: configuration");
-      energy_current                   = false;
-      const NodeSet             &nodes = model->get_nodes();
+      energy_current       = false;
+      const NodeSet &nodes = model->get_nodes();
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         model->current_position[i] =
           nodes.reference_position[i] + model->displacement[i];
@@ -474,8 +474,8 @@ namespace perideal
           unsigned long damaged = 0;
           for (unsigned int i = 0; i < nodes.n_owned; ++i)
             damaged += (model->damage(i) > 0);
-          damaged_nodes = dealii::Utilities::MPI::sum(damaged, comm);
-          fragments     = find_fragments(nodes,
+          damaged_nodes    = dealii::Utilities::MPI::sum(damaged, comm);
+          fragments        = find_fragments(nodes,
                                      model->get_bonds(),
                                      failure.minimum_fragment_size,
                                      ghosts.get());

@@ -221,10 +221,10 @@ namespace perideal
        * them in the order FEValues would take. */
       struct Probe
       {
-        dealii::Point<3>                            point;
-        bool                                        owner = false;
-        dealii::DoFHandler<3>::active_cell_iterator cell;
-        dealii::Point<3>                            unit_point;
+        dealii::Point<3>                             point;
+        bool                                         owner = false;
+        dealii::DoFHandler<3>::active_cell_iterator  cell;
+        dealii::Point<3>                             unit_point;
         std::vector<dealii::types::global_dof_index> dofs;
         std::vector<unsigned int>                    component;
         std::vector<double>                          shape_value;

@@ -1,7 +1,7 @@
 // Throughput of the field output: one peridynamic field frame (VTU pieces
 // with a .pvtu record, and parallel HDF5 with its XDMF entry) of the
-// velocity-gradient bar (prm/velocity_gradient_bar.prm) with its
-// subdivisions raised to about a million nodes, after the forces at t = 0.
+// velocity-gradient bar (prm/velocity_gradient_bar.prm, cells of 2.566 mm)
+// made larger, about a million nodes, after the forces at t = 0.
 // Prints per frame the seconds to build the frame from the state, to write
 // it through IO::FieldWriter, and the megabytes written; for comparison
 // the same cloud through deal.II's writers (write_vtu_in_parallel into one
@@ -82,10 +82,13 @@ main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const MPI_Comm                   comm = MPI_COMM_WORLD;
-  const bool        root = Utilities::MPI::this_mpi_process(comm) == 0;
-  const std::string subdivisions =
-    argc > 3 ? std::string(argv[1]) + ", " + argv[2] + ", " + argv[3] :
-               std::string("250, 63, 63");
+  const bool         root = Utilities::MPI::this_mpi_process(comm) == 0;
+  const unsigned int n[3] = {argc > 3 ? unsigned(std::stoi(argv[1])) : 250u,
+                             argc > 3 ? unsigned(std::stoi(argv[2])) : 63u,
+                             argc > 3 ? unsigned(std::stoi(argv[3])) : 63u};
+  const std::string subdivisions = std::to_string(n[0]) + ", " +
+                                   std::to_string(n[1]) + ", " +
+                                   std::to_string(n[2]);
   const unsigned int n_frames = argc > 4 ? std::stoi(argv[4]) : 3;
 
   // A scratch directory, known to all processes.
@@ -109,8 +112,17 @@ main(int argc, char **argv)
   App::read_parameter_file(prm,
                            std::string(PERIDEAL_SOURCE_DIR) +
                              "/prm/velocity_gradient_bar.prm");
+  // The bar's cells of 2.566 mm, more of them: a node layer stays at
+  // x = 0 (the fixed end).
+  const double h = 2.566e-3;
   prm.enter_subsection("Geometry");
   prm.set("Subdivisions", subdivisions);
+  prm.set("Box upper corner",
+          std::to_string(n[0] * h - h / 2) + ", " + std::to_string(n[1] * h) +
+            ", " + std::to_string(n[2] * h));
+  prm.leave_subsection();
+  prm.enter_subsection("Probes");
+  prm.set("Points", "0, 0, 0");
   prm.leave_subsection();
   prm.enter_subsection("Output");
   prm.set("Directory", directory);

@@ -321,16 +321,29 @@ namespace perideal
     CorrespondenceModel::compute_force_densities()
     {
       if (weight.empty())
-        compute_force_densities_impl<false>();
+        compute_force_densities_impl<false, false>(nullptr);
       else
-        compute_force_densities_impl<true>();
+        compute_force_densities_impl<true, false>(nullptr);
     }
 
 
 
-    template <bool blended>
     void
-    CorrespondenceModel::compute_force_densities_impl()
+    CorrespondenceModel::compute_force_densities(
+      std::vector<double> &family_sums)
+    {
+      family_sums.resize(nodes.n_owned);
+      if (weight.empty())
+        compute_force_densities_impl<false, true>(family_sums.data());
+      else
+        compute_force_densities_impl<true, true>(family_sums.data());
+    }
+
+
+
+    template <bool blended, bool with_energy>
+    void
+    CorrespondenceModel::compute_force_densities_impl(double *family_sums)
     {
       const auto  *X   = nodes.reference_position.data();
       const auto  *y   = current_position.data();
@@ -353,6 +366,10 @@ namespace perideal
             const Pair   x01 = load_pair(&X[i][0]), y01 = load_pair(&y[i][0]);
             const double x2 = X[i][2], y2 = y[i][2];
             const double ai = blended ? alpha[i] : 1.;
+            // sum_j w |Y - F_i xi|^2 of the control energy, as in
+            // stabilization_energy().
+            const Tensor<2, 3> &Fi     = deformation_gradient[i];
+            double              energy = 0;
             for (unsigned int b = off[i]; b < off[i + 1]; ++b)
               {
                 const unsigned int j = nb[b];
@@ -374,6 +391,18 @@ namespace perideal
                   (load_pair(Bj) * splat(e0) + load_pair(Bj + 3) * splat(e1)) +
                   load_pair(Bj + 6) * splat(e2);
                 const double g2 = (Bj[2] * e0 + Bj[5] * e1) + Bj[8] * e2;
+                if (with_energy)
+                  {
+                    const double d0 = X[j][0] - x01[0], d1 = X[j][1] - x01[1],
+                                 d2 = X[j][2] - x2;
+                    const double z0 =
+                      Y01[0] - (Fi[0][0] * d0 + Fi[0][1] * d1 + Fi[0][2] * d2);
+                    const double z1 =
+                      Y01[1] - (Fi[1][0] * d0 + Fi[1][1] * d1 + Fi[1][2] * d2);
+                    const double z2 =
+                      Y2 - (Fi[2][0] * d0 + Fi[2][1] * d1 + Fi[2][2] * d2);
+                    energy += w * (z0 * z0 + z1 * z1 + z2 * z2);
+                  }
                 if (blended)
                   {
                     f01 += splat(alpha[j]) * g01;
@@ -385,6 +414,8 @@ namespace perideal
                     f2 += g2;
                   }
               }
+            if (with_energy)
+              family_sums[i] = energy;
             const double *Bi = &B[i][0][0];
             const double  s0 = s01[0], s1 = s01[1];
             // Unblended, alpha_i + alpha_j = 2.
@@ -466,25 +497,48 @@ namespace perideal
 
 
     double
-    CorrespondenceModel::stabilization_energy() const
+    CorrespondenceModel::stabilization_energy(
+      const std::vector<double> *family_sums) const
     {
       if (stabilization_modulus == 0)
         return 0;
-      const auto &X = nodes.reference_position;
-      double      e = 0;
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+      // The sum over each family on threads, the sum over the nodes in
+      // their order: the same figure as a serial loop, on any number of
+      // threads.
+      const auto         &X = nodes.reference_position;
+      std::vector<double> family_sum;
+      if (family_sums != nullptr)
         {
-          double sum = 0;
-          for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-            {
-              const unsigned int j = bonds.neighbor[b];
-              const Tensor<1, 3> z =
-                (current_position[j] - current_position[i]) -
-                deformation_gradient[i] * (X[j] - X[i]);
-              sum += bonds.weight[b] * z.norm_square();
-            }
-          e += (weight.empty() ? 1. : weight[i]) * nodes.volume[i] * sum;
+          double e = 0;
+          for (unsigned int i = 0; i < nodes.n_owned; ++i)
+            e += (weight.empty() ? 1. : weight[i]) * nodes.volume[i] *
+                 (*family_sums)[i];
+          return 0.5 * stabilization_modulus * e;
         }
+      family_sum.resize(nodes.n_owned);
+      auto chunk = [&](const unsigned int begin, const unsigned int end) {
+        for (unsigned int i = begin; i < end; ++i)
+          {
+            double sum = 0;
+            for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+              {
+                const unsigned int j = bonds.neighbor[b];
+                const Tensor<1, 3> z =
+                  (current_position[j] - current_position[i]) -
+                  deformation_gradient[i] * (X[j] - X[i]);
+                sum += bonds.weight[b] * z.norm_square();
+              }
+            family_sum[i] = sum;
+          }
+      };
+      dealii::parallel::apply_to_subranges(0u,
+                                           nodes.n_owned,
+                                           chunk,
+                                           grain_size);
+      double e = 0;
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        e +=
+          (weight.empty() ? 1. : weight[i]) * nodes.volume[i] * family_sum[i];
       return 0.5 * stabilization_modulus * e;
     }
 

@@ -164,13 +164,13 @@ namespace perideal
       law = std::make_unique<ElasticLaw>(parameters.law,
                                          material.lame_lambda(),
                                          material.shear_modulus());
-      InternalForce::Damping damping;
+      DampingParameters damping;
       damping.stiffness  = parameters.stiffness_damping;
       damping.linear     = parameters.bulk_viscosity_linear;
       damping.quadratic  = parameters.bulk_viscosity_quadratic;
       damping.density    = material.density;
       damping.wave_speed = material.dilatational_wave_speed();
-      internal_force     = std::make_unique<InternalForce>(
+      internal_force     = std::make_unique<MatrixFreeInternalForce>(
         mapping, dof_handler, constraints, *law, damping, weight);
     }
 
@@ -554,17 +554,13 @@ namespace perideal
       // becomes unstable. The Rayleigh quotient approaches omega_max^2 from
       // below, so the estimate errs on the large side by a fraction of a
       // percent after these iterations.
-      const ElasticLaw    linear(FEParameters::Law::linear_elastic,
+      const ElasticLaw              linear(FEParameters::Law::linear_elastic,
                               material.lame_lambda(),
                               material.shear_modulus());
-      const InternalForce stiffness(mapping,
-                                    dof_handler,
-                                    constraints,
-                                    linear,
-                                    InternalForce::Damping(),
-                                    weight);
-      VectorType          x(displacement), Kx(displacement);
-      const unsigned int  n_owned = x.locally_owned_size();
+      const MatrixFreeInternalForce stiffness(
+        mapping, dof_handler, constraints, linear, DampingParameters(), weight);
+      VectorType         x(displacement), Kx(displacement);
+      const unsigned int n_owned = x.locally_owned_size();
       for (unsigned int l = 0; l < n_owned; ++l)
         x.local_element(l) =
           prescribed_component[l] ?

@@ -3,6 +3,7 @@
 
 #include <perideal/fem/fe_parameters.h>
 #include <perideal/fem/internal_force.h>
+#include <perideal/fem/matrix_free_force.h>
 #include <perideal/fem/subdomain.h>
 #include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/scene.h>
@@ -28,7 +29,7 @@ namespace perideal
     /**
      * The finite element part of the body: explicit elastodynamics with
      * deal.II on a parallel::distributed::Triangulation,
-     * FESystem(FE_Q(p), 3), lumped mass, internal forces by a cell loop,
+     * FESystem(FE_Q(p), 3), lumped mass, matrix-free internal forces,
      * Dirichlet conditions from the shared "Boundary condition N"
      * subsections (by region or boundary id), tractions and probes. Its
      * unknowns are the locally owned dofs with their assembled forces and
@@ -185,11 +186,11 @@ namespace perideal
       std::unique_ptr<dealii::FESystem<3>>            fe;
       dealii::MappingQ<3>                             mapping;
       dealii::DoFHandler<3>                           dof_handler;
-      dealii::IndexSet                  locally_owned, locally_relevant;
-      dealii::AffineConstraints<double> constraints;
-      std::unique_ptr<ElasticLaw>       law;
-      std::unique_ptr<InternalForce>    internal_force;
-      double                            h_min = 0;
+      dealii::IndexSet                         locally_owned, locally_relevant;
+      dealii::AffineConstraints<double>        constraints;
+      std::unique_ptr<ElasticLaw>              law;
+      std::unique_ptr<MatrixFreeInternalForce> internal_force;
+      double                                   h_min = 0;
 
       VectorType displacement, velocity, force, mass, inverse_mass;
       /** Reference position of each locally relevant dof. */

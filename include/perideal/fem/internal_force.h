@@ -57,6 +57,24 @@ namespace perideal
                2. * mu * strain;
       }
 
+      /** The law and its Lame constants [Pa] (for other kernels of the
+       * same law). */
+      FEParameters::Law
+      get_law() const
+      {
+        return law;
+      }
+      double
+      get_lambda() const
+      {
+        return lambda;
+      }
+      double
+      get_mu() const
+      {
+        return mu;
+      }
+
     private:
       FEParameters::Law law;
       double            lambda, mu;
@@ -97,6 +115,10 @@ namespace perideal
      * owned cells are computed once (the mesh does not move in the
      * reference frame), so a step is a threaded loop of small dense
      * algebra per cell followed by one scatter.
+     *
+     * FiniteElementRegion uses MatrixFreeInternalForce, which gives the
+     * same results much faster; this class is its reference (the tests
+     * compare the two) and the baseline of benchmarks/fe_throughput.cc.
      */
     class InternalForce
     {

@@ -60,8 +60,8 @@ main(int argc, char **argv)
   const double       E = 69e9, nu = 0.33;
   const double       lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
   const double       mu     = E / (2 * (1 + nu));
-  out << "deal.II VectorizedArray<double> lanes: "
-      << VectorizedArray<double>::size() << ", processes " << n_ranks
+  out << "matrix-free cells per batch (VectorizedArray lanes): "
+      << FEM::MatrixFreeInternalForce::n_lanes() << ", processes " << n_ranks
       << std::endl;
 
   for (const unsigned int p : {1u, 2u})

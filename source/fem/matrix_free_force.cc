@@ -181,7 +181,7 @@ namespace perideal
     void
     MatrixFreeInternalForce::Data::setup(const WeightFunction &w)
     {
-      dealii::FEEvaluation<3, p, p + 1, 3, double> phi(matrix_free);
+      dealii::FEEvaluation<3, p, p + 1, 3, double, VA> phi(matrix_free);
       const unsigned int n_batches = matrix_free.n_cell_batches();
       n_q                          = phi.n_q_points;
       weighted                     = static_cast<bool>(w);
@@ -226,8 +226,8 @@ namespace perideal
                     VectorType       &out,
                     const VectorType &in,
                     const Range      &range) {
-          dealii::FEEvaluation<3, p, p + 1, 3, double> phi(matrix_free);
-          dealii::FEEvaluation<3, p, p + 1, 3, double> phi_v(matrix_free);
+          dealii::FEEvaluation<3, p, p + 1, 3, double, VA> phi(matrix_free);
+          dealii::FEEvaluation<3, p, p + 1, 3, double, VA> phi_v(matrix_free);
           for (unsigned int b = range.first; b < range.second; ++b)
             {
               phi.reinit(b);
@@ -284,8 +284,8 @@ namespace perideal
     MatrixFreeInternalForce::Data::energy(const VectorType &u) const
     {
       auto cells = [&](const unsigned int begin, const unsigned int end) {
-        dealii::FEEvaluation<3, p, p + 1, 3, double> phi(matrix_free);
-        double                                       sum = 0;
+        dealii::FEEvaluation<3, p, p + 1, 3, double, VA> phi(matrix_free);
+        double                                           sum = 0;
         for (unsigned int b = begin; b < end; ++b)
           {
             phi.reinit(b);
@@ -318,7 +318,7 @@ namespace perideal
     std::pair<double, dealii::Point<3>>
     MatrixFreeInternalForce::Data::von_mises(const VectorType &u) const
     {
-      dealii::FEEvaluation<3, p, p + 1, 3, double> phi(matrix_free);
+      dealii::FEEvaluation<3, p, p + 1, 3, double, VA> phi(matrix_free);
       std::pair<double, dealii::Point<3>> largest(0., dealii::Point<3>());
       unsigned int first_cell = std::numeric_limits<unsigned int>::max();
       for (unsigned int b = 0; b < matrix_free.n_cell_batches(); ++b)
@@ -416,6 +416,14 @@ namespace perideal
 
 
     MatrixFreeInternalForce::~MatrixFreeInternalForce() = default;
+
+
+
+    unsigned int
+    MatrixFreeInternalForce::n_lanes()
+    {
+      return VA::size();
+    }
 
 
 

@@ -79,6 +79,10 @@ namespace perideal
       void
       initialize_dof_vector(VectorType &v) const;
 
+      /** Cells per batch (the VectorizedArray lanes the kernels use). */
+      static unsigned int
+      n_lanes();
+
     private:
       /** MatrixFree, the per-point weights and the kernels, kept out of
        * the header (MatrixFree's headers are heavy). */

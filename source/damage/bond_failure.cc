@@ -360,12 +360,11 @@ namespace perideal
       };
 
       // The largest bound of all local nodes: a node i whose own bound
-      // with it, (b_i + b_max)/2 (+ S_i/3 with the bond stretch), stays
-      // below the floor has no bond to test.
+      // with it, (b_i + b_max)/2, stays below the floor has no bond to test
+      // (endpoint average).
       double b_max = 0;
       for (unsigned int i = 0; i < n_local; ++i)
         b_max = std::max(b_max, node_bound[i]);
-      const double *S = bonds.stretch_bound;
 
       // The equivalent strain with the bond stretch on raw arrays (twice as
       // fast as through the tensor classes).
@@ -385,11 +384,7 @@ namespace perideal
         const double  y0 = yp[i][0], y1 = yp[i][1], y2 = yp[i][2];
         const double *Ei = E + 6 * i;
         const double  bi = bnd[i];
-        // S_i bounds |Y^2 - xi^2| / xi^2 = 2 |s| of every bond of i.
-        const double stretch_term = S ? S[i] / 3. : 0;
         return [=](const unsigned int j, const unsigned int b) {
-          if (S && 0.5 * (bi + bnd[j]) + stretch_term <= eq_floor)
-            return false;
           const double x0 = Xp[j][0] - X0, x1 = Xp[j][1] - X1,
                        x2 = Xp[j][2] - X2;
           const double Y0 = yp[j][0] - y0, Y1 = yp[j][1] - y1,
@@ -422,11 +417,7 @@ namespace perideal
         {
           if (with_bond_stretch)
             break_bonds_where(equivalent_with_stretch_for,
-                              [&](const unsigned int i) {
-                                return S && 0.5 * (node_bound[i] + b_max) +
-                                                S[i] / 3. <=
-                                              eq_floor;
-                              });
+                              [](const unsigned int) { return false; });
           else
             break_bonds_where(equivalent_for, [&](const unsigned int i) {
               return 0.5 * (node_bound[i] + b_max) <= eq_floor;

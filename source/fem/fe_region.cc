@@ -718,12 +718,10 @@ namespace perideal
       time_of_forces = t;
       {
         dealii::TimerOutput::Scope scope(timer, "fe: internal forces");
-        internal_force->compute(displacement,
-                                velocity,
-                                force,
-                                energy_requested ? &local_strain_energy :
-                                                   nullptr);
-        energy_current   = energy_requested;
+        // The matrix-free pass gives no energy on the way: strain_energy()
+        // makes its own pass at output steps.
+        internal_force->compute(displacement, velocity, force);
+        energy_current   = false;
         energy_requested = false;
       }
       if (has_tractions)

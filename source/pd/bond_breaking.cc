@@ -20,8 +20,6 @@ namespace perideal
       view.reference_position = model.get_nodes().reference_position.data();
       view.current_position   = model.current_position.data();
       view.detached           = model.detached.data();
-      view.stretch_bound =
-        model.stretch_bound.empty() ? nullptr : model.stretch_bound.data();
       return view;
     }
 

@@ -169,18 +169,6 @@ namespace perideal
     void
     CorrespondenceModel::compute_deformation_gradients()
     {
-      if (stretch_bound.empty())
-        compute_deformation_gradients_impl<false>();
-      else
-        compute_deformation_gradients_impl<true>();
-    }
-
-
-
-    template <bool track_stretch>
-    void
-    CorrespondenceModel::compute_deformation_gradients_impl()
-    {
       const auto *X   = nodes.reference_position.data();
       const auto *y   = current_position.data();
       const auto *v   = velocity.data();
@@ -200,7 +188,6 @@ namespace perideal
             const double x2  = X[i][2];
             const double yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
             const double vi0 = v[i][0], vi1 = v[i][1], vi2 = v[i][2];
-            double       max_stretch = 0;
             for (unsigned int b = off[i]; b < off[i + 1]; ++b)
               {
                 const unsigned int j    = nb[b];
@@ -215,17 +202,6 @@ namespace perideal
                 const double       V[3] = {v[j][0] - vi0,
                                            v[j][1] - vi1,
                                            v[j][2] - vi2};
-                if (track_stretch)
-                  {
-                    // |(|Y|^2 - |xi|^2)| / |xi|^2, dividing only when the
-                    // maximum grows.
-                    const double xi2 =
-                      d01[0] * d01[0] + d01[1] * d01[1] + d2 * d2;
-                    const double r =
-                      std::abs(Y[0] * Y[0] + Y[1] * Y[1] + Y[2] * Y[2] - xi2);
-                    if (r > max_stretch * xi2)
-                      max_stretch = r / xi2;
-                  }
                 for (unsigned int r = 0; r < 3; ++r)
                   {
                     n01[r] += splat(Y[r]) * e01;
@@ -246,8 +222,6 @@ namespace perideal
               }
             deformation_gradient[i]      = N * shape_tensor_inverse[i];
             deformation_gradient_rate[i] = Nd * shape_tensor_inverse[i];
-            if (track_stretch)
-              stretch_bound[i] = max_stretch;
           }
       };
       dealii::parallel::apply_to_subranges(0u,
@@ -566,8 +540,7 @@ namespace perideal
              material_state.size() * sizeof(Materials::MaterialState) +
              memory_consumption(cauchy_stress) +
              memory_consumption(strain_energy_density) +
-             memory_consumption(detached) + memory_consumption(force_operator) +
-             memory_consumption(stretch_bound);
+             memory_consumption(detached) + memory_consumption(force_operator);
     }
 
 

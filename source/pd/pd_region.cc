@@ -81,9 +81,7 @@ namespace perideal
                                                     material,
                                                     scene.get_notches());
       const NodeSet &node_set = model->get_nodes();
-      if (failure.active() && failure.uses_bond_stretch())
-        model->stretch_bound.assign(node_set.n_owned, 0.);
-      ghosts = std::make_unique<GhostExchange>(node_set, comm);
+      ghosts                  = std::make_unique<GhostExchange>(node_set, comm);
       if (coupled)
         {
           slaved.resize(node_set.n_local());

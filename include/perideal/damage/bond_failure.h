@@ -32,9 +32,6 @@ namespace perideal
       const dealii::Point<3> *current_position   = nullptr;
       /** Nodes whose bonds are all gone: nothing to test. */
       const std::uint8_t *detached = nullptr;
-      /** Per owned node, an upper bound of |(|Y|^2 - |xi|^2)| / |xi|^2
-       * over its bonds, or nullptr (then every bond computes its own). */
-      const double *stretch_bound = nullptr;
     };
 
     /** Equivalent (distortional) strain sqrt(2/3 E':E'), E' = dev E
@@ -141,13 +138,6 @@ namespace perideal
       std::vector<double>
       critical_values(const std::string &criterion,
                       const unsigned int n_bonds) const;
-
-      /** Whether the strain criteria use the bond's own stretch. */
-      bool
-      uses_bond_stretch() const
-      {
-        return with_bond_stretch;
-      }
 
       /** Fragments must have more nodes than this to be counted. */
       unsigned int minimum_fragment_size = 10;

@@ -179,23 +179,8 @@ namespace perideal
        */
       std::vector<double> weight;
 
-      /**
-       * Per owned node, max_j |(|Y|^2 - |xi|^2)| / |xi|^2 over its family
-       * at the last compute_deformation_gradients() (twice the largest
-       * bond Green strain in magnitude): a bound that lets the failure
-       * check with the bond stretch pass over a node's bonds without
-       * touching them. Filled only when non-empty (size n_owned); the
-       * deformation-gradient loop computes it on the way at little cost.
-       */
-      std::vector<double> stretch_bound;
 
     private:
-      /** compute_deformation_gradients() without or with the stretch
-       * bound. */
-      template <bool track_stretch>
-      void
-      compute_deformation_gradients_impl();
-
       /** compute_force_densities() without or with the weights, and
        * with the family sums of the control energy if @p family_sums. */
       template <bool blended, bool with_energy>

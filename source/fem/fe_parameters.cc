@@ -36,6 +36,16 @@ namespace perideal
                         "exact for large rotations. Both use the Material "
                         "subsection's density, Young's modulus and Poisson's "
                         "ratio.");
+      prm.declare_entry(
+        "Internal force kernel",
+        "auto",
+        Selection("auto|matrix-free|cell loop"),
+        "How the internal force is evaluated, with the same result to "
+        "round-off: 'matrix-free' (deal.II's MatrixFree/FEEvaluation, sum "
+        "factorisation), 'cell loop' (stored gradients per quadrature "
+        "point), or 'auto': matrix-free for p >= 2, cell loop for p = 1 "
+        "(faster there with a deal.II built without vectorisation, as "
+        "Debian's; doc/performance.md).");
       prm.declare_entry("Refinement boxes",
                         Base::to_string(defaults.refinement_boxes),
                         Anything(),
@@ -103,15 +113,18 @@ namespace perideal
       require(p >= 1 && p <= 4,
               "Finite elements/Polynomial degree",
               "must be 1, 2, 3 or 4 (got " + std::to_string(p) + ")");
-      degree                = static_cast<unsigned int>(p);
-      law                   = prm.get("Material law") == "St Venant-Kirchhoff" ?
-                                Law::st_venant_kirchhoff :
-                                Law::linear_elastic;
-      refinement_boxes      = Base::parse_boxes(prm.get("Refinement boxes"),
+      degree = static_cast<unsigned int>(p);
+      law    = prm.get("Material law") == "St Venant-Kirchhoff" ?
+                 Law::st_venant_kirchhoff :
+                 Law::linear_elastic;
+      const std::string kernel = prm.get("Internal force kernel");
+      matrix_free =
+        kernel == "matrix-free" || (kernel == "auto" && degree >= 2);
+      refinement_boxes         = Base::parse_boxes(prm.get("Refinement boxes"),
                                            "Finite elements/Refinement boxes");
-      box_refinements       = prm.get_integer("Box refinements");
-      stiffness_damping     = prm.get_double("Stiffness damping");
-      bulk_viscosity_linear = prm.get_double("Bulk viscosity linear");
+      box_refinements          = prm.get_integer("Box refinements");
+      stiffness_damping        = prm.get_double("Stiffness damping");
+      bulk_viscosity_linear    = prm.get_double("Bulk viscosity linear");
       bulk_viscosity_quadratic = prm.get_double("Bulk viscosity quadratic");
       prm.leave_subsection();
     }

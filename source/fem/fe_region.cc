@@ -170,8 +170,12 @@ namespace perideal
       damping.quadratic  = parameters.bulk_viscosity_quadratic;
       damping.density    = material.density;
       damping.wave_speed = material.dilatational_wave_speed();
-      internal_force     = std::make_unique<MatrixFreeInternalForce>(
-        mapping, dof_handler, constraints, *law, damping, weight);
+      if (parameters.matrix_free)
+        matrix_free_force = std::make_unique<MatrixFreeInternalForce>(
+          mapping, dof_handler, constraints, *law, damping, weight);
+      else
+        cell_loop_force = std::make_unique<InternalForce>(
+          mapping, dof_handler, constraints, *law, damping, weight);
     }
 
 
@@ -718,10 +722,22 @@ namespace perideal
       time_of_forces = t;
       {
         dealii::TimerOutput::Scope scope(timer, "fe: internal forces");
-        // The matrix-free pass gives no energy on the way: strain_energy()
-        // makes its own pass at output steps.
-        internal_force->compute(displacement, velocity, force);
-        energy_current   = false;
+        // The cell loop gives the energy at output steps on the way; the
+        // matrix-free pass does not (strain_energy() makes its own pass).
+        if (matrix_free_force)
+          {
+            matrix_free_force->compute(displacement, velocity, force);
+            energy_current = false;
+          }
+        else
+          {
+            cell_loop_force->compute(displacement,
+                                     velocity,
+                                     force,
+                                     energy_requested ? &local_strain_energy :
+                                                        nullptr);
+            energy_current = energy_requested;
+          }
         energy_requested = false;
       }
       if (has_tractions)
@@ -865,7 +881,9 @@ namespace perideal
     {
       if (coupled && material.model != "elastic" && !yield_warning_given)
         {
-          const auto   local   = internal_force->max_von_mises(displacement);
+          const auto   local   = matrix_free_force ?
+                                   matrix_free_force->max_von_mises(displacement) :
+                                   cell_loop_force->max_von_mises(displacement);
           const double largest = dealii::Utilities::MPI::max(local.first, comm);
           if (largest > material.yield_strength)
             {
@@ -902,7 +920,9 @@ namespace perideal
     {
       if (energy_current)
         return dealii::Utilities::MPI::sum(local_strain_energy, comm);
-      return internal_force->strain_energy(displacement);
+      return matrix_free_force ?
+               matrix_free_force->strain_energy(displacement) :
+               cell_loop_force->strain_energy(displacement);
     }
 
 

@@ -65,6 +65,14 @@ namespace perideal
       /** Small-strain linear elasticity or total-Lagrangian St. Venant-
        * Kirchhoff (exact under large rotations). */
       Law law = Law::linear_elastic;
+      /**
+       * Whether the internal force goes through MatrixFree
+       * (MatrixFreeInternalForce) or the cell loop (InternalForce); the
+       * two agree to round-off. "auto": matrix-free for p >= 2, where it
+       * pays with a deal.II that batches one cell (Debian's is built
+       * without vectorisation), the cell loop for p = 1.
+       */
+      bool matrix_free = false;
 
       /** Cells whose centre lies in one of these boxes are refined. */
       std::vector<dealii::BoundingBox<3>> refinement_boxes;

@@ -193,10 +193,12 @@ namespace perideal
       std::unique_ptr<dealii::FESystem<3>>            fe;
       dealii::MappingQ<3>                             mapping;
       dealii::DoFHandler<3>                           dof_handler;
-      dealii::IndexSet                         locally_owned, locally_relevant;
-      dealii::AffineConstraints<double>        constraints;
-      std::unique_ptr<ElasticLaw>              law;
-      std::unique_ptr<MatrixFreeInternalForce> internal_force;
+      dealii::IndexSet                  locally_owned, locally_relevant;
+      dealii::AffineConstraints<double> constraints;
+      std::unique_ptr<ElasticLaw>       law;
+      /** The internal force, one of the two kernels (FEParameters). */
+      std::unique_ptr<MatrixFreeInternalForce> matrix_free_force;
+      std::unique_ptr<InternalForce>           cell_loop_force;
       double                                   h_min = 0;
 
       VectorType displacement, velocity, force, mass, inverse_mass;

@@ -319,56 +319,64 @@ namespace perideal
     void
     CorrespondenceModel::compute_force_densities_impl(double *family_sums)
     {
-      const auto  *X   = nodes.reference_position.data();
-      const auto  *y   = current_position.data();
-      const auto  *off = bonds.offset.data();
-      const auto  *nb  = bonds.neighbor.data();
-      const auto  *wgt = bonds.weight.data();
-      const auto  *B   = force_operator.data();
-      const double g   = stabilization_modulus;
-      // f_i = sum_j w [(alpha_i B_i + alpha_j B_j) xi + (alpha_i + alpha_j)
-      // g Y]: alpha_i B_i acts on sum_j w xi once per node, so a bond costs
-      // B_j (w xi) and the sums of w xi and w Y (blended: weighted).
+      const auto   *X     = nodes.reference_position.data();
+      const auto   *y     = current_position.data();
+      const auto   *off   = bonds.offset.data();
+      const auto   *nb    = bonds.neighbor.data();
+      const auto   *wgt   = bonds.weight.data();
+      const auto   *B     = force_operator.data();
+      const double  g     = stabilization_modulus;
       const double *alpha = blended ? weight.data() : nullptr;
       auto chunk = [&](const unsigned int begin, const unsigned int end) {
         for (unsigned int i = begin; i < end; ++i)
           {
-            // Components 0 and 1 in a pair, 2 alone: sum alpha_j B_j (w xi),
-            // sum w xi and sum (alpha_i + alpha_j) w Y.
-            Pair         f01 = {}, s01 = {}, t01 = {};
-            double       f2 = 0, s2 = 0, t2 = 0;
+            // Components 0 and 1 in a pair, 2 alone. Each bond adds
+            // w [(alpha_i B_i + alpha_j B_j) xi + (alpha_i + alpha_j) g Y],
+            // term for term the negative of what it adds to j: the pair
+            // forces cancel exactly and momentum is conserved to round-off
+            // of the node sums.
+            Pair         f01 = {};
+            double       f2  = 0;
             const Pair   x01 = load_pair(&X[i][0]), y01 = load_pair(&y[i][0]);
             const double x2 = X[i][2], y2 = y[i][2];
             const double ai = blended ? alpha[i] : 1.;
+            // alpha_i B_i^T by columns of B_i (rows of the stored B^T).
+            const double *Bi  = &B[i][0][0];
+            const Pair    bi0 = splat(ai) * load_pair(Bi),
+                       bi1    = splat(ai) * load_pair(Bi + 3),
+                       bi2    = splat(ai) * load_pair(Bi + 6);
+            const double bi20 = ai * Bi[2], bi21 = ai * Bi[5],
+                         bi22 = ai * Bi[8];
             // sum_j w |Y - F_i xi|^2 of the control energy, as in
             // stabilization_energy().
             const Tensor<2, 3> &Fi     = deformation_gradient[i];
             double              energy = 0;
             for (unsigned int b = off[i]; b < off[i + 1]; ++b)
               {
-                const unsigned int j = nb[b];
-                const double       w = wgt[b];
+                const unsigned int j  = nb[b];
+                const double       w  = wgt[b];
+                const double       aj = blended ? alpha[j] : 1.;
                 // B^T: row c holds column c of B_j.
                 const double *Bj  = &B[j][0][0];
-                const Pair    e01 = splat(w) * (load_pair(&X[j][0]) - x01);
-                const double  e0 = e01[0], e1 = e01[1];
-                const double  e2  = w * (X[j][2] - x2);
-                const double  c   = blended ? w * (ai + alpha[j]) : w;
+                const Pair    d01 = load_pair(&X[j][0]) - x01;
+                const double  d0 = d01[0], d1 = d01[1];
+                const double  d2  = X[j][2] - x2;
                 const Pair    Y01 = load_pair(&y[j][0]) - y01;
                 const double  Y2  = y[j][2] - y2;
-                s01 += e01;
-                s2 += e2;
-                t01 += splat(c) * Y01;
-                t2 += c * Y2;
-                // (B_j w xi)_a = (B_a0 e0 + B_a1 e1) + B_a2 e2.
+                const double  gy  = (ai + aj) * g;
+                // ((B_a0 xi_0 + B_a1 xi_1) + B_a2 xi_2) + gy Y_a.
                 const Pair g01 =
-                  (load_pair(Bj) * splat(e0) + load_pair(Bj + 3) * splat(e1)) +
-                  load_pair(Bj + 6) * splat(e2);
-                const double g2 = (Bj[2] * e0 + Bj[5] * e1) + Bj[8] * e2;
+                  ((bi0 + splat(aj) * load_pair(Bj)) * splat(d0) +
+                   (bi1 + splat(aj) * load_pair(Bj + 3)) * splat(d1) +
+                   (bi2 + splat(aj) * load_pair(Bj + 6)) * splat(d2)) +
+                  splat(gy) * Y01;
+                const double g2 = (bi20 + aj * Bj[2]) * d0 +
+                                  (bi21 + aj * Bj[5]) * d1 +
+                                  (bi22 + aj * Bj[8]) * d2 + gy * Y2;
+                f01 += splat(w) * g01;
+                f2 += w * g2;
                 if (with_energy)
                   {
-                    const double d0 = X[j][0] - x01[0], d1 = X[j][1] - x01[1],
-                                 d2 = X[j][2] - x2;
                     const double z0 =
                       Y01[0] - (Fi[0][0] * d0 + Fi[0][1] * d1 + Fi[0][2] * d2);
                     const double z1 =
@@ -377,31 +385,12 @@ namespace perideal
                       Y2 - (Fi[2][0] * d0 + Fi[2][1] * d1 + Fi[2][2] * d2);
                     energy += w * (z0 * z0 + z1 * z1 + z2 * z2);
                   }
-                if (blended)
-                  {
-                    f01 += splat(alpha[j]) * g01;
-                    f2 += alpha[j] * g2;
-                  }
-                else
-                  {
-                    f01 += g01;
-                    f2 += g2;
-                  }
               }
             if (with_energy)
               family_sums[i] = energy;
-            const double *Bi = &B[i][0][0];
-            const double  s0 = s01[0], s1 = s01[1];
-            // Unblended, alpha_i + alpha_j = 2.
-            const double gt     = blended ? g : 2. * g;
-            force_density[i][0] = f01[0] +
-                                  ai * (Bi[0] * s0 + Bi[3] * s1 + Bi[6] * s2) +
-                                  gt * t01[0];
-            force_density[i][1] = f01[1] +
-                                  ai * (Bi[1] * s0 + Bi[4] * s1 + Bi[7] * s2) +
-                                  gt * t01[1];
-            force_density[i][2] =
-              f2 + ai * (Bi[2] * s0 + Bi[5] * s1 + Bi[8] * s2) + gt * t2;
+            force_density[i][0] = f01[0];
+            force_density[i][1] = f01[1];
+            force_density[i][2] = f2;
           }
       };
       dealii::parallel::apply_to_subranges(0u,

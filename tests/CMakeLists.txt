@@ -31,6 +31,16 @@ foreach(_case help unknown_option print_parameters unstable fields parallel_fiel
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 
+# Stability at the extremes: the energy check and the set-up warnings.
+foreach(_case large_step large_step_parallel above_critical below_critical
+        warning_horizon warning_poisson warning_poisson_fem warning_shape_tensor)
+  add_test(NAME stability/${_case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/check.sh
+            $<TARGET_FILE:perideal> ${_case} ${CMAKE_SOURCE_DIR}/prm
+            ${DEAL_II_MPIEXEC}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+
 # Application tests: a .prm run through perideal, a chosen output table
 # compared by numdiff with one computed from formulas by NAME_reference.py.
 # Tolerances per column (fields: 12-17 stresses [Pa], 24 von Mises [Pa],

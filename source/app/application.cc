@@ -134,6 +134,8 @@ namespace perideal
           simulation = std::make_unique<Simulation>(prm, timer, comm);
         }
         pcout << simulation->size_summary();
+        for (const std::string &w : simulation->warnings())
+          pcout << "  warning: " << w << "\n";
 
         // Only a fully checked input gets an output directory.
         if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
@@ -168,6 +170,11 @@ namespace perideal
             std::cerr << "perideal: " << summary.message << std::endl;
             return 2;
           }
+        if (loop.energy_tolerance > 0)
+          pcout << "  energy balance: largest growth "
+                << summary.largest_energy_growth
+                << " of the energy in play (Simulation/Energy tolerance "
+                << loop.energy_tolerance << ")\n";
         pcout << "done: " << summary.n_steps << " steps to t = " << summary.time
               << " s" << std::endl;
         return 0;

@@ -123,6 +123,19 @@ namespace perideal
 
 
 
+    std::vector<std::string>
+    Simulation::warnings() const
+    {
+      std::vector<std::string> all;
+      for (const auto *region : regions)
+        for (const std::string &w : region->warnings())
+          if (std::find(all.begin(), all.end(), w) == all.end())
+            all.push_back(w);
+      return all;
+    }
+
+
+
     void
     Simulation::open_output(const IO::OutputParameters &output)
     {

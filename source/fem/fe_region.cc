@@ -722,22 +722,14 @@ namespace perideal
       time_of_forces = t;
       {
         dealii::TimerOutput::Scope scope(timer, "fe: internal forces");
-        // The cell loop gives the energy at output steps on the way; the
-        // matrix-free pass does not (strain_energy() makes its own pass).
+        // Both kernels give the energy on the way when it is asked for
+        // (output steps, the energy check).
+        double *energy = energy_requested ? &local_strain_energy : nullptr;
         if (matrix_free_force)
-          {
-            matrix_free_force->compute(displacement, velocity, force);
-            energy_current = false;
-          }
+          matrix_free_force->compute(displacement, velocity, force, energy);
         else
-          {
-            cell_loop_force->compute(displacement,
-                                     velocity,
-                                     force,
-                                     energy_requested ? &local_strain_energy :
-                                                        nullptr);
-            energy_current = energy_requested;
-          }
+          cell_loop_force->compute(displacement, velocity, force, energy);
+        energy_current   = energy_requested;
         energy_requested = false;
       }
       if (has_tractions)

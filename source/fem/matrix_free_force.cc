@@ -110,6 +110,10 @@ namespace perideal
        * ghosts (for the partitioner it was made for). */
       mutable VectorType                u_work, v_work, f_work;
       mutable std::vector<unsigned int> ghost_source;
+      /** Strain energy of each cell batch from the last force pass that
+       * asked for it: summed in batch order, the same on any number of
+       * threads. */
+      mutable std::vector<double> batch_energy;
       mutable std::shared_ptr<const dealii::Utilities::MPI::Partitioner>
         ghost_source_partitioner;
 
@@ -128,7 +132,10 @@ namespace perideal
       setup(const WeightFunction &w);
       template <int p, bool svk, bool damped>
       void
-      force(VectorType &dst, const VectorType &u, const VectorType &v) const;
+      force(VectorType       &dst,
+            const VectorType &u,
+            const VectorType &v,
+            const bool        with_energy) const;
       template <int p, bool svk>
       double
       energy(const VectorType &u) const;
@@ -217,9 +224,12 @@ namespace perideal
     void
     MatrixFreeInternalForce::Data::force(VectorType       &dst,
                                          const VectorType &u,
-                                         const VectorType &v) const
+                                         const VectorType &v,
+                                         const bool        with_energy) const
     {
       const double two_mu = 2. * mu;
+      if (with_energy)
+        batch_energy.assign(matrix_free.n_cell_batches(), 0.);
       const std::function<void(
         const MatrixFree &, VectorType &, const VectorType &, const Range &)>
         cells = [&](const MatrixFree &,
@@ -239,10 +249,14 @@ namespace perideal
                 }
               const VA *w =
                 weighted ? &weight[static_cast<std::size_t>(b) * n_q] : nullptr;
+              VA energy(0.);
               for (unsigned int q = 0; q < n_q; ++q)
                 {
-                  Tensor<2, 3, VA> P =
-                    first_piola<svk>(phi.get_gradient(q), lambda, two_mu);
+                  const Tensor<2, 3, VA> H = phi.get_gradient(q);
+                  Tensor<2, 3, VA> P = first_piola<svk>(H, lambda, two_mu);
+                  if (with_energy)
+                    energy += (weighted ? w[q] : VA(1.)) *
+                              energy_density<svk>(H, lambda, mu) * phi.JxW(q);
                   if (damped)
                     {
                       // Stiffness-proportional stress beta C : D and, in
@@ -272,6 +286,11 @@ namespace perideal
                   phi.submit_gradient(P, q);
                 }
               phi.integrate_scatter(dealii::EvaluationFlags::gradients, out);
+              if (with_energy)
+                for (unsigned int l = 0;
+                     l < matrix_free.n_active_entries_per_cell_batch(b);
+                     ++l)
+                  batch_energy[b] += energy[l];
             }
         };
       matrix_free.cell_loop(cells, dst, u, true);
@@ -438,12 +457,14 @@ namespace perideal
     void
     MatrixFreeInternalForce::compute(const VectorType &u,
                                      const VectorType &v,
-                                     VectorType       &f) const
+                                     VectorType       &f,
+                                     double           *local_energy) const
     {
-      const Data       &d      = *data;
-      const bool        damped = d.damping.active();
-      const VectorType &u_in   = d.import(u, d.u_work);
-      const VectorType &v_in   = damped ? d.import(v, d.v_work) : u_in;
+      const bool        with_energy = local_energy != nullptr;
+      const Data       &d           = *data;
+      const bool        damped      = d.damping.active();
+      const VectorType &u_in        = d.import(u, d.u_work);
+      const VectorType &v_in        = damped ? d.import(v, d.v_work) : u_in;
       if (damped && !v_in.has_ghost_elements())
         v_in.update_ghost_values();
       const bool in_place =
@@ -454,11 +475,11 @@ namespace perideal
       auto run = [&](auto degree) {
         constexpr int p = decltype(degree)::value;
         if (d.svk)
-          damped ? d.force<p, true, true>(out, u_in, v_in) :
-                   d.force<p, true, false>(out, u_in, v_in);
+          damped ? d.force<p, true, true>(out, u_in, v_in, with_energy) :
+                   d.force<p, true, false>(out, u_in, v_in, with_energy);
         else
-          damped ? d.force<p, false, true>(out, u_in, v_in) :
-                   d.force<p, false, false>(out, u_in, v_in);
+          damped ? d.force<p, false, true>(out, u_in, v_in, with_energy) :
+                   d.force<p, false, false>(out, u_in, v_in, with_energy);
       };
       switch (d.degree)
         {
@@ -475,6 +496,12 @@ namespace perideal
             run(std::integral_constant<int, 4>());
         }
 
+      if (with_energy)
+        {
+          *local_energy = 0;
+          for (const double e : d.batch_energy)
+            *local_energy += e;
+        }
       if (!in_place)
         {
           const unsigned int n_owned = f.locally_owned_size();

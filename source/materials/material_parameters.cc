@@ -5,6 +5,7 @@
 #include <perideal/materials/von_mises_plasticity.h>
 
 #include <cmath>
+#include <sstream>
 
 namespace perideal
 {
@@ -120,6 +121,26 @@ namespace perideal
                                                     yield_strength,
                                                     hardening_modulus);
       return std::make_unique<LinearElastic>(lame_lambda(), shear_modulus());
+    }
+
+
+    std::vector<std::string>
+    MaterialParameters::warnings() const
+    {
+      std::vector<std::string> out;
+      if (poissons_ratio > warning_poissons_ratio)
+        {
+          std::ostringstream msg;
+          msg << "Material/Poisson's ratio = " << poissons_ratio << " is above "
+              << warning_poissons_ratio
+              << ": the volumetric response is stiff (bulk modulus "
+              << bulk_modulus() << " Pa, " << bulk_modulus() / youngs_modulus
+              << " times E), the dilatational wave speed is "
+              << dilatational_wave_speed()
+              << " m/s and the stable time step shrinks with it";
+          out.push_back(msg.str());
+        }
+      return out;
     }
   } // namespace Materials
 } // namespace perideal

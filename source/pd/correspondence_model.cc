@@ -89,7 +89,10 @@ namespace perideal
 
 
     bool
-    CorrespondenceModel::compute_shape_tensor(const unsigned int i)
+    CorrespondenceModel::compute_shape_tensor(
+      const unsigned int i,
+      double            *condition,
+      const double       condition_of_interest)
     {
       const auto &X = nodes.reference_position;
       // The six entries on raw doubles (00, 11, 22, 01, 02, 12).
@@ -119,12 +122,21 @@ namespace perideal
           lower = std::min(lower, K[r][r] - radius);
           upper = std::max(upper, K[r][r] + radius);
         }
-      if (!(lower > 0 && upper <= max_condition * lower))
+      const double limit = condition ?
+                             std::min(max_condition, condition_of_interest) :
+                             max_condition;
+      if (!(lower > 0 && upper <= limit * lower))
         {
           const std::array<double, 3> lambda = dealii::eigenvalues(K);
+          if (condition)
+            *condition = lambda[2] > 0 ?
+                           lambda[0] / lambda[2] :
+                           std::numeric_limits<double>::infinity();
           if (!(lambda[2] > 0) || lambda[0] > max_condition * lambda[2])
             return false;
         }
+      else if (condition)
+        *condition = upper / lower;
       shape_tensor_inverse[i] = dealii::invert(Tensor<2, 3>(K));
       return true;
     }
@@ -134,8 +146,16 @@ namespace perideal
     void
     CorrespondenceModel::initialize()
     {
+      worst_condition = {0., 0};
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        if (!compute_shape_tensor(i))
+        if (double condition = 0;
+            compute_shape_tensor(i, &condition, warning_condition))
+          {
+            if (condition > warning_condition &&
+                condition > worst_condition.first)
+              worst_condition = {condition, i};
+          }
+        else
           {
             std::ostringstream msg;
             msg << "the node at (" << nodes.reference_position[i] << ") has "
@@ -349,8 +369,12 @@ namespace perideal
                          bi22 = ai * Bi[8];
             // sum_j w |Y - F_i xi|^2 of the control energy, as in
             // stabilization_energy().
-            const Tensor<2, 3> &Fi     = deformation_gradient[i];
-            double              energy = 0;
+            const Tensor<2, 3> &Fi = deformation_gradient[i];
+            // Columns of F_i: rows 0 and 1 in a pair, row 2 alone.
+            const Pair fc0 = {Fi[0][0], Fi[1][0]}, fc1 = {Fi[0][1], Fi[1][1]},
+                       fc2  = {Fi[0][2], Fi[1][2]};
+            Pair   energy01 = {};
+            double energy2  = 0;
             for (unsigned int b = off[i]; b < off[i + 1]; ++b)
               {
                 const unsigned int j  = nb[b];
@@ -377,17 +401,16 @@ namespace perideal
                 f2 += w * g2;
                 if (with_energy)
                   {
-                    const double z0 =
-                      Y01[0] - (Fi[0][0] * d0 + Fi[0][1] * d1 + Fi[0][2] * d2);
-                    const double z1 =
-                      Y01[1] - (Fi[1][0] * d0 + Fi[1][1] * d1 + Fi[1][2] * d2);
+                    const Pair z01 = Y01 - (fc0 * splat(d0) + fc1 * splat(d1) +
+                                            fc2 * splat(d2));
                     const double z2 =
                       Y2 - (Fi[2][0] * d0 + Fi[2][1] * d1 + Fi[2][2] * d2);
-                    energy += w * (z0 * z0 + z1 * z1 + z2 * z2);
+                    energy01 += splat(w) * (z01 * z01);
+                    energy2 += w * (z2 * z2);
                   }
               }
             if (with_energy)
-              family_sums[i] = energy;
+              family_sums[i] = (energy01[0] + energy01[1]) + energy2;
             force_density[i][0] = f01[0];
             force_density[i][1] = f01[1];
             force_density[i][2] = f2;

@@ -1,4 +1,5 @@
 #include <perideal/base/input_error.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/geometry/probe_points.h>
 #include <perideal/pd/lattice_nodes.h>
 #include <perideal/pd/pd_region.h>
@@ -192,6 +193,66 @@ namespace perideal
 
       // Shape tensors now, so that a too-small horizon stops here.
       initialize_model();
+      find_setup_warnings();
+    }
+
+
+
+    void
+    PeridynamicRegion::find_setup_warnings()
+    {
+      setup_warnings       = material.warnings();
+      const double spacing = model->get_nodes().spacing;
+      const double factor  = model->get_horizon() / spacing;
+      if (factor < minimum_comfortable_horizon_factor)
+        {
+          std::ostringstream msg;
+          msg << (pd_parameters.horizon > 0 ?
+                    "Peridynamics/Horizon = " +
+                      Base::to_string(pd_parameters.horizon) +
+                      " m gives a horizon factor " :
+                    "Peridynamics/Horizon factor = ")
+              << factor << " (delta / dx) is below "
+              << minimum_comfortable_horizon_factor
+              << ": families near surfaces are too small for a "
+                 "well-conditioned shape tensor K, and the results depend "
+                 "on the lattice (the paper uses 3.015)";
+          setup_warnings.push_back(msg.str());
+        }
+      // The worst-conditioned shape tensor of all processes.
+      const auto   worst = model->worst_conditioned_node();
+      const auto   all = dealii::Utilities::MPI::all_gather(comm, worst.first);
+      unsigned int owner = 0;
+      for (unsigned int r = 1; r < all.size(); ++r)
+        if (all[r] > all[owner])
+          owner = r;
+      if (all[owner] > CorrespondenceModel::warning_condition)
+        {
+          std::ostringstream msg;
+          const bool         mine =
+            dealii::Utilities::MPI::this_mpi_process(comm) == owner;
+          msg << "Peridynamics/Horizon factor: the shape tensor K of "
+              << dealii::Utilities::MPI::broadcast(
+                   comm,
+                   mine ? describe_node(worst.second) : std::string(),
+                   owner)
+              << " has condition number " << all[owner] << ", above "
+              << CorrespondenceModel::warning_condition
+              << ": its family is nearly planar or one-sided, so its "
+                 "deformation gradient is poorly determined (above "
+                 "Peridynamics/Maximum shape tensor condition number = "
+              << pd_parameters.max_shape_tensor_condition
+              << " a node is rejected)";
+          setup_warnings.push_back(msg.str());
+        }
+    }
+
+
+
+    std::vector<std::string>
+    PeridynamicRegion::warnings() const
+    {
+      return setup_warnings;
     }
 
 

@@ -90,6 +90,59 @@ namespace perideal
 
 
 
+    EnergyBalance
+    Integrator::energy_balance(const double dt) const
+    {
+      EnergyBalance balance;
+      for (Region *region : regions)
+        {
+          balance.kinetic +=
+            TimeIntegration::kinetic_energy(region->state(), dt);
+          balance.external_work += region->local_external_work;
+        }
+      // One reduction for the local parts; strain_energy() sums itself.
+      const double local[2] = {balance.kinetic, balance.external_work};
+      double       global[2];
+      dealii::Utilities::MPI::sum(dealii::ArrayView<const double>(local, 2),
+                                  comm,
+                                  dealii::ArrayView<double>(global, 2));
+      balance.kinetic       = global[0];
+      balance.external_work = global[1];
+      for (Region *region : regions)
+        balance.strain += region->strain_energy();
+      return balance;
+    }
+
+
+
+    unsigned long
+    Integrator::n_free_components() const
+    {
+      unsigned long n = 0;
+      for (Region *region : regions)
+        {
+          const StateView s = region->state();
+          for (unsigned int i = 0; i < s.n; ++i)
+            n += (s.prescribed == nullptr || s.prescribed[i] == 0);
+        }
+      return dealii::Utilities::MPI::sum(n, comm);
+    }
+
+
+
+    double
+    Integrator::total_mass(Region &region) const
+    {
+      const StateView s = region.state();
+      double          m = 0;
+      for (unsigned int i = 0; i < s.n; ++i)
+        m += s.mass[i];
+      // Each node's mass is held once per component.
+      return dealii::Utilities::MPI::sum(m, comm) / 3.;
+    }
+
+
+
     void
     Integrator::request_strain_energy()
     {

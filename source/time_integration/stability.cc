@@ -9,6 +9,30 @@ namespace perideal
 {
   namespace TimeIntegration
   {
+    namespace
+    {
+      /** Where the fastest node of all processes is, ties to the lower
+       * rank (collective). */
+      std::string
+      locate(const Region &region, const FastestNode &fastest, MPI_Comm comm)
+      {
+        const auto all = dealii::Utilities::MPI::all_gather(
+          comm, std::make_pair(fastest.speed, fastest.node));
+        const unsigned int rank =
+          dealii::Utilities::MPI::this_mpi_process(comm);
+        unsigned int owner = 0;
+        for (unsigned int r = 1; r < all.size(); ++r)
+          if (all[r].first > all[owner].first)
+            owner = r;
+        return dealii::Utilities::MPI::broadcast(
+          comm,
+          rank == owner ? region.describe_node(fastest.node) : std::string(),
+          owner);
+      }
+    } // namespace
+
+
+
     StabilityReport
     check_stability(const std::vector<Region *> &regions, const MPI_Comm comm)
     {
@@ -24,19 +48,7 @@ namespace perideal
           if (!report.stable || !is_runaway(speed, c))
             continue;
 
-          // The fastest node of all processes, ties to the lower rank.
-          const auto all = dealii::Utilities::MPI::all_gather(
-            comm, std::make_pair(fastest.speed, fastest.node));
-          const unsigned int rank =
-            dealii::Utilities::MPI::this_mpi_process(comm);
-          unsigned int owner = 0;
-          for (unsigned int r = 1; r < all.size(); ++r)
-            if (all[r].first > all[owner].first)
-              owner = r;
-          const std::string where = dealii::Utilities::MPI::broadcast(
-            comm,
-            rank == owner ? region->describe_node(fastest.node) : std::string(),
-            owner);
+          const std::string  where = locate(*region, fastest, comm);
           std::ostringstream msg;
           msg << "the speed of " << region->name() << " " << where << " is ";
           if (std::isfinite(speed))
@@ -48,6 +60,38 @@ namespace perideal
           report.message = msg.str();
         }
       return report;
+    }
+
+
+
+    std::string
+    describe_fastest_node(const std::vector<Region *> &regions,
+                          const MPI_Comm               comm)
+    {
+      Region *fastest_region = nullptr;
+      double  fastest_speed  = -1;
+      for (Region *region : regions)
+        {
+          const double speed =
+            dealii::Utilities::MPI::max(fastest_node(region->state()).speed,
+                                        comm);
+          if (speed > fastest_speed ||
+              (!std::isfinite(speed) && std::isfinite(fastest_speed)))
+            {
+              fastest_speed  = std::isfinite(speed) ?
+                                 speed :
+                                 std::numeric_limits<double>::infinity();
+              fastest_region = region;
+            }
+        }
+      if (fastest_region == nullptr)
+        return "no node";
+      const FastestNode  fastest = fastest_node(fastest_region->state());
+      std::ostringstream out;
+      out << fastest_region->name() << " "
+          << locate(*fastest_region, fastest, comm) << ", " << fastest_speed
+          << " m/s";
+      return out.str();
     }
   } // namespace TimeIntegration
 } // namespace perideal

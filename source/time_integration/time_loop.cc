@@ -1,5 +1,6 @@
 #include <perideal/base/input_error.h>
 #include <perideal/base/parameter_tools.h>
+#include <perideal/time_integration/energy_check.h>
 #include <perideal/time_integration/time_loop.h>
 
 #include <deal.II/base/timer.h>
@@ -80,6 +81,15 @@ namespace perideal
                         Double(),
                         "Fraction (0, 1] of the stable step used when Time "
                         "step = 0.");
+      prm.declare_entry(
+        "Energy tolerance",
+        Base::to_string(defaults.energy_tolerance),
+        Double(),
+        "The run stops as unstable (exit code 2) when kinetic plus strain "
+        "energy minus external work grows above its lowest value so far by "
+        "more than this fraction of the energy in play; checked every step. "
+        "Damage only lowers that balance, so breaking bonds never trips it. "
+        "0 switches the check off.");
       prm.leave_subsection();
 
       prm.enter_subsection("Output");
@@ -110,7 +120,11 @@ namespace perideal
       end_time                = prm.get_double("End time");
       time_step               = prm.get_double("Time step");
       time_step_safety_factor = prm.get_double("Time step safety factor");
+      energy_tolerance        = prm.get_double("Energy tolerance");
       prm.leave_subsection();
+      require(energy_tolerance >= 0 && energy_tolerance < 1,
+              "Simulation/Energy tolerance",
+              "must lie in [0, 1); 0 switches the check off");
       require(end_time > 0, "Simulation/End time", "must be positive");
       require(time_step >= 0,
               "Simulation/Time step",
@@ -178,6 +192,22 @@ namespace perideal
       dealii::Timer wall;
       integrator.request_strain_energy();
       integrator.initialize(dt);
+      // A motion prescribed in every component has no dynamics of its own:
+      // nothing to go unstable, and its balance holds only to the reaction
+      // work's first order in dt.
+      const bool          free_motion = integrator.n_free_components() > 0;
+      std::vector<double> masses, wave_speeds;
+      for (Region *region : integrator.get_regions())
+        {
+          masses.push_back(integrator.total_mass(*region));
+          wave_speeds.push_back(region->wave_speed());
+        }
+      EnergyCheck energy_check(free_motion ? parameters.energy_tolerance : 0.,
+                               EnergyCheck::minimum_scale(masses, wave_speeds));
+      if (!free_motion && parameters.energy_tolerance > 0)
+        pcout << "  energy check off: every component is prescribed\n";
+      if (energy_check.active())
+        energy_check.exceeded(integrator.energy_balance(dt));
       output(0, 0., dt, wall.wall_time());
 
       double time = 0;
@@ -187,11 +217,30 @@ namespace perideal
           // An output step ahead: the regions evaluate their strain
           // energy with the forces of this step, not in a pass of its own.
           const double time_after = schedule.time(step, end_time);
-          if (step == schedule.n_steps ||
+          if (energy_check.active() || step == schedule.n_steps ||
               time_after >= next_output - 1e-9 * step_dt)
             integrator.request_strain_energy();
-          const StabilityReport report = integrator.advance(time, step_dt);
-          time                         = time_after;
+          StabilityReport report = integrator.advance(time, step_dt);
+          time                   = time_after;
+          const bool energy_exceeded =
+            report.stable && energy_check.active() &&
+            energy_check.exceeded(integrator.energy_balance(step_dt));
+          summary.largest_energy_growth =
+            std::max(summary.largest_energy_growth,
+                     energy_check.relative_growth());
+          if (energy_exceeded)
+            {
+              std::ostringstream msg;
+              msg << "kinetic plus strain energy minus external work grew by "
+                  << 100. * energy_check.relative_growth()
+                  << "% of the energy in play (Simulation/Energy tolerance = "
+                  << 100. * parameters.energy_tolerance
+                  << "%); the fastest node is "
+                  << describe_fastest_node(integrator.get_regions(),
+                                           integrator.get_communicator());
+              report.stable  = false;
+              report.message = msg.str();
+            }
 
           const bool output_now = step == schedule.n_steps || !report.stable ||
                                   time >= next_output - 1e-9 * step_dt;

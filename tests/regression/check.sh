@@ -20,6 +20,18 @@ if ! bash "$here/run_scene.sh" "$exe" "$prm_dir/$name.prm" "$work/out"; then
   echo "$name: FAILED: perideal did not complete the run"
   exit 1
 fi
+# A shipped scene is within the method's comfortable range: none of the
+# set-up warnings, and the energy check ran without tripping (the run
+# completed).
+if grep -q "warning: \(Peridynamics/Horizon\|Material/Poisson's ratio\)" "$work/out.log"; then
+  echo "$name: FAILED: a set-up warning for a shipped scene:"
+  grep "warning:" "$work/out.log"
+  exit 1
+fi
+if ! grep -q "energy balance: largest growth\|energy check off: every component is prescribed" "$work/out.log"; then
+  echo "$name: FAILED: the energy check did not run"
+  exit 1
+fi
 if ! /usr/bin/python3 "$here/compare_tables.py" "$ref_root/$name" "$work/out" --tolerance 1e-10; then
   threads=$(sed -n 's/^  threads per process *//p' "$work/out.log")
   [[ "$threads" == 2 ]] || echo "$name: note: the run used ${threads:-?} thread(s), the references 2 (see README.md)"

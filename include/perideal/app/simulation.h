@@ -50,6 +50,10 @@ namespace perideal
       std::string
       size_summary() const;
 
+      /** The set-up warnings of all regions, each once. */
+      std::vector<std::string>
+      warnings() const;
+
       /** Open the tables and field series in @p output's directory (which
        * must exist). */
       void

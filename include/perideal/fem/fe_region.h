@@ -119,6 +119,11 @@ namespace perideal
       damage_statistics() override;
       std::string
       describe_node(const unsigned int k) const override;
+      std::vector<std::string>
+      warnings() const override
+      {
+        return material.warnings();
+      }
       TimeIntegration::FieldFrame
       field_frame() const override;
       /** @} */

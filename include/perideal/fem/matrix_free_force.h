@@ -58,10 +58,15 @@ namespace perideal
        * only read if damping is active). Both must satisfy the hanging-node
        * constraints; with ghost values set they are read without messages.
        * @p f is overwritten with the assembled, compressed force (ghost
-       * entries zero).
+       * entries zero). With @p local_energy, the strain energy of this
+       * process's cells is evaluated in the same pass (as strain_energy(),
+       * before the sum over processes).
        */
       void
-      compute(const VectorType &u, const VectorType &v, VectorType &f) const;
+      compute(const VectorType &u,
+              const VectorType &v,
+              VectorType       &f,
+              double           *local_energy = nullptr) const;
 
       /** Strain energy int w W(grad u) dV over the whole body
        * (collective). */

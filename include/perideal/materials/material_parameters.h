@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace perideal
 {
@@ -41,6 +42,14 @@ namespace perideal
       /** Dilatational wave speed sqrt((lambda + 2 mu) / rho). */
       double
       dilatational_wave_speed() const;
+
+      /** Poisson's ratio above which the volumetric response counts as
+       * stiff (a warning). */
+      static constexpr double warning_poissons_ratio = 0.45;
+
+      /** Warnings about values at the edge of the model's range. */
+      std::vector<std::string>
+      warnings() const;
 
       /** The constitutive model these parameters describe. */
       std::unique_ptr<MaterialModel>

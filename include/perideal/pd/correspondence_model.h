@@ -48,9 +48,27 @@ namespace perideal
       initialize();
 
       /** Eq. 13: K_i = sum_j mu w V_j xi (x) xi, and its inverse.
-       * Returns false if K_i is singular or too ill-conditioned. */
+       * Returns false if K_i is singular or too ill-conditioned. With
+       * @p condition, its condition number is stored there where it may
+       * exceed @p condition_of_interest, and a bound below that elsewhere
+       * (Gershgorin's discs spare the eigenvalues). */
       bool
-      compute_shape_tensor(const unsigned int i);
+      compute_shape_tensor(const unsigned int i,
+                           double            *condition             = nullptr,
+                           const double       condition_of_interest = 0);
+
+      /** Shape tensor condition number above which a node counts as
+       * nearly singular at start-up (a warning, not an error). */
+      static constexpr double warning_condition = 100;
+
+      /** The largest shape tensor condition number at start-up among this
+       * process's nodes where it exceeds warning_condition (else 0), and
+       * the node. */
+      std::pair<double, unsigned int>
+      worst_conditioned_node() const
+      {
+        return worst_condition;
+      }
 
       /** Eq. 14: F and F' of every owned node from positions and
        * velocities. */
@@ -200,6 +218,7 @@ namespace perideal
       /** C_s c / delta. */
       double                                    stabilization_modulus;
       double                                    max_condition;
+      std::pair<double, unsigned int>           worst_condition{0., 0};
       std::unique_ptr<Materials::MaterialModel> material;
       std::vector<dealii::Tensor<2, 3>>         force_operator;
     };

@@ -107,6 +107,8 @@ namespace perideal
       field_frame() const override;
       std::string
       describe_node(const unsigned int k) const override;
+      std::vector<std::string>
+      warnings() const override;
 
       /** The correspondence body (tests inspect it). */
       CorrespondenceModel &
@@ -172,11 +174,20 @@ namespace perideal
       void
       initialize_model();
 
-      dealii::TimerOutput                  &timer;
-      const MPI_Comm                        comm;
-      Geometry::Scene                       scene;
-      Materials::MaterialParameters         material;
-      PDParameters                          pd_parameters;
+      dealii::TimerOutput          &timer;
+      const MPI_Comm                comm;
+      Geometry::Scene               scene;
+      Materials::MaterialParameters material;
+      /** Horizon factor below which families at surfaces are too small
+       * for a well-conditioned K (a warning). */
+      static constexpr double minimum_comfortable_horizon_factor = 2;
+      /** The warnings of set-up: material, horizon factor, the
+       * worst-conditioned shape tensor (collective). */
+      void
+                   find_setup_warnings();
+      PDParameters pd_parameters;
+      /** Found at set-up, see warnings(). */
+      std::vector<std::string>              setup_warnings;
       Geometry::InitialConditionParameters  initial;
       Geometry::BoundaryConditionParameters boundary;
       Damage::BondFailure                   failure;

@@ -1,6 +1,7 @@
 #ifndef perideal_time_integration_integrator_h
 #define perideal_time_integration_integrator_h
 
+#include <perideal/time_integration/energy_check.h>
 #include <perideal/time_integration/region.h>
 #include <perideal/time_integration/stability.h>
 
@@ -48,6 +49,22 @@ namespace perideal
       double
       kinetic_energy(Region &region, const double dt) const;
 
+      /** Kinetic and strain energy and external work of all regions at
+       * the current step for a next step of @p dt (collective; the strain
+       * energy as Region::strain_energy() gives it). */
+      EnergyBalance
+      energy_balance(const double dt) const;
+
+      /** Components of all regions that no boundary condition prescribes
+       * (collective): with none, the motion is imposed and cannot become
+       * unstable. */
+      unsigned long
+      n_free_components() const;
+
+      /** Mass of @p region [kg] (collective). */
+      double
+      total_mass(Region &region) const;
+
       /** The step that advance() makes next ends at an output step: every
        * region may evaluate its strain energy with the forces. */
       void
@@ -62,6 +79,12 @@ namespace perideal
       get_regions() const
       {
         return regions;
+      }
+
+      MPI_Comm
+      get_communicator() const
+      {
+        return comm;
       }
 
     private:

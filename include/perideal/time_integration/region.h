@@ -166,6 +166,15 @@ namespace perideal
       virtual FieldFrame
       field_frame() const = 0;
 
+      /** What the scene asks of the method beyond its comfortable range
+       * (each naming the parameter that sets it), found at set-up; the
+       * same on every process. */
+      virtual std::vector<std::string>
+      warnings() const
+      {
+        return {};
+      }
+
       /** Where node @p k of the state is, for messages ("node 12 at
        * (x, y, z)"). */
       virtual std::string

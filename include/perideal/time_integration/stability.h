@@ -48,6 +48,13 @@ namespace perideal
      */
     StabilityReport
     check_stability(const std::vector<Region *> &regions, const MPI_Comm comm);
+
+    /** "pd node 12 at (x, y, z), 734 m/s": the fastest node of all regions
+     * and processes, ties to the first region and the lower rank
+     * (collective over @p comm; the same string on every process). */
+    std::string
+    describe_fastest_node(const std::vector<Region *> &regions,
+                          const MPI_Comm               comm);
   } // namespace TimeIntegration
 } // namespace perideal
 

@@ -14,7 +14,8 @@ namespace perideal
   {
     /**
      * How long and with which step the loop runs, and when it reports:
-     * "Simulation/End time", "Time step", "Time step safety factor" and
+     * "Simulation/End time", "Time step", "Time step safety factor",
+     * "Energy tolerance" and
      * "Output/Interval", "Field interval", "Progress interval".
      */
     struct TimeLoopParameters
@@ -30,6 +31,9 @@ namespace perideal
       double time_step = 0;
       /** Fraction of the stable step used when Time step = 0. */
       double time_step_safety_factor = 0.5;
+      /** Growth of the energy balance, as a fraction of the energy in
+       * play, that stops the run as unstable (EnergyCheck); 0: no check. */
+      double energy_tolerance = 0.01;
       /** Simulated time between output steps [s]; 0 means every step. */
       double output_interval = 0;
       /** Simulated time between field outputs [s]; 0: every output step. */
@@ -62,6 +66,9 @@ namespace perideal
       double       time_step = 0;
       bool         stable    = true;
       std::string  message;
+      /** Largest growth of the energy balance seen by the energy check,
+       * as a fraction of the energy in play (0 without the check). */
+      double largest_energy_growth = 0;
     };
 
     /**

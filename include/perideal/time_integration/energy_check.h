@@ -1,0 +1,85 @@
+#ifndef perideal_time_integration_energy_check_h
+#define perideal_time_integration_energy_check_h
+
+#include <limits>
+#include <vector>
+
+namespace perideal
+{
+  namespace TimeIntegration
+  {
+    /** The energy bookkeeping of all regions at one step (sums over all
+     * processes). */
+    struct EnergyBalance
+    {
+      /** Kinetic energy of the central difference scheme, 1/2 m v^{n-1/2}
+       * v^{n+1/2}: the one the scheme conserves with the strain energy. */
+      double kinetic = 0;
+      double strain  = 0;
+      /** Work of body force, applied forces and reactions so far. */
+      double external_work = 0;
+
+      /** Kinetic plus strain energy minus external work: constant for a
+       * stable elastic run, falling where bonds break. */
+      double
+      total() const
+      {
+        return kinetic + strain - external_work;
+      }
+    };
+
+
+
+    /**
+     * The early warning for an unstable step. In a stable run the balance
+     * EnergyBalance::total() keeps its initial value to round-off and the
+     * time discretisation's O(dt^2) wobble (plastic work is part of the
+     * strain energy); a broken bond takes its share of the stored energy
+     * away, so damage only ever lowers it. An unstable step makes it grow
+     * without bound. The check therefore watches the growth above the
+     * lowest value so far, which damage cannot produce, against the energy
+     * in play (the largest |kinetic| + strain + |external work| so far,
+     * and at least a floor below which motion is round-off).
+     */
+    class EnergyCheck
+    {
+    public:
+      /** @p tolerance: the growth, as a fraction of the energy in play,
+       * that counts as unstable; 0 switches the check off. The energy in
+       * play is taken as at least @p minimum_scale [J]. */
+      EnergyCheck(const double tolerance, const double minimum_scale);
+
+      /** The floor of the energy in play for bodies of total masses
+       * @p masses [kg] and wave speeds @p wave_speeds [m/s]: their kinetic
+       * energy at a millionth of the wave speed, a motion that no
+       * instability stays below for long and round-off stays far below. */
+      static double
+      minimum_scale(const std::vector<double> &masses,
+                    const std::vector<double> &wave_speeds);
+
+      /** Record the balance of a step; true if the growth exceeds the
+       * tolerance. */
+      bool
+      exceeded(const EnergyBalance &balance);
+
+      /** Growth above the lowest balance, as a fraction of the energy in
+       * play, at the latest step. */
+      double
+      relative_growth() const;
+
+      bool
+      active() const
+      {
+        return tolerance > 0;
+      }
+
+    private:
+      double tolerance;
+      double lowest = std::numeric_limits<double>::max();
+      double scale  = 0;
+      double growth = 0;
+    };
+  } // namespace TimeIntegration
+} // namespace perideal
+
+#endif

@@ -1,0 +1,54 @@
+#include <perideal/time_integration/energy_check.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace perideal
+{
+  namespace TimeIntegration
+  {
+    EnergyCheck::EnergyCheck(const double tolerance, const double minimum_scale)
+      : tolerance(tolerance)
+      , scale(minimum_scale)
+    {}
+
+
+
+    double
+    EnergyCheck::minimum_scale(const std::vector<double> &masses,
+                               const std::vector<double> &wave_speeds)
+    {
+      double e = 0;
+      for (unsigned int r = 0; r < masses.size(); ++r)
+        e += 0.5 * masses[r] * std::pow(1e-6 * wave_speeds[r], 2);
+      return e;
+    }
+
+
+
+    bool
+    EnergyCheck::exceeded(const EnergyBalance &balance)
+    {
+      const double total = balance.total();
+      if (!std::isfinite(total))
+        {
+          growth = std::numeric_limits<double>::infinity();
+          return active();
+        }
+      scale  = std::max(scale,
+                       std::abs(balance.kinetic) + std::abs(balance.strain) +
+                         std::abs(balance.external_work));
+      lowest = std::min(lowest, total);
+      growth = scale > 0 ? (total - lowest) / scale : 0.;
+      return active() && growth > tolerance;
+    }
+
+
+
+    double
+    EnergyCheck::relative_growth() const
+    {
+      return growth;
+    }
+  } // namespace TimeIntegration
+} // namespace perideal

@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Stability at the extremes (see README in this folder): the energy check
+# stops unstable runs early, leaves stable ones alone, and the set-up warns
+# once about inputs at the edge of the method's range.
+# Usage: check.sh PERIDEAL CASE PRM_DIR [MPIEXEC]
+set -u
+exe="$1"; case="$2"; prm_dir="$3"; mpiexec="${4:-mpiexec}"
+bar="$prm_dir/velocity_gradient_bar.prm"
+work=$(mktemp -d); cd "$work"
+fail() { echo "FAILED: $*"; echo "--- stdout:"; tail -20 stdout 2>/dev/null; echo "--- stderr:"; cat stderr 2>/dev/null; cd /; rm -rf "$work"; exit 1; }
+
+# scene BASE 'Section/Entry=value' ...: BASE followed by the overrides,
+# tables only, into ./out (later 'set' lines win).
+scene() {
+  local base="$1"; shift
+  { echo "include $base"
+    for kv in "$@"; do
+      local path="${kv%%=*}" value="${kv#*=}"
+      IFS=/ read -ra parts <<<"$path"
+      local n=${#parts[@]}
+      for ((k = 0; k < n - 1; ++k)); do echo "subsection ${parts[k]}"; done
+      echo "  set ${parts[n-1]} = $value"
+      for ((k = 0; k < n - 1; ++k)); do echo "end"; done
+    done
+    printf 'subsection Output\n  set Directory = out\n  set Field formats = none\n  set Progress interval = 0\nend\n'
+  } >scene.prm
+}
+# The step at which the run stopped ("unstable at step N").
+stop_step() { sed -n 's/.*unstable at step \([0-9]*\),.*/\1/p' stderr; }
+
+# The measured critical step of the elastic bar (scripts/critical_time_step.py
+# prm/velocity_gradient_bar.prm --set 'Material/Yield strength=1e12'):
+# stable at 8.795e-7 s, unstable at 8.860e-7 s.
+critical=8.80e-7
+elastic="Material/Yield strength=1e12"
+
+case "$case" in
+  large_step)
+    # The paper's bar with dt = 1e-6 s (2.7 times the bond bound) over its
+    # 8 us: the energy grows by two thirds in the eighth step.
+    scene "$bar" "Simulation/Time step=1e-6" "Simulation/End time=8e-6"
+    "$exe" scene.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 2 ]] || fail "exit code $code, expected 2"
+    grep -q "energy minus external work grew" stderr || fail "not stopped by the energy check"
+    grep -q "fastest node is pd node" stderr || fail "message does not name the fastest node"
+    grep -q "Likely cause: the time step" stderr || fail "message does not name the likely cause" ;;
+  large_step_parallel)
+    scene "$bar" "Simulation/Time step=1e-6" "Simulation/End time=8e-6"
+    "$mpiexec" -n 2 "$exe" scene.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 2 ]] || fail "exit code $code on 2 processes, expected 2"
+    grep -q "energy minus external work grew" stderr || fail "not stopped by the energy check" ;;
+  above_critical)
+    # 1.5 times the critical step: stopped within 20 steps.
+    dt=$(python3 -c "print(1.5 * $critical)")
+    scene "$bar" "$elastic" "Simulation/Time step=$dt" "Simulation/End time=$(python3 -c "print(2000 * $dt)")"
+    "$exe" scene.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 2 ]] || fail "exit code $code, expected 2"
+    n=$(stop_step)
+    [[ -n "$n" && $n -le 20 ]] || fail "stopped at step '${n}', expected within 20 steps" ;;
+  below_critical)
+    # 0.9 times the critical step: 2,000 steps without a stop.
+    dt=$(python3 -c "print(0.9 * $critical)")
+    scene "$bar" "$elastic" "Simulation/Time step=$dt" "Simulation/End time=$(python3 -c "print(2000 * $dt)")" \
+          "Output/Interval=$(python3 -c "print(100 * $dt)")"
+    "$exe" scene.prm >stdout 2>stderr || fail "exit code $? at 0.9 times the critical step"
+    grep -q "^done: 2000 steps" stdout || fail "did not run 2000 steps"
+    grep -q "energy balance: largest growth" stdout || fail "the energy check was not on" ;;
+  warning_horizon)
+    scene "$bar" "Peridynamics/Horizon factor=1.5" "Simulation/End time=1e-7"
+    "$exe" scene.prm >stdout 2>stderr || fail "exit code $?"
+    [[ $(grep -c "warning: Peridynamics/Horizon factor = 1.5 (delta / dx) is below 2" stdout) -eq 1 ]] ||
+      fail "no single warning naming Peridynamics/Horizon factor" ;;
+  warning_poisson)
+    scene "$bar" "Material/Poisson's ratio=0.499" "Simulation/End time=1e-7" "Simulation/Time step=0"
+    "$exe" scene.prm >stdout 2>stderr || fail "exit code $?"
+    [[ $(grep -c "warning: Material/Poisson's ratio = 0.499 is above 0.45" stdout) -eq 1 ]] ||
+      fail "no single warning naming Material/Poisson's ratio" ;;
+  warning_poisson_fem)
+    scene "$prm_dir/fem_velocity_gradient_bar.prm" "Material/Poisson's ratio=0.499" \
+          "Simulation/End time=1e-7" "Simulation/Time step=0"
+    "$exe" scene.prm >stdout 2>stderr || fail "exit code $?"
+    [[ $(grep -c "warning: Material/Poisson's ratio = 0.499 is above 0.45" stdout) -eq 1 ]] ||
+      fail "no single warning naming Material/Poisson's ratio" ;;
+  warning_shape_tensor)
+    # Cells ten times thinner than wide: two node layers 0.1 mm apart in a
+    # family 1.4 mm wide, K nearly planar (condition number about 115).
+    cat >flat.prm <<'PRM'
+subsection Geometry
+  set Box upper corner = 0.01, 0.01, 0.0002
+  set Subdivisions     = 10, 10, 2
+end
+subsection Material
+  set Density         = 2710
+  set Young's modulus = 69e9
+  set Poisson's ratio = 0.33
+end
+PRM
+    scene flat.prm "Simulation/End time=1e-7"
+    "$exe" scene.prm >stdout 2>stderr || fail "exit code $?"
+    [[ $(grep -c "warning: Peridynamics/Horizon factor: the shape tensor K of node .* has condition number" stdout) -eq 1 ]] ||
+      fail "no single warning about the shape tensor's condition number" ;;
+  *) fail "unknown case $case" ;;
+esac
+echo "$case: OK"
+cd /; rm -rf "$work"

@@ -23,7 +23,8 @@ add_test(NAME bad_input/missing_file
 
 # Command line: help, unknown option, printed parameters, instability,
 # field series, and the field pieces of a run on two processes.
-foreach(_case help unknown_option print_parameters unstable fields parallel_fields)
+foreach(_case help unknown_option print_parameters unstable fields parallel_fields
+        study study_parallel)
   add_test(NAME cli/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_CURRENT_SOURCE_DIR}/cli
@@ -33,7 +34,10 @@ endforeach()
 
 # Stability at the extremes: the energy check and the set-up warnings.
 foreach(_case large_step large_step_parallel above_critical below_critical
-        warning_horizon warning_poisson warning_poisson_fem warning_shape_tensor)
+        warning_horizon warning_poisson warning_poisson_fem warning_shape_tensor
+        fracture_step_notched_bar_2.015 fracture_step_notched_bar_3.015
+        fracture_step_notched_bar_4.015 fracture_step_notched_bar_low_rate_2.015
+        fracture_step_notched_bar_low_rate_3.015 fracture_step_notched_bar_low_rate_4.015)
   add_test(NAME stability/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_SOURCE_DIR}/prm

@@ -1,4 +1,5 @@
 #include <perideal/app/application.h>
+#include <perideal/app/parameter_study.h>
 #include <perideal/app/simulation.h>
 #include <perideal/base/input_error.h>
 #include <perideal/geometry/boundary_conditions.h>
@@ -31,7 +32,10 @@ namespace perideal
       const char *usage =
         "Usage: perideal [options] [file.prm]\n"
         "\n"
-        "Runs the scene described by the parameter file file.prm.\n"
+        "Runs the scene described by the parameter file file.prm. Variant\n"
+        "entries (set Horizon factor = {2.015 | 3.015}) make a parameter\n"
+        "study: every combination runs into Output/Directory/run_NNN and\n"
+        "Output/Directory/study.csv gets a row per run.\n"
         "\n"
         "Options:\n"
         "  --help               print this text and exit\n"
@@ -107,7 +111,7 @@ namespace perideal
     namespace
     {
       /** Header, simulation, output directory and time loop of run_scene(). */
-      int
+      RunResult
       run_simulation(dealii::ParameterHandler                  &prm,
                      const std::string                         &filename,
                      const IO::OutputParameters                &output,
@@ -115,6 +119,8 @@ namespace perideal
                      dealii::TimerOutput                       &timer,
                      dealii::ConditionalOStream                &pcout)
       {
+        dealii::Timer  wall;
+        RunResult      result;
         const MPI_Comm comm = MPI_COMM_WORLD;
         pcout << "PeriDeal " << PERIDEAL_VERSION << " (git "
               << PERIDEAL_GIT_REVISION << ")\n"
@@ -165,11 +171,21 @@ namespace perideal
                                          loop,
                                          *simulation,
                                          pcout);
+        result.summary         = summary;
+        result.n_nodes         = simulation->n_nodes();
+        result.last_statistics = simulation->last_statistics();
+        result.wall_time       = wall.wall_time();
         if (!summary.stable)
           {
             std::cerr << "perideal: " << summary.message << std::endl;
-            return 2;
+            result.exit_code = 2;
+            return result;
           }
+        if (summary.n_step_changes > 0)
+          pcout << "  time step: followed the stable estimate down "
+                << summary.n_step_changes << " times, from "
+                << summary.time_step << " s to " << summary.final_time_step
+                << " s\n";
         if (loop.energy_tolerance > 0)
           pcout << "  energy balance: largest growth "
                 << summary.largest_energy_growth
@@ -177,7 +193,7 @@ namespace perideal
                 << loop.energy_tolerance << ")\n";
         pcout << "done: " << summary.n_steps << " steps to t = " << summary.time
               << " s" << std::endl;
-        return 0;
+        return result;
       }
     } // namespace
 
@@ -185,6 +201,15 @@ namespace perideal
 
     int
     run_scene(dealii::ParameterHandler &prm, const std::string &filename)
+    {
+      return run_scene_with_result(prm, filename).exit_code;
+    }
+
+
+
+    RunResult
+    run_scene_with_result(dealii::ParameterHandler &prm,
+                          const std::string        &filename)
     {
       const MPI_Comm             comm = MPI_COMM_WORLD;
       dealii::ConditionalOStream pcout(
@@ -198,7 +223,7 @@ namespace perideal
       // Errors are carried out of the timer's scope: a TimerOutput
       // destroyed during stack unwinding would print a warning.
       std::exception_ptr error;
-      int                code = 0;
+      RunResult          result;
       {
         dealii::TimerOutput timer(comm,
                                   pcout,
@@ -208,7 +233,7 @@ namespace perideal
                                   dealii::TimerOutput::wall_times);
         try
           {
-            code = run_simulation(prm, filename, output, loop, timer, pcout);
+            result = run_simulation(prm, filename, output, loop, timer, pcout);
           }
         catch (...)
           {
@@ -218,7 +243,7 @@ namespace perideal
       }
       if (error)
         std::rethrow_exception(error);
-      return code;
+      return result;
     }
 
 
@@ -283,6 +308,11 @@ namespace perideal
 
           try
             {
+              // Variant entries {a|b} make a parameter study.
+              const std::vector<std::string> varied =
+                find_variant_entries(filename);
+              if (!varied.empty())
+                return run_parameter_study(filename, varied);
               read_parameter_file(prm, filename);
               return run_scene(prm, filename);
             }

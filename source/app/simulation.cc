@@ -123,6 +123,17 @@ namespace perideal
 
 
 
+    unsigned long
+    Simulation::n_nodes()
+    {
+      unsigned long n = 0;
+      for (auto *region : regions)
+        n += region->state().n_nodes;
+      return dealii::Utilities::MPI::sum(n, comm);
+    }
+
+
+
     std::vector<std::string>
     Simulation::warnings() const
     {
@@ -215,6 +226,7 @@ namespace perideal
       for (const auto &[r, k] : probe_source)
         samples.push_back(by_region[r][k]);
       const IO::StatisticsRow row = statistics_row(step, time, dt, wall_time);
+      last_row                    = row;
       if (fields)
         for (unsigned int r = 0; r < field_writers.size(); ++r)
           field_writers[r]->write(regions[r]->field_frame(), time);

@@ -57,6 +57,7 @@ namespace perideal
       , horizon(pd.horizon_for_spacing(nodes.spacing))
       , density(mat.density)
       , micromodulus(18. * mat.bulk_modulus() / (M_PI * std::pow(horizon, 4)))
+      , p_wave_modulus(mat.lame_lambda() + 2. * mat.shear_modulus())
       , stabilization_modulus(pd.stabilization_coefficient * micromodulus /
                               horizon)
       , max_condition(pd.max_shape_tensor_condition)
@@ -167,6 +168,10 @@ namespace perideal
                 << horizon << " m, spacing " << nodes.spacing << " m).";
             throw InputError("Peridynamics/Horizon factor", msg.str());
           }
+      node_time_steps.resize(nodes.n_owned);
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        node_time_steps[i] = node_time_step(i);
+      update_minimum_node_time_step();
       compute_deformation_gradients();
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
@@ -429,6 +434,7 @@ namespace perideal
       std::vector<unsigned int> queue)
     {
       unsigned int n_detached = 0;
+      const bool   any        = !queue.empty();
       while (!queue.empty())
         {
           const unsigned int i = queue.back();
@@ -437,8 +443,10 @@ namespace perideal
             continue;
           if (compute_shape_tensor(i))
             {
-              // The force state uses the new family's K^-1.
+              // The force state uses the new family's K^-1, and so does
+              // the node's stable step.
               compute_force_operator(i);
+              node_time_steps[i] = node_time_step(i);
               continue;
             }
           // The family no longer spans 3D: the node flies free.
@@ -454,8 +462,46 @@ namespace perideal
           force_operator[i]        = Tensor<2, 3>();
           cauchy_stress[i]         = SymmetricTensor<2, 3>();
           material_state[i].stress = SymmetricTensor<2, 3>();
+          node_time_steps[i]       = std::numeric_limits<double>::infinity();
         }
+      if (any)
+        update_minimum_node_time_step();
       return n_detached;
+    }
+
+
+
+    double
+    CorrespondenceModel::node_time_step(const unsigned int i) const
+    {
+      if (detached[i])
+        return std::numeric_limits<double>::infinity();
+      const auto         &X    = nodes.reference_position;
+      const Tensor<2, 3> &Kinv = shape_tensor_inverse[i];
+      double              gain = 0, family = 0;
+      for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+        if (bonds.intact[b])
+          {
+            const unsigned int j  = bonds.neighbor[b];
+            const double       wV = bonds.weight[b];
+            gain += wV * (Kinv * (X[j] - X[i])).norm();
+            family += wV;
+          }
+      const double omega2 =
+        4. * (p_wave_modulus * gain * gain + stabilization_modulus * family) /
+        density;
+      return omega2 > 0 ? 2. / std::sqrt(omega2) :
+                          std::numeric_limits<double>::infinity();
+    }
+
+
+
+    void
+    CorrespondenceModel::update_minimum_node_time_step()
+    {
+      min_node_time_step = std::numeric_limits<double>::infinity();
+      for (const double dt : node_time_steps)
+        min_node_time_step = std::min(min_node_time_step, dt);
     }
 
 

@@ -257,6 +257,24 @@ namespace perideal
 
 
 
+    double
+    PeridynamicRegion::stable_time_step_ratio()
+    {
+      // Bonds only break: with none broken since the last call (the count
+      // is of all processes), the ratio stands.
+      if (breaking.n_broken_bonds() != broken_at_ratio)
+        {
+          broken_at_ratio = breaking.n_broken_bonds();
+          time_step_ratio = std::min(
+            1.,
+            dealii::Utilities::MPI::min(model->minimum_node_time_step(), comm) /
+              initial_node_time_step);
+        }
+      return time_step_ratio;
+    }
+
+
+
     void
     PeridynamicRegion::initialize_model()
     {
@@ -440,6 +458,10 @@ namespace perideal
     PeridynamicRegion::initialize_forces()
     {
       initialize_model();
+      initial_node_time_step =
+        dealii::Utilities::MPI::min(model->minimum_node_time_step(), comm);
+      time_step_ratio = 1;
+      broken_at_ratio = 0;
       initialize_critical_values(failure, *model, material.bulk_modulus());
       compute_forces(0);
     }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace perideal
@@ -90,6 +91,13 @@ namespace perideal
         "more than this fraction of the energy in play; checked every step. "
         "Damage only lowers that balance, so breaking bonds never trips it. "
         "0 switches the check off.");
+      prm.declare_entry(
+        "Fixed time step above the estimate",
+        "warn",
+        Selection("warn|stop"),
+        "With an input Time step: what happens when broken bonds lower the "
+        "stable estimate below it (the automatic step, Time step = 0, follows "
+        "the estimate down instead): warn once, or stop with exit code 2.");
       prm.leave_subsection();
 
       prm.enter_subsection("Output");
@@ -121,6 +129,8 @@ namespace perideal
       time_step               = prm.get_double("Time step");
       time_step_safety_factor = prm.get_double("Time step safety factor");
       energy_tolerance        = prm.get_double("Energy tolerance");
+      stop_on_fixed_step_above_estimate =
+        prm.get("Fixed time step above the estimate") == "stop";
       prm.leave_subsection();
       require(energy_tolerance >= 0 && energy_tolerance < 1,
               "Simulation/Energy tolerance",
@@ -153,20 +163,23 @@ namespace perideal
       double stable = std::numeric_limits<double>::max();
       for (Region *region : integrator.get_regions())
         stable = std::min(stable, region->stable_time_step(pcout));
-      const double dt = parameters.time_step > 0 ?
-                          parameters.time_step :
-                          parameters.time_step_safety_factor * stable;
+      const bool automatic = parameters.time_step == 0;
+      double     dt = automatic ? parameters.time_step_safety_factor * stable :
+                                  parameters.time_step;
       pcout << "  time step              " << dt << " s ("
             << std::setprecision(3) << 100. * dt / stable
             << std::setprecision(6) << "% of the stable estimate"
-            << (parameters.time_step > 0 ? ", from the input file" : "")
-            << ")\n";
+            << (automatic ? "" : ", from the input file") << ")\n";
       if (dt > stable)
         pcout << "  warning: the time step exceeds the stable estimate; the "
                  "run will stop if it becomes unstable\n";
 
-      const double   end_time = parameters.end_time;
-      const Schedule schedule(end_time, dt);
+      const double end_time = parameters.end_time;
+      // Steps of dt from t_base (the time of the last change of the step):
+      // a run that keeps its step has the times k dt of one schedule.
+      Schedule     schedule(end_time, dt);
+      double       t_base    = 0;
+      unsigned int step_base = 0;
       pcout << "  steps                  " << schedule.n_steps
             << " to t = " << end_time << " s";
       if (schedule.last_dt != dt)
@@ -210,14 +223,20 @@ namespace perideal
         energy_check.exceeded(integrator.energy_balance(dt));
       output(0, 0., dt, wall.wall_time());
 
-      double time = 0;
-      for (unsigned int step = 1; step <= schedule.n_steps; ++step)
+      double       time           = 0;
+      double       logged_dt      = dt;
+      bool         fixed_warned   = false;
+      unsigned int n_step_changes = 0;
+      for (unsigned int step = 1;; ++step)
         {
-          const double step_dt = schedule.step_size(step);
+          const unsigned int k       = step - step_base;
+          const bool         last    = k == schedule.n_steps;
+          const double       step_dt = schedule.step_size(k);
           // An output step ahead: the regions evaluate their strain
           // energy with the forces of this step, not in a pass of its own.
-          const double time_after = schedule.time(step, end_time);
-          if (energy_check.active() || step == schedule.n_steps ||
+          const double time_after =
+            last && schedule.last_dt != dt ? end_time : t_base + k * dt;
+          if (energy_check.active() || last ||
               time_after >= next_output - 1e-9 * step_dt)
             integrator.request_strain_energy();
           StabilityReport report = integrator.advance(time, step_dt);
@@ -242,8 +261,60 @@ namespace perideal
               report.message = msg.str();
             }
 
-          const bool output_now = step == schedule.n_steps || !report.stable ||
-                                  time >= next_output - 1e-9 * step_dt;
+          // Broken bonds may have made families stiffer: the automatic
+          // step follows the regions' estimate down; a fixed one is
+          // reported or stopped.
+          double ratio = 1;
+          for (Region *region : integrator.get_regions())
+            ratio = std::min(ratio, region->stable_time_step_ratio());
+          const double estimate = ratio * stable;
+          if (report.stable && !last && automatic &&
+              parameters.time_step_safety_factor * estimate < dt)
+            {
+              dt        = parameters.time_step_safety_factor * estimate;
+              schedule  = Schedule(end_time - time, dt);
+              t_base    = time;
+              step_base = step;
+              ++n_step_changes;
+              if (dt < 0.95 * logged_dt)
+                {
+                  pcout << "step " << step << ", t = " << time
+                        << " s: broken bonds lowered the stable estimate to "
+                        << estimate << " s (" << std::setprecision(3)
+                        << 100. * ratio << std::setprecision(6)
+                        << "% of the initial); time step now " << dt << " s"
+                        << std::endl;
+                  logged_dt = dt;
+                }
+            }
+          else if (report.stable && !automatic && estimate < dt &&
+                   estimate < stable)
+            {
+              std::ostringstream msg;
+              msg << "at step " << step << ", t = " << time
+                  << " s, broken bonds lowered the stable estimate to "
+                  << estimate
+                  << " s, below the input Simulation/Time step = " << dt
+                  << " s";
+              if (parameters.stop_on_fixed_step_above_estimate)
+                {
+                  report.stable = false;
+                  report.message =
+                    msg.str() +
+                    " (Simulation/Fixed time step above the estimate = stop)";
+                }
+              else if (!fixed_warned)
+                {
+                  pcout << "warning: " << msg.str()
+                        << "; the energy check watches the run (Time step = "
+                           "0 follows the estimate)"
+                        << std::endl;
+                  fixed_warned = true;
+                }
+            }
+
+          const bool output_now =
+            last || !report.stable || time >= next_output - 1e-9 * step_dt;
           if (output_now)
             {
               output(step, time, step_dt, wall.wall_time());
@@ -257,8 +328,8 @@ namespace perideal
               std::ostringstream msg;
               msg << "unstable at step " << step << ", t = " << time
                   << " s: " << report.message
-                  << ". Likely cause: the time step dt = " << dt
-                  << " s is too large (stable estimate " << stable
+                  << ". Likely cause: the time step dt = " << step_dt
+                  << " s is too large (stable estimate " << estimate
                   << " s) or the loading is too violent. Output up to this "
                      "step is kept.";
               summary.stable  = false;
@@ -267,22 +338,26 @@ namespace perideal
             }
 
           if (parameters.progress_interval > 0 &&
-              (step % parameters.progress_interval == 0 ||
-               step == schedule.n_steps))
+              (step % parameters.progress_interval == 0 || last))
             {
               const double elapsed = wall.wall_time();
-              const double left    = elapsed / step * (schedule.n_steps - step);
+              const double done    = time / end_time;
+              const double left    = elapsed / done * (1 - done);
               pcout << "step " << std::setw(7) << step
                     << "  t = " << std::scientific << std::setprecision(4)
                     << time << " s  dt = " << std::setprecision(3) << step_dt
                     << std::defaultfloat << std::setprecision(6) << " s  "
                     << std::fixed << std::setprecision(1) << std::setw(5)
-                    << 100. * step / schedule.n_steps << "%"
-                    << std::defaultfloat << std::setprecision(6) << "  elapsed "
+                    << 100. * done << "%" << std::defaultfloat
+                    << std::setprecision(6) << "  elapsed "
                     << format_seconds(elapsed) << "  left "
                     << format_seconds(left) << std::endl;
             }
+          if (last)
+            break;
         }
+      summary.n_step_changes  = n_step_changes;
+      summary.final_time_step = dt;
       return summary;
     }
   } // namespace TimeIntegration

@@ -68,6 +68,25 @@ case "$case" in
     ls one/parallel_fields two/parallel_fields | grep -q '\.tmp$' && fail "temporary files left"
     /usr/bin/python3 "$prm_dir/check_parallel_fields.py" one/parallel_fields two/parallel_fields >stdout 2>stderr ||
       fail "$(cat stdout)" ;;
+  study|study_parallel)
+    # A two-value study (study.prm: Time step = {2e-7 | 1.8e-6}): both runs
+    # in their own directories, study.csv with a header and two rows, the
+    # second recorded as unstable (exit code 2, the study's too).
+    mpiexec="${4:-mpiexec}"
+    run=("$exe"); [[ $case == study_parallel ]] && run=("$mpiexec" -n 2 "$exe")
+    "${run[@]}" "$prm_dir/study.prm" >stdout 2>stderr; code=$?
+    [[ $code -eq 2 ]] || fail "exit code $code, expected 2 (one run unstable)"
+    [[ -f study/run_001/statistics.csv && -f study/run_002/statistics.csv ]] || fail "run directories missing"
+    [[ $(wc -l < study/study.csv) -eq 3 ]] || fail "study.csv should have a header and 2 rows"
+    /usr/bin/python3 - study/study.csv <<'PY' || fail "study.csv content"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["Simulation/Time step"] for r in rows] == ["2e-7", "1.8e-6"], rows
+assert [r["status"] for r in rows] == ["done", "unstable"], [r["status"] for r in rows]
+assert rows[0]["n_steps"] == "100" and float(rows[0]["node_steps"]) == 100 * float(rows[0]["n_nodes"]), rows[0]
+assert float(rows[0]["wall_time"]) > 0
+PY
+    ;;
   *) fail "unknown case $case" ;;
 esac
 echo "$case: OK"

@@ -99,6 +99,19 @@ PRM
     "$exe" scene.prm >stdout 2>stderr || fail "exit code $?"
     [[ $(grep -c "warning: Peridynamics/Horizon factor: the shape tensor K of node .* has condition number" stdout) -eq 1 ]] ||
       fail "no single warning about the shape tensor's condition number" ;;
+  fracture_step_*)
+    # fracture_step_SCENE_FACTOR: the notched bar (SCENE notched_bar, the
+    # paper's rate, or notched_bar_low_rate, 0.35 L) at that horizon factor
+    # with the automatic step, to 25 us: bonds break, the step follows the
+    # stable estimate down with a line in the log, and the run ends normally.
+    spec="${case#fracture_step_}"; factor="${spec##*_}"; name="${spec%_*}"
+    scene "$prm_dir/$name.prm" "Simulation/Time step=0" "Peridynamics/Horizon factor=$factor"
+    "$exe" scene.prm >stdout 2>stderr || fail "exit code $? for $name at horizon factor $factor"
+    grep -q "^done: .* to t = 2.5e-05 s" stdout || fail "did not reach 25 us"
+    broken=$(tail -1 out/statistics.csv | cut -d, -f9)
+    [[ $broken -gt 1000 ]] || fail "only $broken bonds broke"
+    grep -q "broken bonds lowered the stable estimate to .* time step now" stdout ||
+      fail "the log does not show where the step changed" ;;
   *) fail "unknown case $case" ;;
 esac
 echo "$case: OK"

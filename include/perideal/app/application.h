@@ -1,6 +1,9 @@
 #ifndef perideal_app_application_h
 #define perideal_app_application_h
 
+#include <perideal/io/result_tables.h>
+#include <perideal/time_integration/time_loop.h>
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <string>
@@ -31,6 +34,25 @@ namespace perideal
      */
     int
     run_scene(dealii::ParameterHandler &prm, const std::string &filename);
+
+    /** What a run gives beyond its files (for a parameter study). */
+    struct RunResult
+    {
+      /** 0 done, 2 stopped as unstable. */
+      int                         exit_code = 0;
+      TimeIntegration::RunSummary summary;
+      /** Wall time of the whole run, set-up included [s]. */
+      double wall_time = 0;
+      /** PD nodes plus FE support points of all processes. */
+      unsigned long n_nodes = 0;
+      /** statistics.csv's last row. */
+      IO::StatisticsRow last_statistics;
+    };
+
+    /** run_scene() with what the run gave. */
+    RunResult
+    run_scene_with_result(dealii::ParameterHandler &prm,
+                          const std::string        &filename);
 
     /** The executable: command line, error reporting, exit codes. */
     int

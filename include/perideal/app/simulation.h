@@ -73,6 +73,17 @@ namespace perideal
                      const double       dt,
                      const double       wall_time);
 
+      /** PD nodes plus FE support points of all processes (collective). */
+      unsigned long
+      n_nodes();
+
+      /** The statistics row of the latest output step. */
+      const IO::StatisticsRow &
+      last_statistics() const
+      {
+        return last_row;
+      }
+
       TimeIntegration::Integrator &
       get_integrator()
       {
@@ -121,6 +132,7 @@ namespace perideal
       IO::ProbeTable                                probes;
       IO::StatisticsTable                           statistics;
       std::vector<std::unique_ptr<IO::FieldWriter>> field_writers;
+      IO::StatisticsRow                             last_row;
     };
   } // namespace App
 } // namespace perideal

@@ -124,6 +124,28 @@ namespace perideal
       bond_stiffness_time_step() const;
 
       /**
+       * The stable step of node i as its own family sets it, 2 / omega_i
+       * with omega_i^2 = 4 (M a_i^2 + g sum_j w V_j) / rho, where
+       * a_i = sum_j w V_j |K_i^-1 xi_ij| is the gain from bond
+       * displacements to F_i, M the P-wave modulus and g the control
+       * modulus: a row-sum bound of the linearised force operator with the
+       * neighbours' families taken like node i's. A family that breaks
+       * grows K_i^-1 and with it a_i, so this follows what the bond bound
+       * cannot: the correspondence stiffness of a depleted family.
+       * Infinite for a detached node.
+       */
+      double
+      node_time_step(const unsigned int i) const;
+
+      /** The smallest node_time_step() of this process's nodes, kept up
+       * to date by initialize() and update_after_bond_breaking(). */
+      double
+      minimum_node_time_step() const
+      {
+        return min_node_time_step;
+      }
+
+      /**
        * Energy of the zero-energy-mode control,
        * W = C_s c / (2 delta) sum_i V_i sum_j mu w V_j |Y - F_i xi|^2: its
        * negative gradient is the control force (F minimises the sum, so
@@ -215,6 +237,14 @@ namespace perideal
       double       horizon;
       double       density;
       double       micromodulus;
+      /** lambda + 2 mu, the largest stiffness of the linear response. */
+      double p_wave_modulus;
+      /** node_time_step() of every owned node and their minimum. */
+      std::vector<double> node_time_steps;
+      double              min_node_time_step = 0;
+      /** Recompute min_node_time_step. */
+      void
+      update_minimum_node_time_step();
       /** C_s c / delta. */
       double                                    stabilization_modulus;
       double                                    max_condition;

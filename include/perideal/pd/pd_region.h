@@ -109,6 +109,8 @@ namespace perideal
       describe_node(const unsigned int k) const override;
       std::vector<std::string>
       warnings() const override;
+      double
+      stable_time_step_ratio() override;
 
       /** The correspondence body (tests inspect it). */
       CorrespondenceModel &
@@ -186,6 +188,12 @@ namespace perideal
       void
                    find_setup_warnings();
       PDParameters pd_parameters;
+      /** The smallest node_time_step() of all processes at the start, and
+       * the ratio of stable_time_step_ratio() with the broken bonds it was
+       * computed for. */
+      double        initial_node_time_step = 0;
+      double        time_step_ratio        = 1;
+      unsigned long broken_at_ratio        = 0;
       /** Found at set-up, see warnings(). */
       std::vector<std::string>              setup_warnings;
       Geometry::InitialConditionParameters  initial;

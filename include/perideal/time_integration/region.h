@@ -83,6 +83,15 @@ namespace perideal
       virtual double
       stable_time_step(dealii::ConditionalOStream &out) const = 0;
 
+      /** The current stable estimate over the one at the start (<= 1 once
+       * broken bonds have made families stiffer; collective, called after
+       * every step). */
+      virtual double
+      stable_time_step_ratio()
+      {
+        return 1.;
+      }
+
       /** Dilatational wave speed [m/s], the scale of the runaway check. */
       virtual double
       wave_speed() const = 0;

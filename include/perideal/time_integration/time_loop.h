@@ -34,6 +34,9 @@ namespace perideal
       /** Growth of the energy balance, as a fraction of the energy in
        * play, that stops the run as unstable (EnergyCheck); 0: no check. */
       double energy_tolerance = 0.01;
+      /** With an input step: stop (true) or warn once (false) when broken
+       * bonds lower the stable estimate below it. */
+      bool stop_on_fixed_step_above_estimate = false;
       /** Simulated time between output steps [s]; 0 means every step. */
       double output_interval = 0;
       /** Simulated time between field outputs [s]; 0: every output step. */
@@ -69,6 +72,10 @@ namespace perideal
       /** Largest growth of the energy balance seen by the energy check,
        * as a fraction of the energy in play (0 without the check). */
       double largest_energy_growth = 0;
+      /** How often the automatic step followed the estimate down, and
+       * the step at the end. */
+      unsigned int n_step_changes  = 0;
+      double       final_time_step = 0;
     };
 
     /**

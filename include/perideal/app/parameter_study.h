@@ -1,0 +1,39 @@
+#ifndef perideal_app_parameter_study_h
+#define perideal_app_parameter_study_h
+
+#include <string>
+#include <vector>
+
+namespace perideal
+{
+  namespace App
+  {
+    /**
+     * The entries of the parameter file @p filename whose value is a
+     * variant list of deal.II's MultipleParameterLoop, `set Horizon factor
+     * = {2.015 | 3.015}`, as paths "Peridynamics/Horizon factor" in the
+     * order of the file (included files are not searched). Array entries
+     * `{{a | b}}` do not make runs of their own and are not listed.
+     */
+    std::vector<std::string>
+    find_variant_entries(const std::string &filename);
+
+    /**
+     * A parameter study: every combination of the variant entries of
+     * @p filename (@p varied, from find_variant_entries()) is run through
+     * run_scene_with_result() into its own subdirectory run_001, run_002,
+     * ... of Output/Directory, and study.csv there gets one row per run as
+     * soon as it ends: the run, its directory, the varied values, status
+     * and exit code, wall time, nodes, steps, node-steps, the time steps,
+     * the energy check's largest growth and the last statistics row. A run
+     * that fails or becomes unstable is recorded and the study goes on.
+     * Returns the largest exit code of the runs (0 done, 1 input error,
+     * 2 unstable). Collective over MPI_COMM_WORLD.
+     */
+    int
+    run_parameter_study(const std::string              &filename,
+                        const std::vector<std::string> &varied);
+  } // namespace App
+} // namespace perideal
+
+#endif

@@ -1,0 +1,242 @@
+#include <perideal/app/application.h>
+#include <perideal/app/parameter_study.h>
+#include <perideal/base/input_error.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <regex>
+#include <sstream>
+
+namespace perideal
+{
+  namespace App
+  {
+    std::vector<std::string>
+    find_variant_entries(const std::string &filename)
+    {
+      std::ifstream in(filename);
+      if (!in)
+        throw std::runtime_error("cannot open the parameter file '" + filename +
+                                 "'");
+      const std::regex subsection(R"(^\s*subsection\s+(.*\S)\s*$)");
+      const std::regex end(R"(^\s*end\s*$)");
+      const std::regex set(R"(^\s*set\s+([^=]*\S)\s*=\s*(.*)$)");
+      // {a|b}, not {{a|b}}.
+      const std::regex         variant(R"((^|[^{])\{[^{}]*\|[^{}]*\}($|[^}]))");
+      std::vector<std::string> path, found;
+      std::string              line;
+      while (std::getline(in, line))
+        {
+          if (const auto hash = line.find('#'); hash != std::string::npos)
+            line.erase(hash);
+          std::smatch m;
+          if (std::regex_match(line, m, subsection))
+            path.push_back(m[1]);
+          else if (std::regex_match(line, end) && !path.empty())
+            path.pop_back();
+          else if (std::regex_match(line, m, set) &&
+                   std::regex_search(m[2].str(), variant))
+            {
+              std::string entry;
+              for (const std::string &p : path)
+                entry += p + "/";
+              found.push_back(entry + m[1].str());
+            }
+        }
+      return found;
+    }
+
+
+
+    namespace
+    {
+      /** The value of the entry at @p path ("A/B/Entry"). */
+      std::string
+      get_entry(dealii::ParameterHandler &prm, const std::string &path)
+      {
+        const auto parts = dealii::Utilities::split_string_list(path, '/');
+        for (unsigned int k = 0; k + 1 < parts.size(); ++k)
+          prm.enter_subsection(parts[k]);
+        const std::string value = prm.get(parts.back());
+        for (unsigned int k = 0; k + 1 < parts.size(); ++k)
+          prm.leave_subsection();
+        return value;
+      }
+
+      /** A CSV field: quoted if it holds a comma or a quote. */
+      std::string
+      csv_field(const std::string &s)
+      {
+        if (s.find_first_of(",\"\n") == std::string::npos)
+          return s;
+        std::string q = "\"";
+        for (const char c : s)
+          q += (c == '"') ? std::string("\"\"") : std::string(1, c);
+        return q + "\"";
+      }
+
+      std::string
+      number(const double x)
+      {
+        std::ostringstream out;
+        out << std::setprecision(10) << x;
+        return out.str();
+      }
+
+      /** Runs one combination per call of MultipleParameterLoop::loop(). */
+      class StudyRunner : public dealii::MultipleParameterLoop::UserClass
+      {
+      public:
+        StudyRunner(const std::string              &filename,
+                    const std::vector<std::string> &varied)
+          : filename(filename)
+          , varied(varied)
+          , root(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+        {
+          header = "run,directory";
+          for (const std::string &v : varied)
+            header += "," + csv_field(v);
+          header +=
+            ",status,exit_code,wall_time,n_nodes,n_steps,node_steps,end_time,"
+            "time_step,final_time_step,step_changes,largest_energy_growth,"
+            "broken_bonds,damaged_nodes,fragments,max_velocity,"
+            "kinetic_energy,strain_energy,external_work,total_energy,message";
+        }
+
+        void
+        create_new(const unsigned int run) override
+        {
+          run_no = run;
+        }
+
+        void
+        run(dealii::ParameterHandler &prm) override
+        {
+          std::ostringstream name;
+          name << "run_" << std::setw(3) << std::setfill('0') << run_no;
+          // The study's directory is that of the file; each run's is set
+          // here (and stays set in prm until the next run resets it).
+          prm.enter_subsection("Output");
+          if (base.empty())
+            base = prm.get("Directory");
+          const std::string directory = base + "/" + name.str();
+          prm.set("Directory", directory);
+          prm.leave_subsection();
+
+          std::vector<std::string> values;
+          for (const std::string &v : varied)
+            values.push_back(get_entry(prm, v));
+          if (root)
+            {
+              std::cout << "\nstudy run " << run_no << ":";
+              for (unsigned int k = 0; k < varied.size(); ++k)
+                std::cout << (k ? "," : "") << " " << varied[k] << " = "
+                          << values[k];
+              std::cout << " -> " << directory << "\n" << std::endl;
+            }
+
+          RunResult   result;
+          std::string status = "done", message;
+          try
+            {
+              result = run_scene_with_result(prm, filename);
+              if (result.exit_code == 2)
+                {
+                  status  = "unstable";
+                  message = result.summary.message;
+                }
+            }
+          catch (const InputError &e)
+            {
+              result.exit_code = 1;
+              status           = "error";
+              message          = e.what();
+            }
+          catch (const std::exception &e)
+            {
+              result.exit_code = 1;
+              status           = "error";
+              message          = e.what();
+            }
+          if (status == "error" && root)
+            std::cerr << "perideal: study run " << run_no
+                      << ": error: " << message << std::endl;
+          worst_exit_code = std::max(worst_exit_code, result.exit_code);
+
+          std::ostringstream row;
+          row << run_no << "," << csv_field(name.str());
+          for (const std::string &v : values)
+            row << "," << csv_field(v);
+          const auto                        &r = result.last_statistics;
+          const TimeIntegration::RunSummary &s = result.summary;
+          row << "," << status << "," << result.exit_code << ","
+              << number(result.wall_time) << "," << result.n_nodes << ","
+              << s.n_steps << ","
+              << static_cast<double>(result.n_nodes) * s.n_steps << ","
+              << number(s.time) << "," << number(s.time_step) << ","
+              << number(s.n_step_changes > 0 ? s.final_time_step : s.time_step)
+              << "," << s.n_step_changes << ","
+              << number(s.largest_energy_growth) << "," << r.broken_bonds << ","
+              << r.damaged_nodes << "," << r.fragments << ","
+              << number(r.max_velocity) << "," << number(r.kinetic_energy)
+              << "," << number(r.strain_energy) << ","
+              << number(r.external_work) << ","
+              << number(r.kinetic_energy + r.strain_energy - r.external_work)
+              << "," << csv_field(message);
+          rows.push_back(row.str());
+          if (root)
+            write_table();
+        }
+
+        int worst_exit_code = 0;
+
+      private:
+        /** study.csv anew after every run, through a temporary name: the
+         * table on disk is always whole. */
+        void
+        write_table() const
+        {
+          std::filesystem::create_directories(base);
+          const std::string path = base + "/study.csv";
+          {
+            std::ofstream out(path + ".tmp");
+            out << header << "\n";
+            for (const std::string &row : rows)
+              out << row << "\n";
+            if (!out)
+              throw std::runtime_error("cannot write '" + path + ".tmp'");
+          }
+          std::filesystem::rename(path + ".tmp", path);
+        }
+
+        std::string              filename;
+        std::vector<std::string> varied;
+        bool                     root;
+        unsigned int             run_no = 0;
+        std::string              base;
+        std::string              header;
+        std::vector<std::string> rows;
+      };
+    } // namespace
+
+
+
+    int
+    run_parameter_study(const std::string              &filename,
+                        const std::vector<std::string> &varied)
+    {
+      dealii::MultipleParameterLoop prm;
+      declare_all_parameters(prm);
+      read_parameter_file(prm, filename);
+      StudyRunner runner(filename, varied);
+      prm.loop(runner);
+      return runner.worst_exit_code;
+    }
+  } // namespace App
+} // namespace perideal

@@ -32,6 +32,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 LENGTH = 0.254  # the bar's length [m]
+COST_NOTE = "Wall time of the whole run, set-up included."
 V_END = 100.0  # the initial axial velocity at the free end [m/s]
 
 
@@ -91,6 +92,34 @@ def bar_errors(run_dir):
             for p, s in sorted(sums.items())}
 
 
+def probe_series(run_dir):
+    """{(probe, time): (u_x, v_x)} of a run's probes.csv."""
+    out = {}
+    for r in read_csv(os.path.join(run_dir, "probes.csv")):
+        out[(int(float(r["probe"])), round(float(r["time"]) * 1e9))] = (float(r["u_x"]), float(r["v_x"]))
+    return out
+
+
+def difference(run, ref):
+    """Mean over the gauges and u, v of the RMS difference to the reference
+    run at the output times both have, relative to the reference's largest
+    magnitude of each gauge and quantity."""
+    sums = {}
+    for (p, t), (u0, v0) in ref.items():
+        if (p, t) not in run:
+            continue
+        u, v = run[(p, t)]
+        s = sums.setdefault(p, [0.0, 0.0, 0.0, 0.0, 0])
+        s[0] += (u - u0) ** 2
+        s[1] += (v - v0) ** 2
+        s[2] = max(s[2], abs(u0))
+        s[3] = max(s[3], abs(v0))
+        s[4] += 1
+    terms = [math.sqrt(s[0] / s[4]) / s[2] for s in sums.values()] + \
+            [math.sqrt(s[1] / s[4]) / s[3] for s in sums.values()]
+    return sum(terms) / len(terms) if terms else float("nan")
+
+
 def varied_columns(rows):
     fixed = {"run", "directory", "status", "exit_code", "wall_time", "n_nodes", "n_steps",
              "node_steps", "end_time", "time_step", "final_time_step", "step_changes",
@@ -127,12 +156,23 @@ def bar_study(name, study_dir, doc):
         table.append((r, errors, mean))
         points.append((float(r["wall_time"]), mean, label(r, varied)))
     front = pareto([(c, e) for c, e, _ in points])
+    # The finest run (most node-steps) as the reference of convergence.
+    done = [r for r in rows if r["status"] == "done"]
+    finest = max(done, key=lambda r: (float(r["node_steps"]), float(r["wall_time"])))
+    ref = probe_series(os.path.join(study_dir, finest["directory"]))
+    to_finest = {r["run"]: difference(probe_series(os.path.join(study_dir, r["directory"])), ref)
+                 for r in done}
+    within = [r for r in done if to_finest[r["run"]] <= 0.01]
+    cheapest = min(within, key=lambda r: float(r["wall_time"]))
 
     lines = ["# Study %s" % name, "",
-             "RMS errors over 0-%g us against the series solution, in %% of the series' "
-             "largest magnitude; 'mean' is the mean of the six. Wall time on 2 cores, "
-             "set-up included. Runs on the Pareto front (no run both faster and more "
-             "accurate) are marked *." % (float(rows[0]["end_time"]) * 1e6), ""]
+             "RMS errors over 0-%g us against the series solution of the 1D bar, in %% of "
+             "the series' largest magnitude; 'mean' is the mean of the six. 'to finest' is "
+             "the same mean taken against the finest run (run %s: the most node-steps, ties to the most wall time). %s "
+             "Runs on the Pareto front of mean error against wall time (no run both faster "
+             "and more accurate) are marked *. The cheapest run within 1%% of the finest: "
+             "run %s (%s)." % (float(rows[0]["end_time"]) * 1e6, finest["run"], COST_NOTE,
+                              cheapest["run"], label(cheapest, varied)), ""]
     gauges = None
     for r, errors, mean in table:
         if errors:
@@ -141,7 +181,7 @@ def bar_study(name, study_dir, doc):
     head = ["run"] + [v.split("/")[-1] for v in varied] + ["nodes", "steps", "wall time [s]"]
     if gauges:
         head += ["u at %.3g m" % x for x in gauges] + ["v at %.3g m" % x for x in gauges]
-    head += ["mean", "front"]
+    head += ["mean", "to finest", "front"]
     lines.append("| " + " | ".join(head) + " |")
     lines.append("|" + "---|" * len(head))
     k = 0
@@ -149,11 +189,12 @@ def bar_study(name, study_dir, doc):
         cells = [r["run"]] + [r[v] for v in varied] + [r["n_nodes"], r["n_steps"],
                                                         "%.1f" % float(r["wall_time"])]
         if errors is None:
-            cells += ["-"] * (2 * len(gauges or [])) + [r["status"], ""]
+            cells += ["-"] * (2 * len(gauges or [])) + [r["status"], "", ""]
         else:
             cells += ["%.3g" % (100 * e[1]) for e in errors.values()]
             cells += ["%.3g" % (100 * e[2]) for e in errors.values()]
-            cells += ["%.3g" % (100 * mean), "*" if k in front else ""]
+            cells += ["%.3g" % (100 * mean), "%.3g" % (100 * to_finest[r["run"]]),
+                      "*" if k in front else ""]
             k += 1
         lines.append("| " + " | ".join(cells) + " |")
     lines += ["", "![%s](%s.png)" % (name, name), ""]
@@ -193,9 +234,19 @@ def notched_study(name, study_dir, doc):
                 if separation is None and int(float(s["fragments"])) > 1:
                     separation = t
         results.append((r, first, separation, broken))
+    done = [x for x in results if x[0]["status"] == "done" and x[2] is not None]
+    note = ""
+    if done:
+        finest = max(done, key=lambda x: (float(x[0]["node_steps"]), float(x[0]["wall_time"])))
+        if finest[2]:
+            within = [x for x in done if abs(x[2] - finest[2]) <= 0.05 * finest[2]]
+            cheapest = min(within, key=lambda x: float(x[0]["wall_time"]))
+            note = (" The finest run (the most node-steps, ties to the most wall time) is run %s; the cheapest run whose "
+                    "separation time is within 5%% of it is run %s (%s)."
+                    % (finest[0]["run"], cheapest[0]["run"], label(cheapest[0], varied)))
     lines = ["# Study %s" % name, "",
              "First broken bond and separation (the first output step with more than one "
-             "fragment) in us, broken bonds at 25 us, wall time on 2 cores.", ""]
+             "fragment) in us, broken bonds at 25 us. %s%s" % (COST_NOTE, note), ""]
     head = ["run"] + [v.split("/")[-1] for v in varied] + [
         "nodes", "steps", "wall time [s]", "first break [us]", "separation [us]", "broken bonds",
         "status"]
@@ -250,7 +301,11 @@ def main():
     p.add_argument("--studies", required=True, help="directory of the study outputs")
     p.add_argument("--doc", required=True, help="where the .md and .png files go")
     p.add_argument("--prm", help="(unused; the studies' prm files)")
+    p.add_argument("--cost-note", help="how the wall times were taken (for the tables)")
     a = p.parse_args()
+    global COST_NOTE
+    if a.cost_note:
+        COST_NOTE = a.cost_note
     os.makedirs(a.doc, exist_ok=True)
     found = False
     for name in sorted(os.listdir(a.studies)):

@@ -34,7 +34,7 @@ endforeach()
 
 # Stability at the extremes: the energy check and the set-up warnings.
 foreach(_case large_step large_step_parallel above_critical below_critical
-        warning_horizon warning_poisson warning_poisson_fem warning_shape_tensor
+        warning_horizon warning_poisson warning_poisson_fem warning_shape_tensor fixed_step_stop
         fracture_step_notched_bar_2.015 fracture_step_notched_bar_3.015
         fracture_step_notched_bar_4.015 fracture_step_notched_bar_low_rate_2.015
         fracture_step_notched_bar_low_rate_3.015 fracture_step_notched_bar_low_rate_4.015)

@@ -99,6 +99,18 @@ PRM
     "$exe" scene.prm >stdout 2>stderr || fail "exit code $?"
     [[ $(grep -c "warning: Peridynamics/Horizon factor: the shape tensor K of node .* has condition number" stdout) -eq 1 ]] ||
       fail "no single warning about the shape tensor's condition number" ;;
+  fixed_step_stop)
+    # A fixed step at half the initial estimate of the paper-rate notched
+    # bar with horizon factor 4.015: once bonds break the families' estimate
+    # falls below it (at about 6 us), and with '... = stop' the run ends
+    # there with exit code 2 naming the parameter.
+    scene "$prm_dir/notched_bar.prm" "Simulation/Time step=2.5e-7" "Peridynamics/Horizon factor=4.015" \
+          "Simulation/Fixed time step above the estimate=stop"
+    "$exe" scene.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 2 ]] || fail "exit code $code, expected 2"
+    grep -q "broken bonds lowered the stable estimate to .* below the input Simulation/Time step" stderr ||
+      fail "the message does not say why"
+    grep -q "Fixed time step above the estimate = stop" stderr || fail "the message does not name the parameter" ;;
   fracture_step_*)
     # fracture_step_SCENE_FACTOR: the notched bar (SCENE notched_bar, the
     # paper's rate, or notched_bar_low_rate, 0.35 L) at that horizon factor

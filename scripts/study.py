@@ -154,7 +154,7 @@ def bar_study(name, study_dir, doc):
         errors = bar_errors(run_dir)
         mean = sum(e[1] + e[2] for e in errors.values()) / (2 * len(errors))
         table.append((r, errors, mean))
-        points.append((float(r["wall_time"]), mean, label(r, varied)))
+        points.append((float(r["wall_time"]), mean, "run " + r["run"]))
     front = pareto([(c, e) for c, e, _ in points])
     # The finest run (most node-steps) as the reference of convergence.
     done = [r for r in rows if r["status"] == "done"]
@@ -202,12 +202,13 @@ def bar_study(name, study_dir, doc):
         f.write("\n".join(lines))
 
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    ax.loglog([p[0] for p in points], [100 * p[1] for p in points], "o", color="tab:blue")
+    ax.set_xscale("log")
+    ax.plot([p[0] for p in points], [100 * p[1] for p in points], "o", color="tab:blue")
     for c, e, text in points:
         ax.annotate(text, (c, 100 * e), fontsize=7, xytext=(4, 3), textcoords="offset points")
-    ax.loglog([points[i][0] for i in front], [100 * points[i][1] for i in front], "-",
+    ax.plot([points[i][0] for i in front], [100 * points[i][1] for i in front], "-",
               color="tab:red", label="Pareto front")
-    ax.set_xlabel("wall time [s] (2 cores)")
+    ax.set_xlabel("wall time [s] (runs as in the table)")
     ax.set_ylabel("mean RMS error of u, v at the gauges [%]")
     ax.set_title(name)
     ax.grid(True, which="both", alpha=0.3)
@@ -262,7 +263,7 @@ def notched_study(name, study_dir, doc):
         f.write("\n".join(lines))
 
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    names = [label(r, varied) for r, *_ in results]
+    names = ["run " + r["run"] for r, *_ in results]
     y = range(len(results))
     ax.barh([i + 0.2 for i in y], [1e6 * (s or 0) for _, _, s, _ in results], 0.4,
             label="separation")

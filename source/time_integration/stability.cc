@@ -68,13 +68,13 @@ namespace perideal
     describe_fastest_node(const std::vector<Region *> &regions,
                           const MPI_Comm               comm)
     {
-      Region *fastest_region = nullptr;
-      double  fastest_speed  = -1;
+      Region     *fastest_region = nullptr;
+      FastestNode fastest;
+      double      fastest_speed = -1;
       for (Region *region : regions)
         {
-          const double speed =
-            dealii::Utilities::MPI::max(fastest_node(region->state()).speed,
-                                        comm);
+          const FastestNode here = fastest_node(region->state());
+          const double speed = dealii::Utilities::MPI::max(here.speed, comm);
           if (speed > fastest_speed ||
               (!std::isfinite(speed) && std::isfinite(fastest_speed)))
             {
@@ -82,11 +82,11 @@ namespace perideal
                                  speed :
                                  std::numeric_limits<double>::infinity();
               fastest_region = region;
+              fastest        = here;
             }
         }
       if (fastest_region == nullptr)
         return "no node";
-      const FastestNode  fastest = fastest_node(fastest_region->state());
       std::ostringstream out;
       out << fastest_region->name() << " "
           << locate(*fastest_region, fastest, comm) << ", " << fastest_speed

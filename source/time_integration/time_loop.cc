@@ -49,11 +49,15 @@ namespace perideal
           return step == n_steps ? last_dt : dt;
         }
 
-        /** Time after @p step steps: the end time exactly after the last. */
+        /** Time after @p step steps from @p start: the end time exactly
+         * after a shortened last one. */
         double
-        time(const unsigned int step, const double end_time) const
+        time(const unsigned int step,
+             const double       start,
+             const double       end_time) const
         {
-          return (step == n_steps && last_dt != dt) ? end_time : step * dt;
+          return (step == n_steps && last_dt != dt) ? end_time :
+                                                      start + step * dt;
         }
       };
     } // namespace
@@ -234,8 +238,7 @@ namespace perideal
           const double       step_dt = schedule.step_size(k);
           // An output step ahead: the regions evaluate their strain
           // energy with the forces of this step, not in a pass of its own.
-          const double time_after =
-            last && schedule.last_dt != dt ? end_time : t_base + k * dt;
+          const double time_after = schedule.time(k, t_base, end_time);
           if (energy_check.active() || last ||
               time_after >= next_output - 1e-9 * step_dt)
             integrator.request_strain_energy();

@@ -12,7 +12,9 @@ namespace perideal
      * The entries of the parameter file @p filename whose value is a
      * variant list of deal.II's MultipleParameterLoop, `set Horizon factor
      * = {2.015 | 3.015}`, as paths "Peridynamics/Horizon factor" in the
-     * order of the file and the files it includes. Array entries
+     * order of the file. Included files are not searched: a variant
+     * entry there is read as a plain value and rejected by its pattern.
+     * Array entries
      * `{{a | b}}` do not make runs of their own and are not listed.
      */
     std::vector<std::string>

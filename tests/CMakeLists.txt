@@ -20,6 +20,38 @@ add_test(NAME bad_input/missing_file
           $<TARGET_FILE:perideal> ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/no_such_file.prm
           "cannot open the parameter file"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# A file of zero bytes (it cannot carry the "# expect:" line).
+add_test(NAME bad_input/empty_file
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/check.sh
+          $<TARGET_FILE:perideal> ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/empty/empty.prm
+          "is empty"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# DOS and old Mac line ends read as the shipped scenes do.
+add_test(NAME bad_input/crlf
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/crlf.sh
+          $<TARGET_FILE:perideal> ${CMAKE_SOURCE_DIR}/prm
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Bad input on two processes: every process ends with exit code 1, one
+# message, no hang.
+add_test(NAME bad_input/parallel
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/parallel.sh
+          $<TARGET_FILE:perideal> ${CMAKE_CURRENT_SOURCE_DIR}/bad_input
+          ${DEAL_II_MPIEXEC}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Fuzz test: mutants of the shipped scenes end with exit code 0, 1 or 2
+# within a time bound, and an exit code 1 with one line naming a parameter
+# or a line (fuzz/README); the checker itself must catch a crash.
+add_test(NAME fuzz/prm_mutations
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/prm_mutations.py
+          $<TARGET_FILE:perideal> ${CMAKE_SOURCE_DIR}/prm
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(fuzz/prm_mutations PROPERTIES TIMEOUT 300)
+add_test(NAME fuzz/checker_catches_failures
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check_checker.sh
+          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/prm_mutations.py
+          $<TARGET_FILE:perideal> ${CMAKE_SOURCE_DIR}/prm
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # Command line: help, unknown option, printed parameters, instability,
 # field series, and the field pieces of a run on two processes.
@@ -40,6 +72,17 @@ foreach(_case large_step large_step_parallel above_critical below_critical
         fracture_step_notched_bar_low_rate_3.015 fracture_step_notched_bar_low_rate_4.015)
   add_test(NAME stability/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/check.sh
+            $<TARGET_FILE:perideal> ${_case} ${CMAKE_SOURCE_DIR}/prm
+            ${DEAL_II_MPIEXEC}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+
+# Checkpoints and restarts: resumed runs identical to uninterrupted ones,
+# on 1 and 2 processes, after SIGTERM, from damaged checkpoints.
+foreach(_case notched_bar coupled_notched_bar notched_bar_parallel
+        coupled_notched_bar_parallel sigterm damaged_checkpoint changed_horizon)
+  add_test(NAME restart/${_case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_SOURCE_DIR}/prm
             ${DEAL_II_MPIEXEC}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

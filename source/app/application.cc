@@ -7,6 +7,7 @@
 #include <perideal/geometry/scene.h>
 #include <perideal/io/output_parameters.h>
 #include <perideal/materials/material_parameters.h>
+#include <perideal/time_integration/stop_request.h>
 #include <perideal/time_integration/time_loop.h>
 #include <perideal/version.h>
 
@@ -17,10 +18,14 @@
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 
 namespace perideal
@@ -40,7 +45,15 @@ namespace perideal
         "Options:\n"
         "  --help               print this text and exit\n"
         "  --print-parameters   print every parameter with its default and\n"
-        "                       documentation in prm format and exit\n";
+        "                       documentation in prm format and exit\n"
+        "  --restart DIR        resume from the newest good checkpoint in DIR\n"
+        "                       (the interrupted run's Output/Directory or one\n"
+        "                       of its checkpoints/step_NNNNNNNN); file.prm\n"
+        "                       may change only Output and Simulation/End time\n"
+        "  --stop-after N       stop after writing N checkpoints (exit code 3)\n"
+        "\n"
+        "Exit codes: 0 done, 1 bad input, 2 unstable, 3 stopped after a\n"
+        "checkpoint (SIGTERM, SIGINT or --stop-after; resume with --restart).\n";
 
       /** The additional information of a deal.II exception, trimmed. */
       std::string
@@ -85,19 +98,300 @@ namespace perideal
 
 
 
+    namespace
+    {
+      /**
+       * The text of @p filename with DOS (CRLF) and old Mac (CR) line ends
+       * made LF: a file saved on Windows reads as the same file (deal.II
+       * would keep a CR before a continuation backslash's line end, and
+       * see a CR-only file as one line).
+       */
+      std::string
+      read_text(const std::string &filename)
+      {
+        std::ifstream      in(filename, std::ios::binary);
+        std::ostringstream raw;
+        raw << in.rdbuf();
+        const std::string text = raw.str();
+        std::string       lf;
+        lf.reserve(text.size());
+        for (std::size_t i = 0; i < text.size(); ++i)
+          if (text[i] != '\r')
+            lf += text[i];
+          else if (i + 1 == text.size() || text[i + 1] != '\n')
+            lf += '\n';
+        return lf;
+      }
+
+      /** A line without its comment and surrounding blanks. */
+      std::string
+      statement(const std::string &line)
+      {
+        return dealii::Utilities::trim(line.substr(0, line.find('#')));
+      }
+
+      /**
+       * Check that every 'subsection' line of @p text (the file
+       * @p filename) has its 'end' and every 'end' a subsection: deal.II
+       * finds this too, but says only that the counts differ, not where.
+       */
+      void
+      check_subsections(const std::string &text, const std::string &filename)
+      {
+        std::istringstream                                in(text);
+        std::string                                       line;
+        std::vector<std::pair<unsigned int, std::string>> open;
+        for (unsigned int n = 1; std::getline(in, line); ++n)
+          {
+            std::string s = statement(line);
+            // A continued line ends with a backslash.
+            const unsigned int first = n;
+            while (!s.empty() && s.back() == '\\' && std::getline(in, line))
+              {
+                s = s.substr(0, s.size() - 1) + ' ' + statement(line);
+                ++n;
+              }
+            // An included file may close a subsection opened here.
+            if (s.compare(0, 8, "include ") == 0 ||
+                s.compare(0, 8, "INCLUDE ") == 0)
+              return;
+            if (s.compare(0, 11, "subsection ") == 0 ||
+                s.compare(0, 11, "SUBSECTION ") == 0)
+              open.emplace_back(first, dealii::Utilities::trim(s.substr(11)));
+            else if (s == "end" || s == "END")
+              {
+                if (open.empty())
+                  throw std::runtime_error(
+                    "line " + std::to_string(first) + " of '" + filename +
+                    "': 'end' without a subsection to end");
+                open.pop_back();
+              }
+          }
+        if (!open.empty())
+          throw std::runtime_error(
+            "line " + std::to_string(open.back().first) + " of '" + filename +
+            "': 'subsection " + open.back().second + "' has no matching 'end'");
+      }
+
+      /**
+       * Check that every 'subsection' and 'set' line of @p text names a
+       * declared subsection or entry, and say where it is declared if it
+       * is not: deal.II's message names neither the current subsection nor
+       * the right one. Files with include lines are left to deal.II (the
+       * included text's place in the nesting is its own).
+       */
+      void
+      check_declared(const dealii::ParameterHandler &prm,
+                     const std::string              &text,
+                     const std::string              &filename)
+      {
+        // The declared paths, from the printed defaults.
+        std::ostringstream printed;
+        prm.print_parameters(printed, dealii::ParameterHandler::ShortPRM);
+        std::set<std::string>                           subsections{""};
+        std::map<std::string, std::vector<std::string>> entries;
+        {
+          std::istringstream       in(printed.str());
+          std::string              line;
+          std::vector<std::string> path;
+          const auto               joined = [&path]() {
+            std::string s;
+            for (const std::string &p : path)
+              s += (s.empty() ? "" : "/") + p;
+            return s;
+          };
+          while (std::getline(in, line))
+            {
+              const std::string s = statement(line);
+              if (s.compare(0, 11, "subsection ") == 0)
+                {
+                  path.push_back(dealii::Utilities::trim(s.substr(11)));
+                  subsections.insert(joined());
+                }
+              else if (s == "end" && !path.empty())
+                path.pop_back();
+              else if (s.compare(0, 4, "set ") == 0)
+                entries[dealii::Utilities::trim(s.substr(4, s.find('=') - 4))]
+                  .push_back(joined());
+            }
+        }
+
+        std::istringstream       in(text);
+        std::string              line;
+        std::vector<std::string> path;
+        std::string              current;
+        for (unsigned int n = 1; std::getline(in, line); ++n)
+          {
+            const std::string s = statement(line);
+            if (s.compare(0, 8, "include ") == 0 ||
+                s.compare(0, 8, "INCLUDE ") == 0 ||
+                (!s.empty() && s.back() == '\\'))
+              return;
+            const std::string where =
+              "line " + std::to_string(n) + " of '" + filename + "': ";
+            const std::string in_current = current.empty() ?
+                                             std::string("at the top level") :
+                                             "in subsection '" + current + "'";
+            if (s.compare(0, 11, "subsection ") == 0 ||
+                s.compare(0, 11, "SUBSECTION ") == 0)
+              {
+                const std::string name = dealii::Utilities::trim(s.substr(11));
+                const std::string next =
+                  current.empty() ? name : current + "/" + name;
+                if (subsections.count(next) == 0)
+                  {
+                    std::string known;
+                    for (const std::string &sub : subsections)
+                      if (!sub.empty() && sub.size() > current.size() &&
+                          sub.compare(0, current.size(), current) == 0 &&
+                          (current.empty() || sub[current.size()] == '/') &&
+                          sub.find('/', current.size() + 1) ==
+                            std::string::npos)
+                        known +=
+                          (known.empty() ? "" : ", ") +
+                          sub.substr(current.empty() ? 0 : current.size() + 1);
+                    throw std::runtime_error(where + "no subsection '" + name +
+                                             "' is declared " + in_current +
+                                             (known.empty() ?
+                                                std::string(" (it has none)") :
+                                                " (it has: " + known + ")"));
+                  }
+                path.push_back(name);
+                current = next;
+              }
+            else if ((s == "end" || s == "END") && !path.empty())
+              {
+                path.pop_back();
+                current.clear();
+                for (const std::string &p : path)
+                  current += (current.empty() ? "" : "/") + p;
+              }
+            else if ((s.compare(0, 4, "set ") == 0 ||
+                      s.compare(0, 4, "SET ") == 0) &&
+                     s.find('=') != std::string::npos)
+              {
+                const std::string name =
+                  dealii::Utilities::trim(s.substr(4, s.find('=') - 4));
+                const auto found = entries.find(name);
+                if (found != entries.end() &&
+                    std::find(found->second.begin(),
+                              found->second.end(),
+                              current) != found->second.end())
+                  continue;
+                std::string elsewhere;
+                if (found != entries.end())
+                  for (const std::string &p : found->second)
+                    elsewhere += (elsewhere.empty() ? "" : ", ") + p;
+                throw std::runtime_error(
+                  where + "no entry '" + name + "' is declared " + in_current +
+                  (elsewhere.empty() ?
+                     std::string(" (perideal --print-parameters lists them)") :
+                     "; '" + name + "' is an entry of " + elsewhere));
+              }
+          }
+      }
+
+      /**
+       * Check the include lines of @p text (the file @p filename) and of
+       * the files they include before deal.II reads them: each must open
+       * (relative to the working directory, as deal.II takes it), and no
+       * file may include itself, which would recurse without end.
+       * @p chain holds the files being included, outermost first.
+       */
+      void
+      check_includes(const std::string        &text,
+                     const std::string        &filename,
+                     std::vector<std::string> &chain)
+      {
+        std::istringstream in(text);
+        std::string        line;
+        for (unsigned int n = 1; std::getline(in, line); ++n)
+          {
+            const std::string s = statement(line);
+            if (s.compare(0, 8, "include ") != 0 &&
+                s.compare(0, 8, "INCLUDE ") != 0 && s != "include" &&
+                s != "INCLUDE")
+              continue;
+            const std::string included = dealii::Utilities::trim(s.substr(7));
+            const std::string where =
+              "line " + std::to_string(n) + " of '" + filename + "': ";
+            if (included.empty())
+              throw std::runtime_error(where +
+                                       "'include' names no file to include");
+            std::ifstream file(included);
+            if (!file || std::filesystem::is_directory(included))
+              throw std::runtime_error(
+                where + "cannot open the included file '" + included +
+                "' (a relative path is taken from the directory perideal "
+                "runs in)");
+            std::error_code   ec;
+            const std::string id =
+              std::filesystem::weakly_canonical(included, ec).string();
+            if (std::find(chain.begin(), chain.end(), id) != chain.end())
+              throw std::runtime_error(where + "'" + included +
+                                       "' includes itself (directly or "
+                                       "through the files it includes)");
+            chain.push_back(id);
+            check_includes(read_text(included), included, chain);
+            chain.pop_back();
+          }
+      }
+    } // namespace
+
+
+
     void
     read_parameter_file(dealii::ParameterHandler &prm,
                         const std::string        &filename)
     {
       {
         std::ifstream in(filename);
-        if (!in)
+        if (!in || std::filesystem::is_directory(filename))
           throw std::runtime_error("cannot open the parameter file '" +
                                    filename + "'");
       }
+      const std::string extension =
+        std::filesystem::path(filename).extension().string();
       try
         {
-          prm.parse_input(filename);
+          // deal.II's own readers for its XML and JSON formats.
+          if (extension == ".xml" || extension == ".json")
+            {
+              prm.parse_input(filename);
+              return;
+            }
+        }
+      catch (const dealii::ExceptionBase &e)
+        {
+          throw std::runtime_error("in the parameter file '" + filename +
+                                   "': " + exception_text(e));
+        }
+
+      const std::string text = read_text(filename);
+      {
+        // A file without a statement would run the defaults (a one-cell
+        // box), which fail at a check that does not say why.
+        std::istringstream in(text);
+        std::string        line;
+        bool               empty = true;
+        while (empty && std::getline(in, line))
+          empty = statement(line).empty();
+        if (empty)
+          throw std::runtime_error(
+            "the parameter file '" + filename +
+            "' is empty: it has no 'set', 'subsection' or 'include' line "
+            "(perideal --print-parameters prints them all)");
+      }
+      check_subsections(text, filename);
+      check_declared(prm, text, filename);
+      std::error_code          ec;
+      std::vector<std::string> chain = {
+        std::filesystem::weakly_canonical(filename, ec).string()};
+      check_includes(text, filename, chain);
+      try
+        {
+          std::istringstream in(text);
+          prm.parse_input(in, filename);
         }
       catch (const dealii::ExceptionBase &e)
         {
@@ -114,6 +408,7 @@ namespace perideal
       RunResult
       run_simulation(dealii::ParameterHandler                  &prm,
                      const std::string                         &filename,
+                     const RunOptions                          &options,
                      const IO::OutputParameters                &output,
                      const TimeIntegration::TimeLoopParameters &loop,
                      dealii::TimerOutput                       &timer,
@@ -142,29 +437,48 @@ namespace perideal
         pcout << simulation->size_summary();
         for (const std::string &w : simulation->warnings())
           pcout << "  warning: " << w << "\n";
-
-        // Only a fully checked input gets an output directory.
-        if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+        IO::CheckpointRecord restart;
+        if (!options.restart.empty())
           {
-            try
-              {
-                std::filesystem::create_directories(output.directory);
-              }
-            catch (const std::filesystem::filesystem_error &e)
-              {
-                throw InputError("Output/Directory",
-                                 "cannot create '" + output.directory +
-                                   "': " + e.code().message());
-              }
-            std::filesystem::copy_file(
-              filename,
-              output.directory + "/input.prm",
-              std::filesystem::copy_options::overwrite_existing);
-            std::ofstream all(output.directory + "/parameters.prm");
-            prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
+            restart = simulation->find_restart(options.restart, pcout);
+            pcout << "  restart from           " << restart.folder << "\n";
           }
+
+        // Only a fully checked input gets an output directory. Rank 0
+        // makes it; its verdict reaches every process, none is left
+        // waiting for one that failed.
+        std::string directory_error;
+        if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+          try
+            {
+              std::filesystem::create_directories(output.directory);
+              std::filesystem::copy_file(
+                filename,
+                output.directory + "/input.prm",
+                std::filesystem::copy_options::overwrite_existing);
+              std::ofstream all(output.directory + "/parameters.prm");
+              prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
+              if (!all)
+                throw std::runtime_error("cannot write parameters.prm");
+            }
+          catch (const std::filesystem::filesystem_error &e)
+            {
+              directory_error = e.code().message();
+            }
+          catch (const std::exception &e)
+            {
+              directory_error = e.what();
+            }
+        directory_error =
+          dealii::Utilities::MPI::broadcast(comm, directory_error, 0);
+        if (!directory_error.empty())
+          throw InputError("Output/Directory",
+                           "cannot create '" + output.directory +
+                             "' or write into it: " + directory_error);
         pcout << "  output directory       " << output.directory << "\n";
-        simulation->open_output(output);
+        simulation->open_output(output,
+                                loop.checkpoints_to_keep,
+                                options.restart.empty() ? nullptr : &restart);
 
         const TimeIntegration::RunSummary summary =
           TimeIntegration::run_time_loop(simulation->get_integrator(),
@@ -179,6 +493,15 @@ namespace perideal
           {
             std::cerr << "perideal: " << summary.message << std::endl;
             result.exit_code = 2;
+            return result;
+          }
+        if (summary.stopped)
+          {
+            pcout << "stopped: at step " << summary.n_steps
+                  << ", t = " << summary.time << " s, after a checkpoint, by "
+                  << summary.stop_reason << "; resume with perideal --restart "
+                  << output.directory << " " << filename << std::endl;
+            result.exit_code = 3;
             return result;
           }
         if (summary.n_step_changes > 0)
@@ -200,16 +523,19 @@ namespace perideal
 
 
     int
-    run_scene(dealii::ParameterHandler &prm, const std::string &filename)
+    run_scene(dealii::ParameterHandler &prm,
+              const std::string        &filename,
+              const RunOptions         &options)
     {
-      return run_scene_with_result(prm, filename).exit_code;
+      return run_scene_with_result(prm, filename, options).exit_code;
     }
 
 
 
     RunResult
     run_scene_with_result(dealii::ParameterHandler &prm,
-                          const std::string        &filename)
+                          const std::string        &filename,
+                          const RunOptions         &options)
     {
       const MPI_Comm             comm = MPI_COMM_WORLD;
       dealii::ConditionalOStream pcout(
@@ -219,6 +545,7 @@ namespace perideal
       output.parse_parameters(prm);
       TimeIntegration::TimeLoopParameters loop;
       loop.parse_parameters(prm);
+      loop.stop_after_checkpoints = options.stop_after_checkpoints;
 
       // Errors are carried out of the timer's scope: a TimerOutput
       // destroyed during stack unwinding would print a warning.
@@ -233,7 +560,8 @@ namespace perideal
                                   dealii::TimerOutput::wall_times);
         try
           {
-            result = run_simulation(prm, filename, output, loop, timer, pcout);
+            result = run_simulation(
+              prm, filename, options, output, loop, timer, pcout);
           }
         catch (...)
           {
@@ -259,6 +587,7 @@ namespace perideal
 
           std::string filename;
           bool        print_parameters = false;
+          RunOptions  options;
           for (int a = 1; a < argc; ++a)
             {
               const std::string arg = argv[a];
@@ -270,6 +599,32 @@ namespace perideal
                 }
               else if (arg == "--print-parameters")
                 print_parameters = true;
+              else if (arg == "--restart" || arg == "--stop-after")
+                {
+                  const std::string value = a + 1 < argc ? argv[a + 1] : "";
+                  char             *end   = nullptr;
+                  const long        n     = arg == "--stop-after" ?
+                                              std::strtol(value.c_str(), &end, 10) :
+                                              0;
+                  if (value.empty() || value[0] == '-' ||
+                      (arg == "--stop-after" && (*end != '\0' || n < 1)))
+                    {
+                      if (root)
+                        std::cerr << "perideal: error: " << arg
+                                  << (arg == "--restart" ?
+                                        " needs a directory" :
+                                        " needs a positive number of "
+                                        "checkpoints")
+                                  << "\n\n"
+                                  << usage;
+                      return 1;
+                    }
+                  if (arg == "--restart")
+                    options.restart = value;
+                  else
+                    options.stop_after_checkpoints = n;
+                  ++a;
+                }
               else if (!arg.empty() && arg[0] == '-')
                 {
                   if (root)
@@ -311,10 +666,14 @@ namespace perideal
               // Variant entries {a|b} make a parameter study.
               const std::vector<std::string> varied =
                 find_variant_entries(filename);
+              if (!varied.empty() && !options.restart.empty())
+                throw std::runtime_error(
+                  "--restart resumes one run, not a parameter study");
               if (!varied.empty())
                 return run_parameter_study(filename, varied);
               read_parameter_file(prm, filename);
-              return run_scene(prm, filename);
+              TimeIntegration::StopRequest::install();
+              return run_scene(prm, filename, options);
             }
           catch (const InputError &e)
             {
@@ -328,6 +687,21 @@ namespace perideal
               if (root)
                 std::cerr << "perideal: error: " << exception_text(e)
                           << std::endl;
+              return 1;
+            }
+          catch (const std::bad_alloc &)
+            {
+              // The last resort behind the memory estimate: on the process
+              // that ran out, which need not be rank 0; the others may wait
+              // in a collective operation, so a parallel run is aborted.
+              std::cerr << "perideal: error in '" << filename
+                        << "': out of memory while setting up or running "
+                           "the scene; parameter 'Geometry/Subdivisions' "
+                           "(with Global refinements and the horizon) sets "
+                           "its size: see the memory estimate in the header"
+                        << std::endl;
+              if (dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+                MPI_Abort(MPI_COMM_WORLD, 1);
               return 1;
             }
           catch (const std::exception &e)

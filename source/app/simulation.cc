@@ -1,4 +1,6 @@
+#include <perideal/app/setup_checks.h>
 #include <perideal/app/simulation.h>
+#include <perideal/base/collective_error.h>
 #include <perideal/base/input_error.h>
 #include <perideal/time_integration/central_difference.h>
 
@@ -6,6 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
 #include <sstream>
 
 namespace perideal
@@ -37,9 +42,16 @@ namespace perideal
       : comm(comm)
       , timer(timer)
     {
+      // Memory and initial/boundary values, before any large allocation.
+      check_scene_at_setup(prm, comm, std::cout);
       prm.enter_subsection("Simulation");
       model_name = prm.get("Model");
       prm.leave_subsection();
+      {
+        std::ostringstream all;
+        prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
+        parameters_text = all.str();
+      }
       std::vector<TimeIntegration::Link *> links;
       if (model_name == "fem")
         {
@@ -148,16 +160,49 @@ namespace perideal
 
 
     void
-    Simulation::open_output(const IO::OutputParameters &output)
+    Simulation::open_output(const IO::OutputParameters &output,
+                            const unsigned int          keep,
+                            const IO::CheckpointRecord *resume_from)
     {
       std::vector<std::string> names;
       for (const auto *region : regions)
         names.push_back(region->name());
-      if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+      checkpoint_root     = output.directory + "/checkpoints";
+      checkpoints_to_keep = keep;
+      restart             = resume_from ? *resume_from : IO::CheckpointRecord();
+      // A restart continues the tables after the checkpoint's rows.
+      std::uint64_t                        probes_at = 0, statistics_at = 0;
+      std::unique_ptr<Base::ArchiveReader> run;
+      if (resume_from)
         {
-          probes.open(output.directory);
-          statistics.open(output.directory, names, overlap != nullptr);
+          const IO::CheckpointFile &f = restart.file("run.bin");
+          run =
+            std::make_unique<Base::ArchiveReader>(restart.folder + "/run.bin",
+                                                  f.size,
+                                                  f.hash);
+          run->tag("loop");
+          run->get<TimeIntegration::LoopState>();
+          run->tag("tables");
+          probes_at     = run->get<std::uint64_t>();
+          statistics_at = run->get<std::uint64_t>();
         }
+      std::string error;
+      if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+        try
+          {
+            probes.open(output.directory, probes_at);
+            statistics.open(output.directory,
+                            names,
+                            overlap != nullptr,
+                            statistics_at);
+          }
+        catch (const std::exception &e)
+          {
+            error = e.what();
+          }
+      error = dealii::Utilities::MPI::broadcast(comm, error, 0);
+      if (!error.empty())
+        throw std::runtime_error(error);
       field_writers.clear();
       if (output.write_vtu || output.write_hdf5)
         for (const auto *region : regions)
@@ -167,7 +212,174 @@ namespace perideal
                                               output.write_vtu,
                                               output.write_hdf5,
                                               comm));
+      if (run)
+        {
+          run->tag("fields");
+          const auto n = run->get<std::uint64_t>();
+          if (n != field_writers.size())
+            throw std::runtime_error(
+              "the checkpoint's run wrote " + std::to_string(n) +
+              " field series, this one writes " +
+              std::to_string(field_writers.size()) +
+              " (Output/Write VTU and Write HDF5 must stay as they were)");
+          for (auto &writer : field_writers)
+            writer->load_state(*run);
+        }
       output_open = true;
+    }
+
+
+
+    IO::CheckpointRecord
+    Simulation::find_restart(const std::string          &directory,
+                             dealii::ConditionalOStream &pcout) const
+    {
+      // Rank 0 reads and checks the files; every process then reads its
+      // part of the one it chose.
+      std::string folder, error;
+      if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+        try
+          {
+            std::vector<std::string>   refused;
+            const IO::CheckpointRecord r =
+              IO::find_newest_checkpoint(directory, refused);
+            for (const std::string &why : refused)
+              pcout << "  warning: checkpoint refused: " << why << "\n";
+            folder = r.folder;
+            const IO::ParameterDifference d =
+              IO::first_physics_difference(r.parameters, parameters_text);
+            if (!d.path.empty())
+              error = "parameter '" + d.path + "': is '" + d.here +
+                      "' here but '" + d.checkpoint + "' in the checkpoint " +
+                      r.folder +
+                      "; a restart keeps every parameter but those of Output "
+                      "and Simulation/End time";
+          }
+        catch (const std::exception &e)
+          {
+            error = e.what();
+          }
+      error = dealii::Utilities::MPI::broadcast(comm, error, 0);
+      if (!error.empty())
+        throw std::runtime_error(error);
+      folder = dealii::Utilities::MPI::broadcast(comm, folder, 0);
+      // The files were checked on rank 0; the record is read everywhere.
+      IO::CheckpointRecord record;
+      Base::collectively(comm, [&]() {
+        record = IO::read_checkpoint_record(folder);
+      });
+      return record;
+    }
+
+
+
+    void
+    Simulation::write_checkpoint(const TimeIntegration::LoopState &state)
+    {
+      dealii::TimerOutput::Scope scope(timer, "checkpoint");
+      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      const unsigned int n_processes =
+        dealii::Utilities::MPI::n_mpi_processes(comm);
+      IO::CheckpointRecord record;
+      record.folder      = IO::checkpoint_folder(checkpoint_root, state.step);
+      record.step        = state.step;
+      record.time        = state.time;
+      record.n_processes = n_processes;
+      record.parameters  = parameters_text;
+      if (rank == 0)
+        {
+          // A folder of this step is a left-over of an interrupted run.
+          std::filesystem::remove_all(record.folder);
+          std::filesystem::create_directories(record.folder);
+        }
+      MPI_Barrier(comm);
+
+      std::vector<IO::CheckpointFile> files;
+      for (const auto *region : regions)
+        {
+          const std::string name = region->name() + "_" +
+                                   dealii::Utilities::int_to_string(rank, 4) +
+                                   ".bin";
+          Base::ArchiveWriter out(record.folder + "/" + name);
+          region->save_state(out);
+          const auto [size, hash] = out.close();
+          files.push_back({name, size, hash});
+        }
+      if (rank == 0)
+        {
+          Base::ArchiveWriter out(record.folder + "/run.bin");
+          out.tag("loop");
+          out.write(state);
+          out.tag("tables");
+          out.write<std::uint64_t>(probes.size());
+          out.write<std::uint64_t>(statistics.size());
+          out.tag("fields");
+          out.write<std::uint64_t>(field_writers.size());
+          for (const auto &writer : field_writers)
+            writer->save_state(out);
+          const auto [size, hash] = out.close();
+          files.push_back({"run.bin", size, hash});
+        }
+      // Gathering the files' records waits for every process's files.
+      std::ostringstream listing;
+      for (const auto &f : files)
+        listing << f.name << ' ' << f.size << ' ' << f.hash << '\n';
+      for (const std::string &part :
+           dealii::Utilities::MPI::gather(comm, listing.str(), 0))
+        {
+          std::istringstream in(part);
+          IO::CheckpointFile f;
+          while (in >> f.name >> f.size >> f.hash)
+            record.files.push_back(f);
+        }
+      if (rank == 0)
+        {
+          IO::write_checkpoint_record(record);
+          IO::prune_checkpoints(checkpoint_root, checkpoints_to_keep);
+          std::uint64_t bytes = 0;
+          for (const auto &f : record.files)
+            bytes += f.size;
+          std::cout << "checkpoint at step " << state.step
+                    << ", t = " << state.time << " s: " << record.folder << " ("
+                    << std::setprecision(3) << bytes / 1e6
+                    << std::setprecision(6) << " MB)" << std::endl;
+        }
+    }
+
+
+
+    bool
+    Simulation::restore_checkpoint(TimeIntegration::LoopState &state)
+    {
+      if (restart.folder.empty())
+        return false;
+      {
+        const IO::CheckpointFile &f = restart.file("run.bin");
+        Base::ArchiveReader run(restart.folder + "/run.bin", f.size, f.hash);
+        run.tag("loop");
+        run.read(state);
+      }
+      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      const bool         same =
+        restart.n_processes == dealii::Utilities::MPI::n_mpi_processes(comm);
+      for (auto *region : regions)
+        {
+          TimeIntegration::CheckpointSource source;
+          source.n_writers                 = restart.n_processes;
+          source.same_partition_writer     = same ? static_cast<int>(rank) : -1;
+          const std::string           name = region->name();
+          const IO::CheckpointRecord &record = restart;
+          source.open = [&record, name](const unsigned int w) {
+            const std::string file =
+              name + "_" + dealii::Utilities::int_to_string(w, 4) + ".bin";
+            const IO::CheckpointFile &f = record.file(file);
+            return Base::ArchiveReader(record.folder + "/" + file,
+                                       f.size,
+                                       f.hash);
+          };
+          region->load_state(source);
+        }
+      return true;
     }
 
 

@@ -93,7 +93,9 @@ namespace perideal
                             TractionCondition::default_function,
                             Anything(),
                             "Traction [Pa] per reference area: three "
-                            "expressions in x, y, z, t separated by ';'.");
+                            "expressions in x, y, z, t separated by ';'. "
+                            "Checked at set-up over [0, End time]: finite "
+                            "and at most 100 times Young's modulus.");
           prm.declare_entry("Function constants",
                             "",
                             Anything(),
@@ -162,6 +164,25 @@ namespace perideal
           prm.leave_subsection();
         }
       prm.leave_subsection();
+    }
+
+
+
+    void
+    FEParameters::check_traction_values(
+      const std::vector<dealii::Point<3>> &points,
+      const Geometry::ValueBounds         &bounds) const
+    {
+      for (const TractionCondition &t : tractions)
+        Geometry::check_function_values(
+          *t.function,
+          {{true, true, true}},
+          Geometry::points_in(points, t.region, t.boundary_id, bounds),
+          bounds.end_time,
+          bounds.traction,
+          "Pa",
+          "100 times Young's modulus",
+          t.name + "/Function");
     }
   } // namespace FEM
 } // namespace perideal

@@ -1,3 +1,4 @@
+#include <perideal/base/collective_error.h>
 #include <perideal/base/input_error.h>
 #include <perideal/base/parameter_tools.h>
 #include <perideal/fem/fe_region.h>
@@ -939,6 +940,62 @@ namespace perideal
           << displacement.get_partitioner()->local_to_global(l) << " at ("
           << support_points[l] << ")";
       return out.str();
+    }
+
+
+
+    void
+    FiniteElementRegion::save_state(Base::ArchiveWriter &out) const
+    {
+      const unsigned int n = displacement.locally_owned_size();
+      out.tag("fe");
+      out.write<std::uint64_t>(dof_handler.n_dofs());
+      out.write<std::uint64_t>(n == 0 ? 0 : locally_owned.nth_index_in_set(0));
+      out.write<std::uint64_t>(n);
+      for (const VectorType *v : {&displacement, &velocity, &force})
+        out.write_bytes(v->begin(), n * sizeof(double));
+      if (has_tractions)
+        out.write_bytes(traction_force.begin(), n * sizeof(double));
+      out.write(local_external_work);
+      out.write(time_of_forces);
+      out.write<std::uint8_t>(yield_warning_given);
+    }
+
+
+
+    void
+    FiniteElementRegion::load_state(
+      const TimeIntegration::CheckpointSource &source)
+    {
+      const unsigned int n = displacement.locally_owned_size();
+      Base::collectively(comm, [&]() {
+        if (source.same_partition_writer < 0)
+          throw std::runtime_error(
+            "the checkpoint was written by " +
+            std::to_string(source.n_writers) +
+            " processes; a scene with finite elements resumes on as many "
+            "(the DoF numbering is that of the partition)");
+        Base::ArchiveReader in = source.open(source.same_partition_writer);
+        in.tag("fe");
+        const auto n_dofs = in.get<std::uint64_t>();
+        const auto first  = in.get<std::uint64_t>();
+        const auto n_read = in.get<std::uint64_t>();
+        if (n_dofs != dof_handler.n_dofs() || n_read != n ||
+            first != (n == 0 ? 0 : locally_owned.nth_index_in_set(0)))
+          throw std::runtime_error(
+            "the checkpoint's finite element part (" + std::to_string(n_dofs) +
+            " DoFs) does not match this scene's mesh (" +
+            std::to_string(dof_handler.n_dofs()) + " DoFs)");
+        for (VectorType *v : {&displacement, &velocity, &force})
+          in.read_bytes(v->begin(), n * sizeof(double));
+        if (has_tractions)
+          in.read_bytes(traction_force.begin(), n * sizeof(double));
+        local_external_work = in.get<double>();
+        time_of_forces      = in.get<double>();
+        yield_warning_given = in.get<std::uint8_t>() != 0;
+      });
+      energy_current   = false;
+      energy_requested = false;
     }
   } // namespace FEM
 } // namespace perideal

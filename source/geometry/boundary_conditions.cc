@@ -3,6 +3,10 @@
 #include <perideal/geometry/boundary_conditions.h>
 
 #include <deal.II/base/utilities.h>
+#include <deal.II/lac/vector.h>
+
+#include <cmath>
+#include <sstream>
 
 namespace perideal
 {
@@ -46,7 +50,12 @@ namespace perideal
                             BoundaryCondition::default_function,
                             Anything(),
                             "Three expressions in x, y, z (reference "
-                            "position) and t, separated by ';'.");
+                            "position) and t, separated by ';'. Checked at "
+                            "set-up over [0, End time] at nodes of the "
+                            "region: every prescribed component must be "
+                            "finite, a velocity at most 100 times the "
+                            "dilatational wave speed and a displacement at "
+                            "most 100 times the body's diagonal.");
           prm.declare_entry("Function constants",
                             "",
                             Anything(),
@@ -115,11 +124,17 @@ namespace perideal
                         default_initial_function,
                         Anything(),
                         "u at t = 0 [m]: three expressions in x, y, z "
-                        "separated by ';'.");
+                        "separated by ';'. Checked at set-up at nodes of "
+                        "the body: finite and at most 100 times the body's "
+                        "diagonal.");
       prm.declare_entry("Velocity",
                         default_initial_function,
                         Anything(),
-                        "v at t = 0 [m/s], e.g. '394*x; -130*y; -130*z'.");
+                        "v at t = 0 [m/s], e.g. '394*x; -130*y; -130*z'. "
+                        "Checked at set-up at nodes of the body: finite "
+                        "and at most 100 times the dilatational wave speed "
+                        "(a node would cross some 100 spacings per stable "
+                        "step; such a speed is a slip of units).");
       prm.declare_entry("Function constants",
                         "",
                         Anything(),
@@ -129,7 +144,10 @@ namespace perideal
       prm.declare_entry("Acceleration",
                         default_body_acceleration,
                         Anything(),
-                        "Body force per unit mass [m/s^2] in x, y, z, t.");
+                        "Body force per unit mass [m/s^2] in x, y, z, t. "
+                        "Checked at set-up over [0, End time]: finite, and "
+                        "at most the acceleration that reaches 100 times "
+                        "the dilatational wave speed within End time.");
       prm.declare_entry("Function constants", "", Anything(), "");
       prm.leave_subsection();
     }
@@ -166,6 +184,151 @@ namespace perideal
         3,
         "Body force/Acceleration");
       prm.leave_subsection();
+    }
+
+
+
+    void
+    check_function_values(dealii::FunctionParser<3>           &function,
+                          const std::array<bool, 3>           &components,
+                          const std::vector<dealii::Point<3>> &points,
+                          const double                         end_time,
+                          const double                         bound,
+                          const std::string                   &unit,
+                          const std::string                   &bound_reason,
+                          const std::string                   &parameter)
+    {
+      // 17 times over the window: a function that leaves the range within
+      // it (sqrt(1e-5 - t)) is caught, not only one bad at t = 0.
+      const unsigned int  n_times = end_time > 0 ? 16 : 0;
+      std::vector<double> times;
+      for (unsigned int k = 0; k <= n_times; ++k)
+        times.push_back(n_times == 0 ? 0. : end_time * k / n_times);
+      dealii::FunctionParser<3> &f           = function;
+      const double               time_before = f.get_time();
+      dealii::Vector<double>     value(3);
+      std::string                expression;
+      for (const std::string &e : function.get_expressions())
+        expression += (expression.empty() ? "" : "; ") + e;
+      for (const double t : times)
+        {
+          f.set_time(t);
+          for (const dealii::Point<3> &p : points)
+            {
+              f.vector_value(p, value);
+              for (unsigned int d = 0; d < 3; ++d)
+                if (components[d] &&
+                    !(std::isfinite(value[d]) && std::abs(value[d]) <= bound))
+                  {
+                    f.set_time(time_before);
+                    std::ostringstream msg;
+                    msg << "'" << expression << "' ";
+                    if (std::isnan(value[d]))
+                      msg << "is nan";
+                    else if (std::isinf(value[d]))
+                      msg << "is " << (value[d] > 0 ? "inf" : "-inf");
+                    else
+                      msg << "gives " << value[d] << " " << unit;
+                    msg << " in "
+                        << "xyz"[d] << " at (" << p << ")";
+                    if (n_times > 0)
+                      msg << ", t = " << t << " s";
+                    if (std::isfinite(value[d]))
+                      msg << ", beyond " << bound << " " << unit << " ("
+                          << bound_reason << ")";
+                    throw InputError(parameter, msg.str());
+                  }
+            }
+        }
+      f.set_time(time_before);
+    }
+
+
+
+    std::vector<dealii::Point<3>>
+    points_in(const std::vector<dealii::Point<3>> &points,
+              const Region                        &region,
+              const int                            boundary_id,
+              const ValueBounds                   &bounds)
+    {
+      std::vector<dealii::Point<3>> selected;
+      if (boundary_id < 0)
+        {
+          for (const dealii::Point<3> &p : points)
+            if (region.contains(p))
+              selected.push_back(p);
+        }
+      else if (bounds.is_box && boundary_id < 6)
+        {
+          // Face 2d (lower) or 2d + 1 (upper) normal to axis d.
+          const unsigned int d     = boundary_id / 2;
+          const double       plane = boundary_id % 2 == 0 ?
+                                       bounds.box.lower_bound(d) :
+                                       bounds.box.upper_bound(d);
+          const double       tol   = 1e-9 * bounds.box.side_length(d);
+          for (const dealii::Point<3> &p : points)
+            if (std::abs(p[d] - plane) <= tol)
+              selected.push_back(p);
+        }
+      return selected;
+    }
+
+
+
+    void
+    BoundaryConditionParameters::check_values(
+      const std::vector<dealii::Point<3>> &points,
+      const ValueBounds                   &bounds) const
+    {
+      for (const BoundaryCondition &bc : conditions)
+        {
+          const bool velocity = bc.type == BoundaryCondition::Type::velocity;
+          check_function_values(
+            *bc.function,
+            bc.components,
+            points_in(points, bc.region, bc.boundary_id, bounds),
+            bounds.end_time,
+            velocity ? bounds.speed : bounds.displacement,
+            velocity ? "m/s" : "m",
+            velocity ? "100 times the dilatational wave speed" :
+                       "100 times the body's diagonal",
+            bc.name + "/Function");
+        }
+    }
+
+
+
+    void
+    InitialConditionParameters::check_values(
+      const std::vector<dealii::Point<3>> &points,
+      const ValueBounds                   &bounds) const
+    {
+      const std::array<bool, 3> all{{true, true, true}};
+      check_function_values(*displacement,
+                            all,
+                            points,
+                            -1,
+                            bounds.displacement,
+                            "m",
+                            "100 times the body's diagonal",
+                            "Initial conditions/Displacement");
+      check_function_values(*velocity,
+                            all,
+                            points,
+                            -1,
+                            bounds.speed,
+                            "m/s",
+                            "100 times the dilatational wave speed",
+                            "Initial conditions/Velocity");
+      check_function_values(*body_acceleration,
+                            all,
+                            points,
+                            bounds.end_time,
+                            bounds.acceleration,
+                            "m/s^2",
+                            "it would reach 100 times the dilatational wave "
+                            "speed within End time",
+                            "Body force/Acceleration");
     }
   } // namespace Geometry
 } // namespace perideal

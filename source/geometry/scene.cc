@@ -2,12 +2,18 @@
 #include <perideal/base/parameter_tools.h>
 #include <perideal/geometry/scene.h>
 
+#include <deal.II/base/utilities.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
 
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <string>
 
@@ -41,7 +47,8 @@ namespace perideal
       prm.declare_entry("Box upper corner",
                         Base::to_string(defaults.upper_corner),
                         Anything(),
-                        "Upper corner x, y, z of the box [m].");
+                        "Upper corner x, y, z of the box [m]; every side "
+                        "between 1e-9 m and 1e6 m.");
       prm.declare_entry("Subdivisions",
                         std::to_string(defaults.subdivisions[0]) + ", " +
                           std::to_string(defaults.subdivisions[1]) + ", " +
@@ -92,6 +99,13 @@ namespace perideal
           require(upper_corner[d] > lower_corner[d],
                   "Geometry/Box upper corner",
                   "must exceed Box lower corner in every coordinate");
+          // Beyond these a cell's volume (h^3) under- or overflows, and no
+          // solid mechanics scene is so small or large: a slip of units.
+          require(upper_corner[d] - lower_corner[d] >= 1e-9 &&
+                    upper_corner[d] - lower_corner[d] <= 1e6,
+                  "Geometry/Box upper corner",
+                  "the box must measure between 1e-9 m and 1e6 m along "
+                  "every axis");
         }
       notches = Base::parse_boxes(prm.get("Notches"), "Geometry/Notches");
       n_global_refinements = prm.get_integer("Global refinements");
@@ -145,9 +159,16 @@ namespace perideal
             {
               std::ostringstream info;
               e.print_info(info);
+              // GridIn's message spans several lines: one line per error.
+              std::string text;
+              for (const char c : info.str())
+                if (!std::isspace(static_cast<unsigned char>(c)))
+                  text += c;
+                else if (!text.empty() && text.back() != ' ')
+                  text += ' ';
               throw InputError("Geometry/Mesh file",
-                               "cannot read '" + mesh_file +
-                                 "' as a mesh: " + info.str());
+                               "cannot read '" + mesh_file + "' as a mesh: " +
+                                 dealii::Utilities::trim(text));
             }
           catch (const std::exception &e)
             {
@@ -195,6 +216,144 @@ namespace perideal
                   cell->face(f)->set_boundary_id(id);
                 }
         }
+    }
+
+
+
+    namespace
+    {
+      /** A few indices in [0, n): both ends, the cells next to them and
+       * the quarters, so that every face layer and the middle are seen. */
+      std::vector<double>
+      sample_indices(const double n)
+      {
+        std::vector<double> out;
+        for (const double i : {0.,
+                               1.,
+                               std::floor(n / 4),
+                               std::floor(n / 2),
+                               std::floor(3 * n / 4),
+                               n - 2,
+                               n - 1})
+          if (i >= 0 && i < n &&
+              std::find(out.begin(), out.end(), i) == out.end())
+            out.push_back(i);
+        return out;
+      }
+    } // namespace
+
+
+
+    Scene::Extent
+    Scene::extent() const
+    {
+      Extent       e;
+      const double refinement = std::pow(2., n_global_refinements);
+      if (mesh_source == "box")
+        {
+          // Everything in doubles: a box may describe more cells than an
+          // unsigned int counts.
+          e.box = get_box();
+          std::array<double, 3> n_coarse, h_coarse, n, h;
+          e.n_cells     = 1;
+          e.n_vertices  = 1;
+          e.cell_volume = 1;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              n_coarse[d] = subdivisions[d];
+              h_coarse[d] = (upper_corner[d] - lower_corner[d]) / n_coarse[d];
+              n[d]        = n_coarse[d] * refinement;
+              h[d]        = h_coarse[d] / refinement;
+              e.n_cells *= n_coarse[d];
+              e.n_vertices *= n[d] + 1;
+              e.cell_volume *= h[d];
+            }
+          // create_coarse_mesh() removes the coarse cells whose centres lie
+          // in a notch: count them axis by axis.
+          const auto removed = [&](const dealii::Point<3> &centre) {
+            for (const auto &notch : notches)
+              if (notch.point_inside(centre))
+                return true;
+            return false;
+          };
+          for (const auto &notch : notches)
+            {
+              double count = 1;
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  const double first =
+                    std::max(0.,
+                             std::ceil(
+                               (notch.lower_bound(d) - lower_corner[d]) /
+                                 h_coarse[d] -
+                               0.5));
+                  const double last =
+                    std::min(n_coarse[d] - 1,
+                             std::floor(
+                               (notch.upper_bound(d) - lower_corner[d]) /
+                                 h_coarse[d] -
+                               0.5));
+                  count *= std::max(0., last - first + 1);
+                }
+              e.n_cells -= count;
+            }
+          e.n_cells = std::max(0., e.n_cells) * std::pow(refinement, 3);
+
+          const auto coarse_centre = [&](const dealii::Point<3> &p) {
+            dealii::Point<3> c;
+            for (unsigned int d = 0; d < 3; ++d)
+              c[d] =
+                lower_corner[d] +
+                (std::min(n_coarse[d] - 1,
+                          std::floor((p[d] - lower_corner[d]) / h_coarse[d])) +
+                 0.5) *
+                  h_coarse[d];
+            return c;
+          };
+          const std::array<std::vector<double>, 3> cells = {
+            {sample_indices(n[0]), sample_indices(n[1]), sample_indices(n[2])}};
+          for (const double i : cells[0])
+            for (const double j : cells[1])
+              for (const double k : cells[2])
+                {
+                  const std::array<double, 3> index = {{i, j, k}};
+                  dealii::Point<3>            centre, vertex;
+                  for (unsigned int d = 0; d < 3; ++d)
+                    {
+                      centre[d] = lower_corner[d] + (index[d] + 0.5) * h[d];
+                      // The cell's upper vertex at the last index, its
+                      // lower one elsewhere: the box's corners are in.
+                      vertex[d] = index[d] == n[d] - 1 ?
+                                    upper_corner[d] :
+                                    lower_corner[d] + index[d] * h[d];
+                    }
+                  if (!removed(coarse_centre(centre)))
+                    e.points.push_back(centre);
+                  if (!removed(coarse_centre(vertex)))
+                    e.points.push_back(vertex);
+                }
+          return e;
+        }
+
+      dealii::Triangulation<3> coarse;
+      create_coarse_mesh(coarse);
+      e.box           = dealii::GridTools::compute_bounding_box(coarse);
+      const double r3 = std::pow(refinement, 3);
+      e.n_cells       = coarse.n_active_cells() * r3;
+      e.n_vertices    = coarse.n_used_vertices() * r3;
+      e.cell_volume   = std::numeric_limits<double>::max();
+      const unsigned int stride = std::max(1u, coarse.n_active_cells() / 300);
+      unsigned int       c      = 0;
+      for (const auto &cell : coarse.active_cell_iterators())
+        {
+          e.cell_volume = std::min(e.cell_volume, cell->measure() / r3);
+          if (c++ % stride == 0)
+            {
+              e.points.push_back(cell->center());
+              e.points.push_back(cell->vertex(0));
+            }
+        }
+      return e;
     }
 
 

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <stdexcept>
 
@@ -12,12 +13,38 @@ namespace perideal
   namespace IO
   {
     void
-    CsvFile::open(const std::string &filename, const std::string &header)
+    CsvFile::open(const std::string  &filename,
+                  const std::string  &header,
+                  const std::uint64_t continue_at)
     {
+      if (continue_at > 0)
+        {
+          // A restart: the rows up to the checkpoint stay, later ones
+          // (written after it by the interrupted run) go.
+          std::error_code     error;
+          const std::uint64_t size =
+            std::filesystem::file_size(filename, error);
+          if (error || size < continue_at)
+            throw std::runtime_error(
+              "cannot continue '" + filename + "': it " +
+              (error ?
+                 std::string("is missing") :
+                 "is shorter than at the checkpoint (" + std::to_string(size) +
+                   " of " + std::to_string(continue_at) + " bytes)") +
+              "; restart in the output directory of the interrupted run");
+          std::filesystem::resize_file(filename, continue_at);
+          out.open(filename, std::ios::out | std::ios::app);
+          if (!out)
+            throw std::runtime_error("cannot open '" + filename +
+                                     "' for writing");
+          written = continue_at;
+          return;
+        }
       out.open(filename, std::ios::out | std::ios::trunc);
       if (!out)
         throw std::runtime_error("cannot open '" + filename + "' for writing");
       out << header << '\n' << std::flush;
+      written = header.size() + 1;
     }
 
 
@@ -58,6 +85,7 @@ namespace perideal
         return;
       out.write(pending.data(), pending.size());
       out.flush();
+      written += pending.size();
       pending.clear();
       if (!out)
         throw std::runtime_error("cannot write a table");

@@ -454,7 +454,10 @@ namespace perideal
       , vtu(vtu)
       , hdf5(hdf5)
       , comm(comm)
-    {}
+    {
+      // Errors reach the user as one line of ours, not HDF5's stack.
+      H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
 
 
 
@@ -620,6 +623,53 @@ namespace perideal
         out << grid;
       out << "    </Grid>\n  </Domain>\n</Xdmf>\n";
       write_file_atomically(directory + "/" + base_name + ".xdmf", out.str());
+    }
+
+
+
+    void
+    FieldWriter::save_state(Base::ArchiveWriter &out) const
+    {
+      out.tag("field series " + base_name);
+      out.write(n_frames);
+      out.write<std::uint64_t>(vtu_series.size());
+      for (const auto &[time, name] : vtu_series)
+        {
+          out.write(time);
+          out.write(name);
+        }
+      out.write<std::uint64_t>(xdmf_grids.size());
+      for (const std::string &grid : xdmf_grids)
+        out.write(grid);
+    }
+
+
+
+    void
+    FieldWriter::load_state(Base::ArchiveReader &in)
+    {
+      in.tag("field series " + base_name);
+      in.read(n_frames);
+      vtu_series.resize(in.get<std::uint64_t>());
+      for (auto &[time, name] : vtu_series)
+        {
+          in.read(time);
+          in.read(name);
+        }
+      xdmf_grids.resize(in.get<std::uint64_t>());
+      for (std::string &grid : xdmf_grids)
+        in.read(grid);
+      if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
+        return;
+      if (vtu && !vtu_series.empty())
+        {
+          std::ostringstream pvd;
+          dealii::DataOutBase::write_pvd_record(pvd, vtu_series);
+          write_file_atomically(directory + "/" + base_name + ".pvd",
+                                pvd.str());
+        }
+      if (hdf5 && !xdmf_grids.empty())
+        write_xdmf();
     }
   } // namespace IO
 } // namespace perideal

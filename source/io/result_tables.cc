@@ -5,12 +5,14 @@ namespace perideal
   namespace IO
   {
     void
-    ProbeTable::open(const std::string &directory)
+    ProbeTable::open(const std::string  &directory,
+                     const std::uint64_t continue_at)
     {
       file.open(directory + "/probes.csv",
                 "time,probe,x,y,z,u_x,u_y,u_z,v_x,v_y,v_z,sigma_xx,sigma_yy,"
                 "sigma_zz,sigma_xy,sigma_xz,sigma_yz,E_xx,E_yy,E_zz,E_xy,E_xz,"
-                "E_yz,von_mises,damage");
+                "E_yz,von_mises,damage",
+                continue_at);
     }
 
 
@@ -54,7 +56,8 @@ namespace perideal
     void
     StatisticsTable::open(const std::string              &directory,
                           const std::vector<std::string> &region_names,
-                          const bool                      with_overlap)
+                          const bool                      with_overlap,
+                          const std::uint64_t             continue_at)
     {
       overlap_column = with_overlap;
       std::string header =
@@ -67,7 +70,7 @@ namespace perideal
           header += "," + name + "_kinetic_energy," + name + "_strain_energy";
       if (overlap_column)
         header += ",overlap_critical_bonds";
-      file.open(directory + "/statistics.csv", header);
+      file.open(directory + "/statistics.csv", header, continue_at);
     }
 
 

@@ -104,11 +104,20 @@ namespace perideal
             more = dealii::Utilities::MPI::logical_or(!hit.empty(), comm);
           }
 
-      unsigned long n_broken_directed = 0;
+      recount(model, comm);
+      return n_broken;
+    }
+
+
+
+    void
+    BondBreaking::recount(const CorrespondenceModel &model, const MPI_Comm comm)
+    {
+      const BondFamilies &bonds             = model.get_bonds();
+      unsigned long       n_broken_directed = 0;
       for (unsigned int b = 0; b < bonds.n_bonds(); ++b)
         n_broken_directed += (bonds.intact[b] == 0);
       n_broken = dealii::Utilities::MPI::sum(n_broken_directed, comm) / 2;
-      return n_broken;
     }
 
 

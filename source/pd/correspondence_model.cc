@@ -429,6 +429,18 @@ namespace perideal
 
 
 
+    void
+    CorrespondenceModel::recompute_node_time_steps()
+    {
+      for (unsigned int i = 0; i < nodes.n_owned; ++i)
+        node_time_steps[i] = detached[i] ?
+                               std::numeric_limits<double>::infinity() :
+                               node_time_step(i);
+      update_minimum_node_time_step();
+    }
+
+
+
     unsigned int
     CorrespondenceModel::update_after_bond_breaking(
       std::vector<unsigned int> queue)

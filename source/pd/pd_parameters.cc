@@ -21,7 +21,7 @@ namespace perideal
       prm.declare_entry("Horizon factor",
                         Base::to_string(defaults.horizon_factor),
                         Double(),
-                        "m in delta = m dx when Horizon = 0, > 0.");
+                        "m in delta = m dx when Horizon = 0, in (0, 50].");
       prm.declare_entry("Influence function",
                         defaults.influence_function,
                         Selection(InfluenceFunction::names()),
@@ -60,9 +60,12 @@ namespace perideal
       require(horizon >= 0,
               "Peridynamics/Horizon",
               "must be positive, or 0 to use Horizon factor");
-      require(horizon_factor > 0,
+      // 50 spacings: a family of some 520,000 bonds per node, far beyond
+      // any study (2 ... 5); larger is a slip that would take hours to
+      // set up.
+      require(horizon_factor > 0 && horizon_factor <= 50,
               "Peridynamics/Horizon factor",
-              "must be positive");
+              "must be positive and at most 50");
       require(stabilization_coefficient >= 0,
               "Peridynamics/Stabilization coefficient",
               "must not be negative");

@@ -1,3 +1,4 @@
+#include <perideal/base/collective_error.h>
 #include <perideal/base/input_error.h>
 #include <perideal/base/parameter_tools.h>
 #include <perideal/geometry/probe_points.h>
@@ -12,6 +13,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace perideal
 {
@@ -733,6 +735,215 @@ namespace perideal
       out << "node " << nodes.global_id[k] << " at ("
           << nodes.reference_position[k] << ")";
       return out.str();
+    }
+
+
+
+    namespace
+    {
+      constexpr unsigned int numbers_invalid =
+        std::numeric_limits<unsigned int>::max();
+
+      /** The first @p n values of @p v (the owned nodes' part). */
+      template <typename T>
+      void
+      write_owned(Base::ArchiveWriter  &out,
+                  const std::vector<T> &v,
+                  const std::size_t     n)
+      {
+        out.write<std::uint64_t>(n);
+        out.write_bytes(v.data(), n * sizeof(T));
+      }
+
+      /** An array of @p n values of a writer's nodes, checked. */
+      template <typename T>
+      std::vector<T>
+      read_owned(Base::ArchiveReader &in, const std::size_t n)
+      {
+        std::vector<T> v;
+        in.read(v);
+        if (v.size() != n)
+          throw Base::ArchiveError("checkpoint file '" + in.get_filename() +
+                                   "' has arrays of different lengths");
+        return v;
+      }
+    } // namespace
+
+
+
+    void
+    PeridynamicRegion::save_state(Base::ArchiveWriter &out) const
+    {
+      const NodeSet      &nodes = model->get_nodes();
+      const BondFamilies &bonds = model->get_bonds();
+      const std::size_t   n     = nodes.n_owned;
+      out.tag("pd nodes");
+      write_owned(out, nodes.global_id, n);
+      write_owned(out, model->displacement, n);
+      write_owned(out, model->velocity, n);
+      write_owned(out, model->force_density, n);
+      write_owned(out, force, 3 * n);
+      out.tag("pd material points");
+      write_owned(out, model->shape_tensor_inverse, n);
+      write_owned(out, model->deformation_gradient, n);
+      write_owned(out, model->deformation_gradient_rate, n);
+      write_owned(out, model->rotation, n);
+      write_owned(out, model->left_stretch, n);
+      write_owned(out, model->material_state, n);
+      write_owned(out, model->cauchy_stress, n);
+      write_owned(out, model->strain_energy_density, n);
+      write_owned(out, model->detached, n);
+      // Families are in a partition-independent order (Morton order of
+      // the neighbours), so a node's bond states are its own.
+      out.tag("pd bonds");
+      std::vector<std::uint32_t> family_size(n);
+      for (unsigned int i = 0; i < n; ++i)
+        family_size[i] = bonds.offset[i + 1] - bonds.offset[i];
+      out.write(family_size);
+      write_owned(out, bonds.intact, bonds.offset[n]);
+      out.tag("pd scalars");
+      out.write(local_external_work);
+      out.write<std::uint8_t>(overlap_warning_given);
+      out.write(time_of_forces);
+      out.write(time_of_configuration);
+    }
+
+
+
+    void
+    PeridynamicRegion::load_state(
+      const TimeIntegration::CheckpointSource &source)
+    {
+      const NodeSet     &nodes   = model->get_nodes();
+      BondFamilies      &bonds   = model->get_bonds();
+      const unsigned int n_owned = nodes.n_owned;
+      std::unordered_map<std::uint64_t, unsigned int> local_of;
+      local_of.reserve(n_owned);
+      for (unsigned int i = 0; i < n_owned; ++i)
+        local_of.emplace(nodes.global_id[i], i);
+
+      Base::collectively(comm, [&]() {
+        std::vector<std::uint8_t> found(n_owned, 0);
+        double                    external_work = 0;
+        std::uint8_t              warned        = 0;
+        const bool                same = source.same_partition_writer >= 0;
+        for (unsigned int w = 0; w < source.n_writers; ++w)
+          {
+            if (same && static_cast<int>(w) != source.same_partition_writer)
+              continue;
+            Base::ArchiveReader in = source.open(w);
+            in.tag("pd nodes");
+            const std::vector<std::uint64_t> id = [&] {
+              std::vector<std::uint64_t> v;
+              in.read(v);
+              return v;
+            }();
+            const std::size_t m = id.size();
+            // Where each of the writer's nodes lives here (or nowhere).
+            std::vector<unsigned int> to(m, numbers_invalid);
+            for (std::size_t k = 0; k < m; ++k)
+              {
+                const auto it = local_of.find(id[k]);
+                if (it != local_of.end())
+                  {
+                    to[k] = it->second;
+                    ++found[it->second];
+                  }
+              }
+            auto scatter = [&](auto &target, const auto &values) {
+              for (std::size_t k = 0; k < m; ++k)
+                if (to[k] != numbers_invalid)
+                  target[to[k]] = values[k];
+            };
+            scatter(model->displacement,
+                    read_owned<dealii::Tensor<1, 3>>(in, m));
+            scatter(model->velocity, read_owned<dealii::Tensor<1, 3>>(in, m));
+            scatter(model->force_density,
+                    read_owned<dealii::Tensor<1, 3>>(in, m));
+            {
+              const auto f = read_owned<double>(in, 3 * m);
+              for (std::size_t k = 0; k < m; ++k)
+                if (to[k] != numbers_invalid)
+                  for (unsigned int d = 0; d < 3; ++d)
+                    force[3 * to[k] + d] = f[3 * k + d];
+            }
+            in.tag("pd material points");
+            scatter(model->shape_tensor_inverse,
+                    read_owned<dealii::Tensor<2, 3>>(in, m));
+            scatter(model->deformation_gradient,
+                    read_owned<dealii::Tensor<2, 3>>(in, m));
+            scatter(model->deformation_gradient_rate,
+                    read_owned<dealii::Tensor<2, 3>>(in, m));
+            scatter(model->rotation, read_owned<dealii::Tensor<2, 3>>(in, m));
+            scatter(model->left_stretch,
+                    read_owned<dealii::Tensor<2, 3>>(in, m));
+            scatter(model->material_state,
+                    read_owned<Materials::MaterialState>(in, m));
+            scatter(model->cauchy_stress,
+                    read_owned<dealii::SymmetricTensor<2, 3>>(in, m));
+            scatter(model->strain_energy_density, read_owned<double>(in, m));
+            scatter(model->detached, read_owned<std::uint8_t>(in, m));
+
+            in.tag("pd bonds");
+            const auto    family_size = read_owned<std::uint32_t>(in, m);
+            std::uint64_t n_bonds     = 0;
+            for (const std::uint32_t s : family_size)
+              n_bonds += s;
+            const auto    intact = read_owned<std::uint8_t>(in, n_bonds);
+            std::uint64_t first  = 0;
+            for (std::size_t k = 0; k < m; ++k)
+              {
+                const unsigned int i = to[k];
+                if (i != numbers_invalid)
+                  {
+                    const unsigned int b0 = bonds.offset[i];
+                    if (bonds.offset[i + 1] - b0 != family_size[k])
+                      throw std::runtime_error(
+                        "the checkpoint's node " + std::to_string(id[k]) +
+                        " has " + std::to_string(family_size[k]) +
+                        " bonds, the scene's " +
+                        std::to_string(bonds.offset[i + 1] - b0) +
+                        ": it was written for another scene");
+                    for (unsigned int s = 0; s < family_size[k]; ++s)
+                      {
+                        bonds.intact[b0 + s] = intact[first + s];
+                        if (!bonds.intact[b0 + s])
+                          bonds.weight[b0 + s] = 0;
+                      }
+                  }
+                first += family_size[k];
+              }
+
+            in.tag("pd scalars");
+            external_work += in.get<double>();
+            warned |= in.get<std::uint8_t>();
+            time_of_forces        = in.get<double>();
+            time_of_configuration = in.get<double>();
+          }
+        for (unsigned int i = 0; i < n_owned; ++i)
+          if (found[i] != 1)
+            throw std::runtime_error(
+              "the checkpoint holds node " +
+              std::to_string(nodes.global_id[i]) + " " +
+              std::to_string(found[i]) +
+              " times instead of once: it was written for another scene");
+        // The work done so far is of the whole body; with another
+        // partition it is carried by the first process.
+        local_external_work =
+          same ? external_work :
+                 (dealii::Utilities::MPI::this_mpi_process(comm) == 0 ?
+                    external_work :
+                    0.);
+        overlap_warning_given = warned != 0;
+      });
+
+      model->recompute_node_time_steps();
+      breaking.recount(*model, comm);
+      // Recompute the step ratio and the damage figures at their next call.
+      broken_at_ratio  = std::numeric_limits<unsigned long>::max();
+      damage_known     = false;
+      energy_current   = false;
+      energy_requested = false;
     }
   } // namespace PD
 } // namespace perideal

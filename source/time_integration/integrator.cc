@@ -52,6 +52,15 @@ namespace perideal
 
 
 
+    void
+    Integrator::resume(const double dt)
+    {
+      update_configuration();
+      previous_dt = dt;
+    }
+
+
+
     StabilityReport
     Integrator::advance(const double time, const double dt)
     {

@@ -1,6 +1,7 @@
 #include <perideal/base/input_error.h>
 #include <perideal/base/parameter_tools.h>
 #include <perideal/time_integration/energy_check.h>
+#include <perideal/time_integration/stop_request.h>
 #include <perideal/time_integration/time_loop.h>
 
 #include <deal.II/base/timer.h>
@@ -120,6 +121,26 @@ namespace perideal
                         Base::to_string(defaults.progress_interval),
                         Integer(0),
                         "Steps between progress lines on screen; 0: none.");
+      prm.declare_entry(
+        "Checkpoint interval",
+        Base::to_string(defaults.checkpoint_interval),
+        Double(0),
+        "Simulated time between checkpoints [s] (Directory/checkpoints, "
+        "resumed by perideal --restart Directory file.prm); written at the "
+        "first step at or after each multiple, and at the end. 0: none by "
+        "simulated time.");
+      prm.declare_entry(
+        "Checkpoint wall time",
+        Base::to_string(defaults.checkpoint_wall_time),
+        Double(0),
+        "Wall time between checkpoints [s]; 0: none by wall time. SIGTERM "
+        "or SIGINT always write one at the next step and end the run with "
+        "exit code 3.");
+      prm.declare_entry("Checkpoints to keep",
+                        Base::to_string(defaults.checkpoints_to_keep),
+                        Integer(1),
+                        "The newest checkpoints kept; older ones are deleted "
+                        "once a new one is complete.");
       prm.leave_subsection();
     }
 
@@ -143,6 +164,9 @@ namespace perideal
       require(time_step >= 0,
               "Simulation/Time step",
               "must be positive, or 0 for the automatic choice");
+      require(time_step == 0 || end_time / time_step <= 1e9,
+              "Simulation/Time step",
+              "gives more than 1e9 steps to the End time");
       require(time_step_safety_factor > 0 && time_step_safety_factor <= 1,
               "Simulation/Time step safety factor",
               "must lie in (0, 1]");
@@ -151,8 +175,44 @@ namespace perideal
       output_interval       = prm.get_double("Interval");
       field_output_interval = prm.get_double("Field interval");
       progress_interval     = prm.get_integer("Progress interval");
+      checkpoint_interval   = prm.get_double("Checkpoint interval");
+      checkpoint_wall_time  = prm.get_double("Checkpoint wall time");
+      checkpoints_to_keep   = prm.get_integer("Checkpoints to keep");
       prm.leave_subsection();
     }
+
+
+
+    namespace
+    {
+      /** Whether a checkpoint is due after this step, agreed by all
+       * processes in one reduction: a stop request (a signal on any
+       * process) or the wall time since the last one (rank 0's clock). */
+      struct CheckpointRequest
+      {
+        bool signal    = false;
+        bool wall_time = false;
+      };
+
+      CheckpointRequest
+      agree_on_checkpoint(const TimeLoopParameters &parameters,
+                          const double              wall_since_last,
+                          const MPI_Comm            comm)
+      {
+        const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+        const int  local[2] = {StopRequest::pending() != 0 ? 1 : 0,
+                              root && parameters.checkpoint_wall_time > 0 &&
+                                  wall_since_last >=
+                                    parameters.checkpoint_wall_time ?
+                                 1 :
+                                 0};
+        int global[2];
+        dealii::Utilities::MPI::max(dealii::ArrayView<const int>(local, 2),
+                                    comm,
+                                    dealii::ArrayView<int>(global, 2));
+        return {global[0] != 0, global[1] != 0};
+      }
+    } // namespace
 
 
 
@@ -163,52 +223,24 @@ namespace perideal
                   dealii::ConditionalOStream &pcout)
     {
       RunSummary summary;
+      LoopState  state;
 
-      double stable = std::numeric_limits<double>::max();
+      state.stable = std::numeric_limits<double>::max();
       for (Region *region : integrator.get_regions())
-        stable = std::min(stable, region->stable_time_step(pcout));
+        state.stable = std::min(state.stable, region->stable_time_step(pcout));
       const bool automatic = parameters.time_step == 0;
-      double     dt = automatic ? parameters.time_step_safety_factor * stable :
-                                  parameters.time_step;
-      pcout << "  time step              " << dt << " s ("
-            << std::setprecision(3) << 100. * dt / stable
-            << std::setprecision(6) << "% of the stable estimate"
-            << (automatic ? "" : ", from the input file") << ")\n";
-      if (dt > stable)
-        pcout << "  warning: the time step exceeds the stable estimate; the "
-                 "run will stop if it becomes unstable\n";
-
+      state.dt = automatic ? parameters.time_step_safety_factor * state.stable :
+                             parameters.time_step;
       const double end_time = parameters.end_time;
-      // Steps of dt from t_base (the time of the last change of the step):
-      // a run that keeps its step has the times k dt of one schedule.
-      Schedule     schedule(end_time, dt);
-      double       t_base    = 0;
-      unsigned int step_base = 0;
-      pcout << "  steps                  " << schedule.n_steps
-            << " to t = " << end_time << " s";
-      if (schedule.last_dt != dt)
-        pcout << " (the last one shortened to " << schedule.last_dt << " s)";
-      pcout << "\n" << std::endl;
-      summary.time_step = dt;
-
-      // Output steps: the first, the first at or after every multiple of
-      // the interval, and the last; fields likewise at their own interval.
-      double next_output = parameters.output_interval;
-      double next_fields = 0;
-      auto   output      = [&](const unsigned int step,
-                        const double       time,
-                        const double       step_dt,
-                        const double       wall_time) {
-        const bool fields = time >= next_fields - 1e-9 * step_dt;
-        observer.write_output(step, time, step_dt, wall_time, fields);
-        if (fields)
-          while (next_fields <= time + 1e-9 * step_dt)
-            next_fields += std::max(parameters.field_output_interval, step_dt);
-      };
+      state.initial_dt      = state.dt;
+      state.schedule_end    = end_time;
+      state.logged_dt       = state.dt;
+      state.next_output     = parameters.output_interval;
+      state.next_checkpoint = parameters.checkpoint_interval;
 
       dealii::Timer wall;
       integrator.request_strain_energy();
-      integrator.initialize(dt);
+      integrator.initialize(state.dt);
       // A motion prescribed in every component has no dynamics of its own:
       // nothing to go unstable, and its balance holds only to the reaction
       // work's first order in dt.
@@ -223,28 +255,84 @@ namespace perideal
                                EnergyCheck::minimum_scale(masses, wave_speeds));
       if (!free_motion && parameters.energy_tolerance > 0)
         pcout << "  energy check off: every component is prescribed\n";
-      if (energy_check.active())
-        energy_check.exceeded(integrator.energy_balance(dt));
-      output(0, 0., dt, wall.wall_time());
 
-      double       time           = 0;
-      double       logged_dt      = dt;
-      bool         fixed_warned   = false;
-      unsigned int n_step_changes = 0;
-      for (unsigned int step = 1;; ++step)
+      // Steps of dt from t_base (the time of the last change of the step):
+      // a run that keeps its step has the times k dt of one schedule.
+      const bool resumed = observer.restore_checkpoint(state);
+      if (resumed)
         {
-          const unsigned int k       = step - step_base;
+          integrator.resume(state.previous_dt);
+          energy_check.set_history(state.energy);
+          // A new end time: the steps from here are planned again.
+          if (state.schedule_end != end_time)
+            {
+              state.t_base       = state.time;
+              state.step_base    = state.step;
+              state.schedule_end = end_time;
+            }
+          summary.largest_energy_growth = state.largest_energy_growth;
+        }
+      Schedule schedule(end_time - state.t_base, state.dt);
+      if (resumed && state.time >= end_time * (1 - 1e-12))
+        throw std::runtime_error(
+          "the checkpoint is at t = " + Base::to_string(state.time) +
+          " s, at or after Simulation/End time = " + Base::to_string(end_time) +
+          " s: nothing to do");
+
+      pcout << "  time step              " << state.dt << " s ("
+            << std::setprecision(3) << 100. * state.dt / state.stable
+            << std::setprecision(6) << "% of the stable estimate"
+            << (automatic ? "" : ", from the input file") << ")\n";
+      if (state.dt > state.stable)
+        pcout << "  warning: the time step exceeds the stable estimate; the "
+                 "run will stop if it becomes unstable\n";
+      if (resumed)
+        pcout << "  resumed                at step " << state.step
+              << ", t = " << state.time << " s\n";
+      pcout << "  steps                  " << state.step_base + schedule.n_steps
+            << " to t = " << end_time << " s";
+      if (schedule.last_dt != state.dt)
+        pcout << " (the last one shortened to " << schedule.last_dt << " s)";
+      pcout << "\n" << std::endl;
+      summary.time_step = state.initial_dt;
+
+      // Output steps: the first, the first at or after every multiple of
+      // the interval, and the last; fields likewise at their own interval.
+      const double wall_before = state.wall_time;
+      auto         elapsed = [&]() { return wall_before + wall.wall_time(); };
+      auto         output =
+        [&](const unsigned int step, const double time, const double step_dt) {
+          const bool fields = time >= state.next_fields - 1e-9 * step_dt;
+          observer.write_output(step, time, step_dt, elapsed(), fields);
+          if (fields)
+            while (state.next_fields <= time + 1e-9 * step_dt)
+              state.next_fields +=
+                std::max(parameters.field_output_interval, step_dt);
+        };
+      if (!resumed)
+        {
+          if (energy_check.active())
+            energy_check.exceeded(integrator.energy_balance(state.dt));
+          output(0, 0., state.dt);
+        }
+
+      double       last_checkpoint_wall = wall.wall_time();
+      const double time_at_start        = state.time;
+      for (unsigned int step = state.step + 1;; ++step)
+        {
+          const unsigned int k       = step - state.step_base;
           const bool         last    = k == schedule.n_steps;
           const double       step_dt = schedule.step_size(k);
           // An output step ahead: the regions evaluate their strain
           // energy with the forces of this step, not in a pass of its own.
-          const double time_after = schedule.time(k, t_base, end_time);
+          const double time_after = schedule.time(k, state.t_base, end_time);
           if (energy_check.active() || last ||
-              time_after >= next_output - 1e-9 * step_dt)
+              time_after >= state.next_output - 1e-9 * step_dt)
             integrator.request_strain_energy();
-          StabilityReport report = integrator.advance(time, step_dt);
-          time                   = time_after;
-          const bool energy_exceeded =
+          StabilityReport report = integrator.advance(state.time, step_dt);
+          state.time             = time_after;
+          const double time      = state.time;
+          const bool   energy_exceeded =
             report.stable && energy_check.active() &&
             energy_check.exceeded(integrator.energy_balance(step_dt));
           summary.largest_energy_growth =
@@ -270,34 +358,34 @@ namespace perideal
           double ratio = 1;
           for (Region *region : integrator.get_regions())
             ratio = std::min(ratio, region->stable_time_step_ratio());
-          const double estimate = ratio * stable;
+          const double estimate = ratio * state.stable;
           if (report.stable && !last && automatic &&
-              parameters.time_step_safety_factor * estimate < dt)
+              parameters.time_step_safety_factor * estimate < state.dt)
             {
-              dt        = parameters.time_step_safety_factor * estimate;
-              schedule  = Schedule(end_time - time, dt);
-              t_base    = time;
-              step_base = step;
-              ++n_step_changes;
-              if (dt < 0.95 * logged_dt)
+              state.dt        = parameters.time_step_safety_factor * estimate;
+              schedule        = Schedule(end_time - time, state.dt);
+              state.t_base    = time;
+              state.step_base = step;
+              ++state.n_step_changes;
+              if (state.dt < 0.95 * state.logged_dt)
                 {
                   pcout << "step " << step << ", t = " << time
                         << " s: broken bonds lowered the stable estimate to "
                         << estimate << " s (" << std::setprecision(3)
                         << 100. * ratio << std::setprecision(6)
-                        << "% of the initial); time step now " << dt << " s"
-                        << std::endl;
-                  logged_dt = dt;
+                        << "% of the initial); time step now " << state.dt
+                        << " s" << std::endl;
+                  state.logged_dt = state.dt;
                 }
             }
-          else if (report.stable && !automatic && estimate < dt &&
-                   estimate < stable)
+          else if (report.stable && !automatic && estimate < state.dt &&
+                   estimate < state.stable)
             {
               std::ostringstream msg;
               msg << "at step " << step << ", t = " << time
                   << " s, broken bonds lowered the stable estimate to "
                   << estimate
-                  << " s, below the input Simulation/Time step = " << dt
+                  << " s, below the input Simulation/Time step = " << state.dt
                   << " s";
               if (parameters.stop_on_fixed_step_above_estimate)
                 {
@@ -306,24 +394,26 @@ namespace perideal
                     msg.str() +
                     " (Simulation/Fixed time step above the estimate = stop)";
                 }
-              else if (!fixed_warned)
+              else if (!state.fixed_warned)
                 {
                   pcout << "warning: " << msg.str()
                         << "; the energy check watches the run (Time step = "
                            "0 follows the estimate)"
                         << std::endl;
-                  fixed_warned = true;
+                  state.fixed_warned = 1;
                 }
             }
 
-          const bool output_now =
-            last || !report.stable || time >= next_output - 1e-9 * step_dt;
+          const bool output_now = last || !report.stable ||
+                                  time >= state.next_output - 1e-9 * step_dt;
           if (output_now)
             {
-              output(step, time, step_dt, wall.wall_time());
-              while (next_output <= time + 1e-9 * step_dt)
-                next_output += std::max(parameters.output_interval, step_dt);
+              output(step, time, step_dt);
+              while (state.next_output <= time + 1e-9 * step_dt)
+                state.next_output +=
+                  std::max(parameters.output_interval, step_dt);
             }
+          state.step      = step;
           summary.n_steps = step;
           summary.time    = time;
           if (!report.stable)
@@ -340,12 +430,52 @@ namespace perideal
               break;
             }
 
+          // Checkpoints at their interval, at the end, after their wall
+          // time, and on request; only of a stable state.
+          const bool by_interval =
+            parameters.checkpoint_interval > 0 &&
+            (last || time >= state.next_checkpoint - 1e-9 * step_dt);
+          const CheckpointRequest request =
+            agree_on_checkpoint(parameters,
+                                wall.wall_time() - last_checkpoint_wall,
+                                integrator.get_communicator());
+          if (by_interval || request.signal || request.wall_time)
+            {
+              while (parameters.checkpoint_interval > 0 &&
+                     state.next_checkpoint <= time + 1e-9 * step_dt)
+                state.next_checkpoint +=
+                  std::max(parameters.checkpoint_interval, step_dt);
+              state.largest_energy_growth = summary.largest_energy_growth;
+              state.energy                = energy_check.get_history();
+              state.previous_dt           = step_dt;
+              state.wall_time             = elapsed();
+              observer.write_checkpoint(state);
+              last_checkpoint_wall = wall.wall_time();
+              ++summary.n_checkpoints;
+              const bool limit =
+                parameters.stop_after_checkpoints > 0 &&
+                summary.n_checkpoints >= parameters.stop_after_checkpoints;
+              if (!last && (request.signal || limit))
+                {
+                  summary.stopped = true;
+                  summary.stop_reason =
+                    request.signal ?
+                      "a stop signal (SIGTERM or SIGINT)" :
+                      "--stop-after " +
+                        std::to_string(parameters.stop_after_checkpoints);
+                  break;
+                }
+            }
+
           if (parameters.progress_interval > 0 &&
               (step % parameters.progress_interval == 0 || last))
             {
-              const double elapsed = wall.wall_time();
+              // The rate of this run's own steps (a restart's too).
+              const double seconds = wall.wall_time();
               const double done    = time / end_time;
-              const double left    = elapsed / done * (1 - done);
+              const double share =
+                (time - time_at_start) / (end_time - time_at_start);
+              const double left = seconds / share * (1 - share);
               pcout << "step " << std::setw(7) << step
                     << "  t = " << std::scientific << std::setprecision(4)
                     << time << " s  dt = " << std::setprecision(3) << step_dt
@@ -353,14 +483,14 @@ namespace perideal
                     << std::fixed << std::setprecision(1) << std::setw(5)
                     << 100. * done << "%" << std::defaultfloat
                     << std::setprecision(6) << "  elapsed "
-                    << format_seconds(elapsed) << "  left "
+                    << format_seconds(elapsed()) << "  left "
                     << format_seconds(left) << std::endl;
             }
           if (last)
             break;
         }
-      summary.n_step_changes  = n_step_changes;
-      summary.final_time_step = dt;
+      summary.n_step_changes  = state.n_step_changes;
+      summary.final_time_step = state.dt;
       return summary;
     }
   } // namespace TimeIntegration

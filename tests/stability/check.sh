@@ -4,6 +4,7 @@
 # once about inputs at the edge of the method's range.
 # Usage: check.sh PERIDEAL CASE PRM_DIR [MPIEXEC]
 set -u
+source "$(dirname "${BASH_SOURCE[0]}")/../prm_overrides.sh"
 exe="$1"; case="$2"; prm_dir="$3"; mpiexec="${4:-mpiexec}"
 bar="$prm_dir/velocity_gradient_bar.prm"
 work=$(mktemp -d); cd "$work"
@@ -14,14 +15,7 @@ fail() { echo "FAILED: $*"; echo "--- stdout:"; tail -20 stdout 2>/dev/null; ech
 scene() {
   local base="$1"; shift
   { echo "include $base"
-    for kv in "$@"; do
-      local path="${kv%%=*}" value="${kv#*=}"
-      IFS=/ read -ra parts <<<"$path"
-      local n=${#parts[@]}
-      for ((k = 0; k < n - 1; ++k)); do echo "subsection ${parts[k]}"; done
-      echo "  set ${parts[n-1]} = $value"
-      for ((k = 0; k < n - 1; ++k)); do echo "end"; done
-    done
+    prm_overrides "$@"
     printf 'subsection Output\n  set Directory = out\n  set Field formats = none\n  set Progress interval = 0\nend\n'
   } >scene.prm
 }

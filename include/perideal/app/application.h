@@ -29,16 +29,33 @@ namespace perideal
     /**
      * Run the scene described by @p prm (already read from @p filename):
      * create the output directory, copy the input into it, build the
-     * simulation, run the time loop. Returns the process exit code: 0 on
-     * success, 2 if the run became unstable and was stopped.
+     * simulation, run the time loop (from a checkpoint if @p options
+     * say so). Returns the process exit code: 0 on success, 2 if the run
+     * became unstable and was stopped, 3 if it stopped after writing a
+     * checkpoint before its end time.
      */
+    /** What the command line adds to a run. */
+    struct RunOptions
+    {
+      /** Resume from the newest good checkpoint in this directory (a
+       * run's output directory or a checkpoint folder); empty: start at
+       * t = 0. */
+      std::string restart;
+      /** Stop with exit code 3 after writing this many checkpoints; 0: no
+       * limit. */
+      unsigned int stop_after_checkpoints = 0;
+    };
+
     int
-    run_scene(dealii::ParameterHandler &prm, const std::string &filename);
+    run_scene(dealii::ParameterHandler &prm,
+              const std::string        &filename,
+              const RunOptions         &options = {});
 
     /** What a run gives beyond its files (for a parameter study). */
     struct RunResult
     {
-      /** 0 done, 2 stopped as unstable. */
+      /** 0 done, 2 stopped as unstable, 3 stopped after a checkpoint (a
+       * signal or --stop-after). */
       int                         exit_code = 0;
       TimeIntegration::RunSummary summary;
       /** Wall time of the whole run, set-up included [s]. */
@@ -52,7 +69,8 @@ namespace perideal
     /** run_scene() with what the run gave. */
     RunResult
     run_scene_with_result(dealii::ParameterHandler &prm,
-                          const std::string        &filename);
+                          const std::string        &filename,
+                          const RunOptions         &options = {});
 
     /** The executable: command line, error reporting, exit codes. */
     int

@@ -3,6 +3,7 @@
 
 #include <perideal/coupling/overlap_coupling.h>
 #include <perideal/fem/fe_region.h>
+#include <perideal/io/checkpoint_store.h>
 #include <perideal/io/field_writer.h>
 #include <perideal/io/output_parameters.h>
 #include <perideal/io/result_tables.h>
@@ -55,9 +56,26 @@ namespace perideal
       warnings() const;
 
       /** Open the tables and field series in @p output's directory (which
-       * must exist). */
+       * must exist); checkpoints go to its folder checkpoints/, the newest
+       * @p checkpoints_to_keep kept. With @p restart, the record of the
+       * checkpoint to resume from (checked against this run's parameters
+       * by check_restart()), the tables and series continue after it. */
       void
-      open_output(const IO::OutputParameters &output);
+      open_output(const IO::OutputParameters &output,
+                  const unsigned int          checkpoints_to_keep = 2,
+                  const IO::CheckpointRecord *restart             = nullptr);
+
+      /** The newest good checkpoint in @p directory for this run: found on
+       * rank 0 (each refused one reported), its parameters compared with
+       * this run's (an InputError naming the first that differs). */
+      IO::CheckpointRecord
+      find_restart(const std::string          &directory,
+                   dealii::ConditionalOStream &pcout) const;
+
+      void
+      write_checkpoint(const TimeIntegration::LoopState &state) override;
+      bool
+      restore_checkpoint(TimeIntegration::LoopState &state) override;
 
       void
       write_output(const unsigned int step,
@@ -133,6 +151,12 @@ namespace perideal
       IO::StatisticsTable                           statistics;
       std::vector<std::unique_ptr<IO::FieldWriter>> field_writers;
       IO::StatisticsRow                             last_row;
+      /** Every parameter of this run (ShortPRM), for the checkpoints. */
+      std::string  parameters_text;
+      std::string  checkpoint_root;
+      unsigned int checkpoints_to_keep = 2;
+      /** The checkpoint this run resumes from (folder empty: none). */
+      IO::CheckpointRecord restart;
     };
   } // namespace App
 } // namespace perideal

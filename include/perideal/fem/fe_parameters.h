@@ -1,6 +1,7 @@
 #ifndef perideal_fem_fe_parameters_h
 #define perideal_fem_fe_parameters_h
 
+#include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/region.h>
 
 #include <deal.II/base/bounding_box.h>
@@ -53,6 +54,12 @@ namespace perideal
        * the regions. Called once the mesh size is known. */
       void
       parse_tractions(dealii::ParameterHandler &prm, const double tolerance);
+
+      /** Check the tractions at those of @p points on their faces over
+       * [0, end time]: finite and at most the traction bound. */
+      void
+      check_traction_values(const std::vector<dealii::Point<3>> &points,
+                            const Geometry::ValueBounds         &bounds) const;
 
       /** Polynomial degree p of FE_Q(p) (1 ... 4). */
       unsigned int degree = 1;

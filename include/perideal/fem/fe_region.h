@@ -119,6 +119,12 @@ namespace perideal
       damage_statistics() override;
       std::string
       describe_node(const unsigned int k) const override;
+      void
+      save_state(Base::ArchiveWriter &out) const override;
+      /** The DoF numbering is that of the partition: a checkpoint resumes
+       * on the number of processes that wrote it. */
+      void
+      load_state(const TimeIntegration::CheckpointSource &source) override;
       std::vector<std::string>
       warnings() const override
       {

@@ -103,6 +103,35 @@ namespace perideal
         return n_global_refinements;
       }
 
+      /**
+       * What the set-up checks need to know of the body before any mesh or
+       * node list of the whole body exists: for a box it comes from the
+       * lattice arithmetic (so that a scene too large to build can still be
+       * described), for a mesh file from its coarse mesh.
+       */
+      struct Extent
+      {
+        /** The body's bounding box [m]. */
+        dealii::BoundingBox<3> box;
+        /** Active cells after notches and refinement: the peridynamic nodes
+         * of the whole body (exact for a box whose notches do not overlap;
+         * a double, since a box may describe more than 2^32 cells). */
+        double n_cells = 0;
+        /** The smallest cell's volume [m^3]: the lattice spacing is its
+         * cube root. */
+        double cell_volume = 0;
+        /** Vertices of the whole mesh (finite element vertices). */
+        double n_vertices = 0;
+        /** Cell centres (node positions) and vertices of the body, a few
+         * along each axis (at most a few hundred): where the set-up checks
+         * evaluate the initial and boundary condition functions. */
+        std::vector<dealii::Point<3>> points;
+      };
+
+      /** The extent of the scene (reads the mesh file if there is one). */
+      Extent
+      extent() const;
+
     private:
       /** Serial coarse mesh with the notches removed, before refinement. */
       void

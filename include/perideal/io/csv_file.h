@@ -1,6 +1,7 @@
 #ifndef perideal_io_csv_file_h
 #define perideal_io_csv_file_h
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -18,9 +19,19 @@ namespace perideal
     class CsvFile
     {
     public:
-      /** Create @p filename (replacing an old one) and write @p header. */
+      /** Create @p filename (replacing an old one) and write @p header;
+       * or, with @p continue_at > 0 (a restart), keep the file's first
+       * @p continue_at bytes and append after them. */
       void
-      open(const std::string &filename, const std::string &header);
+      open(const std::string  &filename,
+           const std::string  &header,
+           const std::uint64_t continue_at = 0);
+      /** Bytes in the file after the latest flush(). */
+      std::uint64_t
+      size() const
+      {
+        return written;
+      }
 
       bool
       is_open() const
@@ -42,6 +53,7 @@ namespace perideal
     private:
       std::ofstream out;
       std::string   pending;
+      std::uint64_t written = 0;
     };
 
     /** Write @p content to @p filename through a temporary file and a rename.

@@ -78,6 +78,14 @@ namespace perideal
       void
       write(const TimeIntegration::FieldFrame &frame, const double time);
 
+      /** Checkpoint: the frames so far and the series' records. */
+      void
+      save_state(Base::ArchiveWriter &out) const;
+      /** Restart: continue the series after the checkpoint's frames; the
+       * records are rewritten without the frames written after it. */
+      void
+      load_state(Base::ArchiveReader &in);
+
     private:
       /** This process's VTU piece and rows of the HDF5 file of frame
        * @p stem, then the records (collective). */

@@ -15,8 +15,16 @@ namespace perideal
     class ProbeTable
     {
     public:
+      /** Create probes.csv in @p directory, or continue it after its
+       * first @p continue_at bytes (restart). */
       void
-      open(const std::string &directory);
+      open(const std::string &directory, const std::uint64_t continue_at = 0);
+      /** Bytes in the file after the latest flush(). */
+      std::uint64_t
+      size() const
+      {
+        return file.size();
+      }
       void
       write(const double                        time,
             const unsigned int                  probe,
@@ -69,10 +77,19 @@ namespace perideal
     class StatisticsTable
     {
     public:
+      /** Create statistics.csv in @p directory, or continue it after
+       * its first @p continue_at bytes (restart). */
       void
       open(const std::string              &directory,
            const std::vector<std::string> &region_names   = {},
-           const bool                      overlap_column = false);
+           const bool                      overlap_column = false,
+           const std::uint64_t             continue_at    = 0);
+      /** Bytes in the file after the latest flush(). */
+      std::uint64_t
+      size() const
+      {
+        return file.size();
+      }
       void
       write(const StatisticsRow &row);
       /** Write the rows so far to the file (at every output step). */

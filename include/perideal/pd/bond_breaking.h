@@ -43,6 +43,11 @@ namespace perideal
             CorrespondenceModel &model,
             const GhostExchange *ghosts = nullptr);
 
+      /** Count the broken bonds of @p model again (after a restart
+       * replaced the bonds' states; collective). */
+      void
+      recount(const CorrespondenceModel &model, const MPI_Comm comm);
+
       /** Broken bonds (undirected) of the whole body so far. */
       unsigned long
       n_broken_bonds() const

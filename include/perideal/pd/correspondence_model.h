@@ -108,6 +108,11 @@ namespace perideal
       unsigned int
       update_after_bond_breaking(std::vector<unsigned int> nodes_with_breaks);
 
+      /** After a restart replaced K^-1, the bonds and the detached flags:
+       * every node's stable step from its family again. */
+      void
+      recompute_node_time_steps();
+
       /** Lagrangian strain E = (F^T F - I)/2 of node @p i. */
       dealii::SymmetricTensor<2, 3>
       lagrangian_strain(const unsigned int i) const;

@@ -111,6 +111,12 @@ namespace perideal
       warnings() const override;
       double
       stable_time_step_ratio() override;
+      void
+      save_state(Base::ArchiveWriter &out) const override;
+      /** Nodes are matched by global id: a checkpoint of any number of
+       * processes resumes on any other. */
+      void
+      load_state(const TimeIntegration::CheckpointSource &source) override;
 
       /** The correspondence body (tests inspect it). */
       CorrespondenceModel &

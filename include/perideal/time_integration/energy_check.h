@@ -73,6 +73,26 @@ namespace perideal
         return tolerance > 0;
       }
 
+      /** What the check has seen so far (for a checkpoint). */
+      struct History
+      {
+        double lowest = std::numeric_limits<double>::max();
+        double scale  = 0;
+        double growth = 0;
+      };
+      History
+      get_history() const
+      {
+        return {lowest, scale, growth};
+      }
+      void
+      set_history(const History &h)
+      {
+        lowest = h.lowest;
+        scale  = h.scale;
+        growth = h.growth;
+      }
+
     private:
       double tolerance;
       double lowest = std::numeric_limits<double>::max();

@@ -35,6 +35,12 @@ namespace perideal
       void
       initialize(const double dt);
 
+      /** After a restart replaced the regions' state: the configuration
+       * of the loaded unknowns (ghosts, constraints, slaved nodes), with
+       * @p previous_dt the step that led to it. */
+      void
+      resume(const double previous_dt);
+
       /**
        * Advance every region from @p time by @p dt. The kick uses the mean
        * of the previous step and @p dt, which is @p dt except when the

@@ -1,6 +1,7 @@
 #ifndef perideal_time_integration_region_h
 #define perideal_time_integration_region_h
 
+#include <perideal/base/binary_archive.h>
 #include <perideal/time_integration/prescribed_motion.h>
 #include <perideal/time_integration/state_view.h>
 
@@ -10,6 +11,7 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,6 +57,20 @@ namespace perideal
       /** values[i * names.size() + c]: component c at point i. */
       std::vector<double>                 values;
       std::unique_ptr<dealii::DataOut<3>> mesh;
+    };
+
+    /**
+     * Where a region reads its part of a checkpoint: the files written by
+     * the @p n_writers processes of the run that wrote it.
+     */
+    struct CheckpointSource
+    {
+      unsigned int n_writers = 0;
+      /** This process's rank in the run that wrote the checkpoint, if the
+       * partition is the same (same number of processes), else -1. */
+      int same_partition_writer = -1;
+      /** The verified file of writer @p w for this region. */
+      std::function<Base::ArchiveReader(unsigned int w)> open;
     };
 
     /**
@@ -184,6 +200,19 @@ namespace perideal
         return {};
       }
 
+      /**
+       * Checkpoint: write everything of this process's part that the next
+       * step needs and set-up does not recompute to the same bits (the
+       * unknowns, the forces of the current step, the history of the
+       * material points, the bonds' states, local_external_work).
+       */
+      virtual void
+      save_state(Base::ArchiveWriter &out) const = 0;
+      /** Restart: after set-up and initialize_forces(), replace the state
+       * by that of the checkpoint (collective). Throws a
+       * std::runtime_error if the checkpoint cannot be read here. */
+      virtual void
+      load_state(const CheckpointSource &source) = 0;
       /** Where node @p k of the state is, for messages ("node 12 at
        * (x, y, z)"). */
       virtual std::string

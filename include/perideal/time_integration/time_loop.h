@@ -1,11 +1,13 @@
 #ifndef perideal_time_integration_time_loop_h
 #define perideal_time_integration_time_loop_h
 
+#include <perideal/time_integration/energy_check.h>
 #include <perideal/time_integration/integrator.h>
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <cstdint>
 #include <string>
 
 namespace perideal
@@ -43,6 +45,58 @@ namespace perideal
       double field_output_interval = 0;
       /** Steps between progress lines on screen; 0 switches them off. */
       unsigned int progress_interval = 100;
+      /** Simulated time between checkpoints [s]; 0: none by time. */
+      double checkpoint_interval = 0;
+      /** Wall time between checkpoints [s] (decided on rank 0); 0: none. */
+      double checkpoint_wall_time = 1800;
+      /** Checkpoints kept (the newest); older ones are deleted. */
+      unsigned int checkpoints_to_keep = 2;
+      /** Stop (exit code 3) after writing this many checkpoints in this
+       * run; 0: no limit. Set by the command line (--stop-after). */
+      unsigned int stop_after_checkpoints = 0;
+
+      /** Whether any checkpoint is written. */
+      bool
+      checkpoints() const
+      {
+        return checkpoint_interval > 0 || checkpoint_wall_time > 0;
+      }
+    };
+
+    /**
+     * Everything the loop knows between two steps: with the regions' state
+     * it is what a checkpoint holds, and a run that starts from it takes
+     * the same steps as the one that wrote it.
+     */
+    struct LoopState
+    {
+      /** Steps done and the time reached. */
+      unsigned int step = 0;
+      double       time = 0;
+      /** The current step size, the first one and the initial stable
+       * estimate. */
+      double dt         = 0;
+      double initial_dt = 0;
+      double stable     = 0;
+      /** The schedule: steps of dt from t_base (reached at step_base) to
+       * schedule_end. */
+      double       t_base       = 0;
+      unsigned int step_base    = 0;
+      double       schedule_end = 0;
+      /** Next output, field and checkpoint times. */
+      double next_output     = 0;
+      double next_fields     = 0;
+      double next_checkpoint = 0;
+      /** The step last reported in the log, and the fixed-step warning. */
+      double               logged_dt             = 0;
+      std::uint8_t         fixed_warned          = 0;
+      unsigned int         n_step_changes        = 0;
+      double               largest_energy_growth = 0;
+      EnergyCheck::History energy;
+      /** The integrator's previous step (the kick averages it). */
+      double previous_dt = 0;
+      /** Wall time of the run so far, earlier segments included [s]. */
+      double wall_time = 0;
     };
 
     /** What receives the output steps the loop schedules. */
@@ -59,6 +113,21 @@ namespace perideal
                    const double       dt,
                    const double       wall_time,
                    const bool         fields) = 0;
+
+      /** Write a checkpoint of the state after step @p state.step
+       * (collective). */
+      virtual void
+      write_checkpoint(const LoopState & /*state*/)
+      {}
+
+      /** A restart: after Integrator::initialize(), replace the regions'
+       * state by the checkpoint's, fill @p state and return true; false if
+       * the run starts from the initial conditions (collective). */
+      virtual bool
+      restore_checkpoint(LoopState & /*state*/)
+      {
+        return false;
+      }
     };
 
     /** What the loop did. */
@@ -76,6 +145,11 @@ namespace perideal
        * the step at the end. */
       unsigned int n_step_changes  = 0;
       double       final_time_step = 0;
+      /** Checkpoints written by this run; whether it stopped after one
+       * (a signal or --stop-after) before the end time, and why. */
+      unsigned int n_checkpoints = 0;
+      bool         stopped       = false;
+      std::string  stop_reason;
     };
 
     /**
@@ -85,7 +159,10 @@ namespace perideal
      * does not divide it), hands the output steps (the first, every output
      * interval, the last) to @p observer with the field times marked,
      * prints progress, and stops with a message when the state becomes
-     * unstable, after writing the state it reached.
+     * unstable, after writing the state it reached. Checkpoints go to
+     * @p observer at their interval, after their wall time, at the end,
+     * and when a stop was requested (a signal: the run then ends after
+     * it); a restart resumes from the observer's checkpoint.
      */
     RunSummary
     run_time_loop(Integrator                 &integrator,

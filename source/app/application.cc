@@ -1,5 +1,6 @@
 #include <perideal/app/application.h>
 #include <perideal/app/parameter_study.h>
+#include <perideal/app/setup_checks.h>
 #include <perideal/app/simulation.h>
 #include <perideal/base/input_error.h>
 #include <perideal/geometry/boundary_conditions.h>
@@ -429,6 +430,7 @@ namespace perideal
         pcout << prm.get("Model") << "\n";
         prm.leave_subsection();
 
+        check_output_directory(output.directory, comm);
         std::unique_ptr<Simulation> simulation;
         {
           dealii::TimerOutput::Scope scope(timer, "setup");

@@ -114,18 +114,34 @@ namespace perideal
 
 
 
+    namespace
+    {
+      /** A count estimated as a double: a whole number, or in scientific
+       * notation if large. */
+      std::string
+      count(const double n)
+      {
+        std::ostringstream out;
+        if (n < 1e12)
+          out << static_cast<unsigned long long>(std::llround(n));
+        else
+          out << std::setprecision(3) << n;
+        return out.str();
+      }
+    } // namespace
+
+
+
     std::string
     MemoryEstimate::summary() const
     {
       std::ostringstream out;
       out << format_bytes(bytes) << " (";
       if (pd_nodes > 0)
-        out << std::setprecision(pd_nodes < 1e9 ? 10 : 3) << pd_nodes
-            << " nodes, ~" << std::setprecision(2) << bonds << " bonds"
-            << (fe_dofs > 0 ? ", " : "");
+        out << count(pd_nodes) << " nodes, ~" << std::setprecision(2) << bonds
+            << " bonds" << (fe_dofs > 0 ? ", " : "");
       if (fe_dofs > 0)
-        out << std::setprecision(fe_dofs < 1e9 ? 10 : 3) << fe_dofs
-            << " FE DoFs";
+        out << count(fe_dofs) << " FE DoFs";
       out << ")";
       return out.str();
     }

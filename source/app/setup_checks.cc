@@ -4,7 +4,6 @@
 #include <perideal/fem/fe_parameters.h>
 #include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/scene.h>
-#include <perideal/io/output_parameters.h>
 #include <perideal/materials/material_parameters.h>
 #include <perideal/time_integration/time_loop.h>
 
@@ -99,16 +98,19 @@ namespace perideal
           fe.parse_tractions(prm, 0.5 * spacing);
           fe.check_traction_values(extent.points, bounds);
         }
+    }
 
-      // Rank 0 creates the directory after the set-up: it checks here
-      // and tells the others, so that all stop alike instead of the others
-      // waiting for it in the time loop.
-      IO::OutputParameters output;
-      output.parse_parameters(prm);
+
+
+    void
+    check_output_directory(const std::string &directory, const MPI_Comm comm)
+    {
+      // Rank 0 creates the directory after the set-up: it checks here and
+      // tells the others, so that all stop alike.
       const std::string problem = dealii::Utilities::MPI::broadcast(
         comm,
         dealii::Utilities::MPI::this_mpi_process(comm) == 0 ?
-          directory_problem(output.directory) :
+          directory_problem(directory) :
           std::string(),
         0);
       if (!problem.empty())

@@ -171,11 +171,20 @@ case "$case" in
     scene reference "$notched" "Output/Checkpoint interval=5e-7" "Simulation/End time=5e-6"
     run 1 reference.prm; [[ $code -eq 0 ]] || fail "uninterrupted short run: exit code $code"
     n_resumed=0
-    for delay in 0.8 1.2 1.6 2.0 2.4 2.8; do
+    # Killed at moments after the first checkpoint is complete (while
+    # later ones are written), and once before any.
+    for delay in none 0 0.03 0.07 0.15 0.3; do
       rm -rf killed
       sed 's/^\(  set Directory = \)reference/\1killed/' reference.prm >killed.prm
-      "$exe" killed.prm >stdout 2>stderr & pid=$!
-      sleep $delay; kill -KILL $pid; wait $pid 2>/dev/null
+      # Its own files: the MPI daemon of a killed run may still write.
+      "$exe" killed.prm >killed.out 2>killed.err & pid=$!
+      if [[ $delay == none ]]; then
+        for ((k = 0; k < 600; ++k)); do [[ -d killed ]] && break; sleep 0.05; done
+      else
+        for ((k = 0; k < 1200; ++k)); do ls killed/checkpoints/*/record >/dev/null 2>&1 && break; sleep 0.05; done
+        sleep $delay
+      fi
+      kill -KILL $pid; wait $pid 2>/dev/null
       if ! ls killed/checkpoints/*/record >/dev/null 2>&1; then
         # Killed before the first checkpoint was complete: nothing to use.
         run 1 --restart killed killed.prm
@@ -189,7 +198,7 @@ case "$case" in
       same reference killed
       n_resumed=$((n_resumed + 1))
     done
-    [[ $n_resumed -ge 2 ]] || fail "only $n_resumed of the killed runs had a checkpoint to resume" ;;
+    [[ $n_resumed -ge 5 ]] || fail "only $n_resumed of the killed runs had a checkpoint to resume" ;;
 
   changed_horizon)
     scene a "$notched" "Output/Checkpoint interval=1e-5"

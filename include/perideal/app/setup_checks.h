@@ -5,6 +5,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <ostream>
+#include <string>
 
 namespace perideal
 {
@@ -24,6 +25,12 @@ namespace perideal
     check_scene_at_setup(dealii::ParameterHandler &prm,
                          const MPI_Comm            comm,
                          std::ostream             &out);
+
+    /** An InputError naming Output/Directory on every process if rank 0
+     * could not create @p directory (nothing is created here: only a fully
+     * checked input gets an output directory). */
+    void
+    check_output_directory(const std::string &directory, const MPI_Comm comm);
   } // namespace App
 } // namespace perideal
 

@@ -42,15 +42,20 @@ add_test(NAME bad_input/parallel
 # Fuzz test: mutants of the shipped scenes end with exit code 0, 1 or 2
 # within a time bound, and an exit code 1 with one line naming a parameter
 # or a line (fuzz/README); the checker itself must catch a crash.
+# The mutants run in processes forked from fork_runner, which has loaded
+# perideal's libraries once (fuzz/README).
+add_executable(fuzz_fork_runner ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fork_runner.cc)
+deal_ii_setup_target(fuzz_fork_runner)
+target_link_libraries(fuzz_fork_runner perideal_lib)
 add_test(NAME fuzz/prm_mutations
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/prm_mutations.py
-          $<TARGET_FILE:perideal> ${CMAKE_SOURCE_DIR}/prm
+          $<TARGET_FILE:fuzz_fork_runner> $<TARGET_FILE:perideal> ${CMAKE_SOURCE_DIR}/prm
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(fuzz/prm_mutations PROPERTIES TIMEOUT 300)
 add_test(NAME fuzz/checker_catches_failures
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check_checker.sh
           ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/prm_mutations.py
-          $<TARGET_FILE:perideal> ${CMAKE_SOURCE_DIR}/prm
+          $<TARGET_FILE:fuzz_fork_runner> $<TARGET_FILE:perideal> ${CMAKE_SOURCE_DIR}/prm
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # Command line: help, unknown option, printed parameters, instability,

@@ -3,9 +3,11 @@
 # perideal that crash, hang, print two lines, or print a line that names
 # nothing, and check that it reports each (and passes the real program on
 # a few cases).
-# Usage: check_checker.sh PRM_MUTATIONS_PY PERIDEAL PRM_DIR
+# The stand-ins run through fork_runner --exec, so that its reports of
+# signals, time-outs and exit codes are checked too.
+# Usage: check_checker.sh PRM_MUTATIONS_PY FORK_RUNNER PERIDEAL PRM_DIR
 set -u
-fuzz="$1"; exe="$2"; prm_dir="$3"
+fuzz="$1"; runner="$2"; exe="$3"; prm_dir="$4"
 work=$(mktemp -d); cd "$work"
 status=0
 fake() { # NAME BODY: a stand-in that asks the real program for the parameter list
@@ -24,7 +26,7 @@ fake exit_code_4 'exit 4'
 for case in "segfault:killed by signal 11" "hang:no end within the time bound" \
             "two_lines:2 lines on stderr" "nameless:names no parameter" "exit_code_4:exit code 4"; do
   name=${case%%:*}; reason=${case#*:}
-  /usr/bin/python3 "$fuzz" ./$name "$prm_dir" --cases 3 --timeout 2 >out 2>&1
+  /usr/bin/python3 "$fuzz" "$runner" ./$name "$prm_dir" --exec --cases 3 --timeout 2 >out 2>&1
   code=$?
   if [[ $code -ne 1 ]] || ! grep -q "$reason" out; then
     echo "FAILED: the fuzz test passed '$name' (exit code $code) or did not say '$reason':"
@@ -33,6 +35,6 @@ for case in "segfault:killed by signal 11" "hang:no end within the time bound" \
     echo "$name: caught ($reason)"
   fi
 done
-/usr/bin/python3 "$fuzz" "$exe" "$prm_dir" --cases 4 >out 2>&1 || { echo "FAILED: the real program fails 4 cases:"; cat out; status=1; }
+/usr/bin/python3 "$fuzz" "$runner" "$exe" "$prm_dir" --cases 4 >out 2>&1 || { echo "FAILED: the real program fails 4 cases:"; cat out; status=1; }
 cd /; rm -rf "$work"
 exit $status

@@ -15,21 +15,22 @@ is still mutated. A mutant that asks for a long run (End time = 1e300) is
 stopped at the time bound and passes if it had got through the set-up
 (the header's "output directory" line) and printed nothing on stderr.
 
-Usage: prm_mutations.py PERIDEAL PRM_DIR [--cases N] [--seed S]
-                         [--jobs J] [--timeout SECONDS] [--keep DIR]
+The mutants run in processes forked from fork_runner (fork_runner.cc),
+which has loaded perideal's shared libraries once; with --exec, each runs
+the program PERIDEAL instead (as the checker's stand-ins do).
+
+Usage: prm_mutations.py FORK_RUNNER PERIDEAL PRM_DIR [--exec] [--cases N]
+                         [--seed S] [--jobs J] [--timeout SECONDS] [--keep DIR]
 """
 
 import argparse
-import concurrent.futures
 import os
 import random
 import re
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 
 NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?![\w.])")
@@ -140,49 +141,55 @@ def names_something(message, paths, names):
 
 
 # A mutant runs on one process, which needs no network transport: without
-# these Open MPI components its start-up takes about 0.45 s instead of 1.4 s
-# (most of it the dynamic loader resolving the components' symbols).
+# these Open MPI components its start-up takes about 0.45 s longer.
 MPI_ENV = {"OMPI_MCA_btl": "self", "OMPI_MCA_pml": "ob1", "OMPI_MCA_osc": "^ucx",
            "OMPI_MCA_mtl": "^ofi", "OMPI_MCA_ess_singleton_isolated": "1"}
 
 
-RETRIES = [0]
-RETRIES_LOCK = threading.Lock()
-
-
-def run_case(exe, case, timeout, keep):
-    number, base, what, text = case
+def run_cases(runner, program, cases, jobs, timeout, keep):
+    """Runs every case through fork_runner; returns the results in order
+    and the number of Open MPI start-ups retried."""
     work = tempfile.mkdtemp(prefix="perideal_fuzz_")
     try:
-        prm = os.path.join(work, "case.prm")
-        with open(prm, "w") as f:
-            f.write(text)
-        start = time.monotonic()
-        # Isolated singletons share one job id: each case gets its own
-        # session directory, or two cases writing HDF5 at once collide in
-        # Open MPI's shared-file-pointer files.
-        env = dict(MPI_ENV, **os.environ, OMPI_MCA_orte_tmpdir_base=work)
+        dirs = []
+        for number, base, what, text in cases:
+            d = os.path.join(work, "case_%03d" % number)
+            os.mkdir(d)
+            with open(os.path.join(d, "case.prm"), "w") as f:
+                f.write(text)
+            if keep:
+                shutil.copy(os.path.join(d, "case.prm"),
+                            os.path.join(keep, "case_%03d.prm" % number))
+            dirs.append(d)
+        env = dict(MPI_ENV, **os.environ)
+        exec_args = ["--exec", program] if program else []
+        todo, results, retries = list(range(len(cases))), {}, 0
         for attempt in range(3):
-            proc = subprocess.Popen([exe, prm], cwd=work, stdout=subprocess.PIPE,
-                                    stderr=subprocess.PIPE, text=True, env=env,
-                                    start_new_session=True)
-            timed_out = False
-            try:
-                out, err = proc.communicate(timeout=timeout)
-            except subprocess.TimeoutExpired:
-                timed_out = True
-                os.killpg(proc.pid, signal.SIGKILL)
-                out, err = proc.communicate()
-            # Open MPI's start-up failing now and then on a loaded machine
-            # (before any line of perideal runs) is no finding: run again.
-            if not (proc.returncode != 0 and not out and "ompi_rte_init failed" in err):
+            subprocess.run([runner] + exec_args + ["--jobs", str(jobs), "--timeout",
+                                                   str(timeout)] + [dirs[k] for k in todo],
+                           env=env, check=True, timeout=timeout * len(todo) + 60)
+            again = []
+            for k in todo:
+                d = dirs[k]
+                with open(os.path.join(d, "result")) as f:
+                    status = f.read().split()
+                out, err = (open(os.path.join(d, n), errors="replace").read()
+                            for n in ("stdout", "stderr"))
+                timed_out = status[0] == "timeout"
+                code = (int(status[1]) if status[0] == "exit" else
+                        -int(status[1]) if status[0] == "signal" else None)
+                elapsed = float(status[-1])
+                number, base, what, _ = cases[k]
+                results[k] = (number, base, what, code, timed_out, out, err, elapsed)
+                # Open MPI's start-up failing now and then on a loaded
+                # machine (before any line of perideal runs) is no finding.
+                if code not in (None, 0) and not out and "ompi_rte_init failed" in err:
+                    again.append(k)
+            if not again or attempt == 2:
                 break
-            with RETRIES_LOCK:
-                RETRIES[0] += 1
-        elapsed = time.monotonic() - start
-        if keep:
-            shutil.copy(prm, os.path.join(keep, "case_%03d.prm" % number))
-        return number, base, what, proc.returncode, timed_out, out, err, elapsed
+            retries += len(again)
+            todo = again
+        return [results[k] for k in range(len(cases))], retries
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
@@ -209,15 +216,19 @@ def judge(result, paths, names):
 
 def main():
     parser = argparse.ArgumentParser()
+    parser.add_argument("runner")
     parser.add_argument("exe")
     parser.add_argument("prm_dir")
     parser.add_argument("--cases", type=int, default=200)
     parser.add_argument("--seed", type=int, default=13)
-    parser.add_argument("--jobs", type=int, default=3)
+    parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--timeout", type=float, default=20)
     parser.add_argument("--keep", help="copy every mutant into this folder")
+    parser.add_argument("--exec", action="store_true",
+                        help="run the program PERIDEAL on each case")
     args = parser.parse_args()
     exe = os.path.abspath(args.exe)
+    runner = os.path.abspath(args.runner)
     if args.keep:
         os.makedirs(args.keep, exist_ok=True)
 
@@ -246,26 +257,27 @@ def main():
 
     start = time.monotonic()
     counts, failures, slowest = {}, [], (0, None)
-    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-        for result in pool.map(lambda c: run_case(exe, c, args.timeout, args.keep), cases):
-            number, base, what, code, timed_out, out, err, elapsed = result
-            key = "timeout" if timed_out else str(code)
-            counts[key] = counts.get(key, 0) + 1
-            slowest = max(slowest, (elapsed, number))
-            reason = judge(result, paths, names)
-            if reason:
-                failures.append(result)
-                print("FAILED case %d (%s: %s): %s" % (number, base, what, reason))
-                lines = err.splitlines()
-                shown = lines if len(lines) <= 10 else lines[:5] + ["..."] + lines[-4:]
-                print("  stderr: " + "\n  stderr: ".join(shown))
+    results, retries = run_cases(runner, exe if args.exec else None, cases,
+                                 args.jobs, args.timeout, args.keep)
+    for result in results:
+        number, base, what, code, timed_out, out, err, elapsed = result
+        key = "timeout" if timed_out else str(code)
+        counts[key] = counts.get(key, 0) + 1
+        slowest = max(slowest, (elapsed, number))
+        reason = judge(result, paths, names)
+        if reason:
+            failures.append(result)
+            print("FAILED case %d (%s: %s): %s" % (number, base, what, reason))
+            lines = err.splitlines()
+            shown = lines if len(lines) <= 10 else lines[:5] + ["..."] + lines[-4:]
+            print("  stderr: " + "\n  stderr: ".join(shown))
     total = time.monotonic() - start
     cpu = os.times()
     print("%d cases in %.1f s, %.1f s of CPU (slowest: case %d, %.1f s); exit codes: %s; "
           "Open MPI start-up retried %d times"
           % (len(cases), total, cpu.children_user + cpu.children_system, slowest[1],
              slowest[0], ", ".join("%s: %d" % kv for kv in sorted(counts.items())),
-             RETRIES[0]))
+             retries))
     if failures:
         print("FAILED: %d of %d cases" % (len(failures), len(cases)))
         return 1

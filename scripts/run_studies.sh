@@ -3,7 +3,8 @@
 # (scripts/critical_time_step.py), every study of prm/studies/ and their
 # tables and plots (scripts/study.py). Not a test: it takes a while (about
 # an hour on 2 cores; doc/studies/README.md gives the figure).
-# Usage: scripts/run_studies.sh [critical|studies|docs|all] [OUTDIR]
+# Usage: scripts/run_studies.sh [critical|studies|docs|all] [OUTDIR] [NAME...]
+#   NAME...: only these studies of prm/studies/ (with "studies")
 set -eu
 here=$(cd "$(dirname "$0")" && pwd); root=$(dirname "$here")
 what="${1:-all}"; out="${2:-$root/output/studies}"
@@ -36,6 +37,7 @@ critical() {
 studies() {
   for prm in "$root"/prm/studies/*.prm; do
     name=$(basename "$prm" .prm)
+    if (($# > 0)) && [[ " $* " != *" $name "* ]]; then continue; fi
     echo "== study $name"
     # The include lines name the shipped scenes relative to prm/studies/.
     { sed "s|^include \.\./|include $root/prm/|" "$prm"; printf 'subsection Output\n  set Directory = %s\n  set Field formats = none\n  set Progress interval = 0\nend\n' "$out/$name"; } >"$out/$name.prm"
@@ -50,7 +52,7 @@ docs() {
 
 case "$what" in
   critical) critical ;;
-  studies) studies ;;
+  studies) studies "${@:3}" ;;
   docs) docs ;;
   all) critical; studies; docs ;;
   *) echo "usage: run_studies.sh [critical|studies|docs|all] [OUTDIR]" >&2; exit 64 ;;

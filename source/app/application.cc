@@ -578,9 +578,37 @@ namespace perideal
 
 
 
+    namespace
+    {
+      /**
+       * A run started without a launcher (no mpirun, srun or PMI rank in
+       * the environment) is one process: Open MPI would still probe UCX
+       * for a network, 0.2 s of its start; the ob1 layer over shared
+       * memory needs no probe. (Its runtime daemon, another 0.2 s, stays:
+       * isolated singletons share one job id, and two of them writing
+       * HDF5 at once would collide in Open MPI's shared-file-pointer
+       * files.) Settings of the user's own (OMPI_MCA_*) are kept.
+       */
+      void
+      configure_single_process_start()
+      {
+        for (const char *launched : {"OMPI_COMM_WORLD_SIZE",
+                                     "PMIX_RANK",
+                                     "PMI_RANK",
+                                     "PMI_SIZE",
+                                     "SLURM_STEP_ID"})
+          if (std::getenv(launched) != nullptr)
+            return;
+        setenv("OMPI_MCA_pml", "ob1", 0);
+      }
+    } // namespace
+
+
+
     int
     main(int argc, char **argv)
     {
+      configure_single_process_start();
       try
         {
           dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv);

@@ -296,7 +296,8 @@ namespace perideal
        * The part of every process into one HDF5 file through MPI-IO
        * (collective): each process writes its rows of "nodes", "cells"
        * (global point indices) and the arrays from @p offset (points) and
-       * @p cell_offset on.
+       * @p cell_offset on. One process writes through HDF5's POSIX driver:
+       * the same file, without the 5 ms of an MPI-IO open and close.
        */
       void
       write_hdf5(const std::string             &filename,
@@ -310,8 +311,10 @@ namespace perideal
                  const MPI_Comm                 comm)
       {
         const hsize_t n    = geometry.points.size();
-        const hid_t   fapl = h5_check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate");
-        h5_check(H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL), "set MPI-IO");
+        const bool  serial = dealii::Utilities::MPI::n_mpi_processes(comm) == 1;
+        const hid_t fapl   = h5_check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate");
+        if (!serial)
+          h5_check(H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL), "set MPI-IO");
         const hid_t file =
           H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
         H5Pclose(fapl);
@@ -319,7 +322,8 @@ namespace perideal
         // Each process writes one contiguous block per dataset: the
         // independent transfer needs no exchange between processes.
         const hid_t dxpl = h5_check(H5Pcreate(H5P_DATASET_XFER), "H5Pcreate");
-        h5_check(H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_INDEPENDENT), "set dxpl");
+        if (!serial)
+          h5_check(H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_INDEPENDENT), "set dxpl");
         auto dataset = [&](const std::string &name,
                            const hid_t        type,
                            const hsize_t      n_rows_total,

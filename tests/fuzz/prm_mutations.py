@@ -146,6 +146,11 @@ MPI_ENV = {"OMPI_MCA_btl": "self", "OMPI_MCA_pml": "ob1", "OMPI_MCA_osc": "^ucx"
            "OMPI_MCA_mtl": "^ofi", "OMPI_MCA_ess_singleton_isolated": "1"}
 
 
+def read_text(path):
+    with open(path, errors="replace") as f:
+        return f.read()
+
+
 def run_cases(runner, program, cases, jobs, timeout, keep):
     """Runs every case through fork_runner; returns the results in order
     and the number of Open MPI start-ups retried."""
@@ -173,8 +178,7 @@ def run_cases(runner, program, cases, jobs, timeout, keep):
                 d = dirs[k]
                 with open(os.path.join(d, "result")) as f:
                     status = f.read().split()
-                out, err = (open(os.path.join(d, n), errors="replace").read()
-                            for n in ("stdout", "stderr"))
+                out, err = (read_text(os.path.join(d, n)) for n in ("stdout", "stderr"))
                 timed_out = status[0] == "timeout"
                 code = (int(status[1]) if status[0] == "exit" else
                         -int(status[1]) if status[0] == "signal" else None)

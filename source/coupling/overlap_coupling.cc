@@ -180,7 +180,11 @@ namespace perideal
       n_cell_dofs = element.n_dofs_per_cell();
       shape_value.resize(slaved.size() * n_cell_dofs);
       local_dof.resize(slaved.size() * n_cell_dofs);
-      global_dof.resize(slaved.size() * n_cell_dofs);
+      transfer_offset.assign(1, 0);
+      transfer_dof.clear();
+      transfer_factor.clear();
+      transfer_component.clear();
+      const auto &constraints = fe->get_constraints();
       component.resize(n_cell_dofs);
       for (unsigned int k = 0; k < n_cell_dofs; ++k)
         component[k] = element.system_to_component_index(k).first;
@@ -210,13 +214,24 @@ namespace perideal
             {
               const unsigned int e = s * n_cell_dofs + k;
               shape_value[e]       = element.shape_value(k, unit);
-              global_dof[e]        = dofs[k];
               local_dof[e]         = partitioner->global_to_local(dofs[k]);
               cell_mass[k]         = shape_value[e] * m;
+              // What distribute_local_to_global() does with this entry.
+              auto add = [&](const dealii::types::global_dof_index g,
+                             const double                          factor) {
+                transfer_dof.push_back(partitioner->global_to_local(g));
+                transfer_factor.push_back(factor);
+                transfer_component.push_back(component[k]);
+              };
+              if (constraints.is_constrained(dofs[k]))
+                for (const auto &[g, w] :
+                     *constraints.get_constraint_entries(dofs[k]))
+                  add(g, w * shape_value[e]);
+              else
+                add(dofs[k], shape_value[e]);
             }
-          fe->get_constraints().distribute_local_to_global(cell_mass,
-                                                           dofs,
-                                                           extra_mass);
+          transfer_offset.push_back(transfer_dof.size());
+          constraints.distribute_local_to_global(cell_mass, dofs, extra_mass);
         }
       extra_mass.compress(dealii::VectorOperation::add);
       fe->add_lumped_mass(extra_mass);
@@ -263,20 +278,16 @@ namespace perideal
     OverlapCoupling::transfer_forces()
     {
       dealii::TimerOutput::Scope scope(timer, "coupling: force transfer");
-      FEM::VectorType           &force       = fe->get_force();
-      const std::vector<double> &f           = pd->nodal_force();
-      const auto                &constraints = fe->get_constraints();
-      dealii::Vector<double>     cell_f(n_cell_dofs);
-      std::vector<dealii::types::global_dof_index> dofs(n_cell_dofs);
+      FEM::VectorType           &force = fe->get_force();
+      const std::vector<double> &f     = pd->nodal_force();
+      // f_a += sum_i N_a(X_i) f_i, condensed (see connect()).
       for (unsigned int s = 0; s < slaved.size(); ++s)
         {
-          const unsigned int e0 = s * n_cell_dofs;
-          for (unsigned int k = 0; k < n_cell_dofs; ++k)
-            {
-              cell_f[k] = shape_value[e0 + k] * f[3 * slaved[s] + component[k]];
-              dofs[k]   = global_dof[e0 + k];
-            }
-          constraints.distribute_local_to_global(cell_f, dofs, force);
+          const double *fs = &f[3 * slaved[s]];
+          for (unsigned int e = transfer_offset[s]; e < transfer_offset[s + 1];
+               ++e)
+            force.local_element(transfer_dof[e]) +=
+              transfer_factor[e] * fs[transfer_component[e]];
         }
       force.compress(dealii::VectorOperation::add);
     }

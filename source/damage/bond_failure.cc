@@ -344,7 +344,9 @@ namespace perideal
           [&](const unsigned int begin, const unsigned int end) {
             for (unsigned int i = begin; i < end; ++i)
               {
-                if (bonds.detached[i] || passes_over_node(i))
+                if (bonds.detached[i] ||
+                    (bonds.passed_over && bonds.passed_over[i]) ||
+                    passes_over_node(i))
                   continue;
                 const auto test = test_for(i);
                 for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];

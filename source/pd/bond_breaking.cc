@@ -41,7 +41,8 @@ namespace perideal
     unsigned long
     BondBreaking::apply(Damage::BondFailure &failure,
                         CorrespondenceModel &model,
-                        const GhostExchange *ghosts)
+                        const GhostExchange *ghosts,
+                        const bool           test_protected)
     {
       if (!failure.active())
         return n_broken;
@@ -60,10 +61,14 @@ namespace perideal
       if (ghosts)
         ghosts->update(strain);
 
-      failure.find_broken_bonds(bond_view(model), strain, lost_bond);
+      Damage::BondView view          = bond_view(model);
+      const bool pass_over_protected = !test_protected && !is_protected.empty();
+      if (pass_over_protected)
+        view.passed_over = is_protected.data();
+      failure.find_broken_bonds(view, strain, lost_bond);
       const MPI_Comm comm = ghosts ? ghosts->get_communicator() : MPI_COMM_SELF;
       if (!is_protected.empty())
-        keep_protected_bonds(model, comm);
+        keep_protected_bonds(model, comm, !pass_over_protected);
       std::vector<unsigned int> changed;
       for (unsigned int i = 0; i < n_owned; ++i)
         if (lost_bond[i])
@@ -124,7 +129,8 @@ namespace perideal
 
     void
     BondBreaking::keep_protected_bonds(CorrespondenceModel &model,
-                                       const MPI_Comm       comm)
+                                       const MPI_Comm       comm,
+                                       const bool tested_from_both_ends)
     {
       BondFamilies      &bonds   = model.get_bonds();
       const auto        &X       = model.get_nodes().reference_position;
@@ -154,10 +160,12 @@ namespace perideal
                 }
             lost_bond[i] = other_break;
           }
-      // Directed counts: each bond is tested from both ends.
+      // Directed counts: each bond is tested from both ends, or only from
+      // its unprotected one.
       const unsigned long n_directed =
         dealii::Utilities::MPI::sum(n_local, comm);
-      n_critical_protected = (n_directed + 1) / 2;
+      n_critical_protected =
+        tested_from_both_ends ? (n_directed + 1) / 2 : n_directed;
       if (n_directed == 0)
         return;
       // The position reported is that of the lowest rank with one.

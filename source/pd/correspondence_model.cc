@@ -192,8 +192,10 @@ namespace perideal
 
 
     void
-    CorrespondenceModel::compute_deformation_gradients()
+    CorrespondenceModel::compute_deformation_gradients(const bool include_inert)
     {
+      const std::uint8_t *skip =
+        include_inert || inert.empty() ? nullptr : inert.data();
       const auto *X   = nodes.reference_position.data();
       const auto *y   = current_position.data();
       const auto *v   = velocity.data();
@@ -203,7 +205,7 @@ namespace perideal
       auto chunk      = [&](const unsigned int begin, const unsigned int end) {
         for (unsigned int i = begin; i < end; ++i)
           {
-            if (detached[i])
+            if (detached[i] || (skip && skip[i]))
               continue;
             // N = sum w V Y (x) xi,  N' = sum w V (v_j - v_i) (x) xi; row
             // a as (N_a0, N_a1) in a pair and N_a2 alone.
@@ -283,7 +285,7 @@ namespace perideal
       auto chunk = [&](const unsigned int begin, const unsigned int end) {
         for (unsigned int i = begin; i < end; ++i)
           {
-            if (detached[i])
+            if (detached[i] || (!inert.empty() && inert[i]))
               continue;
             const Tensor<2, 3> &F  = deformation_gradient[i];
             const Tensor<2, 3> &Fd = deformation_gradient_rate[i];

@@ -96,6 +96,18 @@ namespace perideal
               model->weight[l] = subdomain->weight[c];
             }
           breaking.protect(slaved);
+          // The ghost layer's nodes beyond the reach of every free node.
+          const BondFamilies &bonds = model->get_bonds();
+          model->inert.assign(node_set.n_local(), 0);
+          for (unsigned int i = 0; i < node_set.n_owned; ++i)
+            if (slaved[i] && model->weight[i] == 0)
+              {
+                bool reached = false;
+                for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
+                     ++b)
+                  reached = reached || !slaved[bonds.neighbor[b]];
+                model->inert[i] = !reached;
+              }
         }
 
       // A slaved node's mass belongs to the finite elements it follows.
@@ -474,7 +486,8 @@ namespace perideal
     PeridynamicRegion::compute_kinematics()
     {
       dealii::TimerOutput::Scope scope(timer, "pd: deformation gradients");
-      model->compute_deformation_gradients();
+      // The inert nodes' F serves only the figures of a complete step.
+      model->compute_deformation_gradients(complete_check_requested);
     }
 
 
@@ -495,7 +508,7 @@ namespace perideal
       if (!failure.active())
         return;
       dealii::TimerOutput::Scope scope(timer, "pd: bond failure");
-      breaking.apply(failure, *model, ghosts.get());
+      breaking.apply(failure, *model, ghosts.get(), complete_check_requested);
       if (coupled && breaking.n_critical_protected_bonds() > 0 &&
           !overlap_warning_given)
         {
@@ -507,7 +520,8 @@ namespace perideal
                       << failure.criteria_description() << ") at the node at ("
                       << breaking.critical_protected_bond_position()
                       << "); such bonds do not break: the PD zone is too "
-                         "small for this scene."
+                         "small for this scene. (Bonds with both ends slaved "
+                         "are tested at output steps and every 10 steps.)"
                       << std::endl;
         }
     }
@@ -529,7 +543,8 @@ namespace perideal
     void
     PeridynamicRegion::compute_forces(const double t)
     {
-      time_of_forces = t;
+      time_of_forces           = t;
+      complete_check_requested = false;
       dealii::TimerOutput::Scope scope(timer, "pd: force state");
       ghosts->update(model->get_force_operators());
       if (energy_requested)

@@ -161,6 +161,15 @@ namespace perideal
 
 
 
+    void
+    Integrator::request_complete_failure_check()
+    {
+      for (Region *region : regions)
+        region->request_complete_failure_check();
+    }
+
+
+
     double
     Integrator::external_work(const Region &region) const
     {

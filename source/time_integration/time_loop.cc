@@ -18,6 +18,11 @@ namespace perideal
   {
     namespace
     {
+      /** Steps between complete failure checks (every bond, also those
+       * that cannot break) besides the output steps: the overlap warning
+       * comes at most this many steps late. */
+      constexpr unsigned int complete_failure_check_interval = 10;
+
       std::string
       format_seconds(const double s)
       {
@@ -326,9 +331,14 @@ namespace perideal
           // An output step ahead: the regions evaluate their strain
           // energy with the forces of this step, not in a pass of its own.
           const double time_after = schedule.time(k, state.t_base, end_time);
-          if (energy_check.active() || last ||
-              time_after >= state.next_output - 1e-9 * step_dt)
+          const bool   output_ahead =
+            last || time_after >= state.next_output - 1e-9 * step_dt;
+          if (energy_check.active() || output_ahead)
             integrator.request_strain_energy();
+          // Bonds that cannot break (a coupling's overlap) are tested for
+          // the output's figures and, for the warning, every few steps.
+          if (output_ahead || step % complete_failure_check_interval == 0)
+            integrator.request_complete_failure_check();
           StabilityReport report = integrator.advance(state.time, step_dt);
           state.time             = time_after;
           const double time      = state.time;

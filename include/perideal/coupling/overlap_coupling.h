@@ -110,13 +110,21 @@ namespace perideal
       /** The owned slaved nodes (local PD indices). */
       std::vector<unsigned int> slaved;
       /** Per slaved node s and cell dof k (n_dofs_per_cell of them): the
-       * shape value N_k(X_s), the dof (local index of the FE vectors and
-       * global index) and its vector component. */
-      unsigned int                                 n_cell_dofs = 0;
-      std::vector<double>                          shape_value;
-      std::vector<unsigned int>                    local_dof;
-      std::vector<dealii::types::global_dof_index> global_dof;
-      std::vector<unsigned char>                   component;
+       * shape value N_k(X_s) and the dof (local index of the FE vectors);
+       * component[k] is the dof's vector component. */
+      unsigned int               n_cell_dofs = 0;
+      std::vector<double>        shape_value;
+      std::vector<unsigned int>  local_dof;
+      std::vector<unsigned char> component;
+      /** N^T condensed by the hanging-node constraints, per slaved node s
+       * the entries transfer_offset[s] to transfer_offset[s + 1]: FE
+       * vector entry (local index), factor and the PD force component it
+       * takes, so that the transfer is one pass without constraint
+       * look-ups. */
+      std::vector<unsigned int>  transfer_offset;
+      std::vector<unsigned int>  transfer_dof;
+      std::vector<double>        transfer_factor;
+      std::vector<unsigned char> transfer_component;
     };
   } // namespace Coupling
 } // namespace perideal

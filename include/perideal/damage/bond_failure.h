@@ -32,6 +32,8 @@ namespace perideal
       const dealii::Point<3> *current_position   = nullptr;
       /** Nodes whose bonds are all gone: nothing to test. */
       const std::uint8_t *detached = nullptr;
+      /** If set, nodes whose bonds are not to be tested in this call. */
+      const std::uint8_t *passed_over = nullptr;
     };
 
     /** Equivalent (distortional) strain sqrt(2/3 E':E'), E' = dev E

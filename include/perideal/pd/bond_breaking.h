@@ -36,12 +36,16 @@ namespace perideal
       /**
        * Break the bonds of @p model that @p failure finds. With @p ghosts
        * the call is collective. Returns the number of broken bonds
-       * (undirected) of the whole body so far.
+       * (undirected) of the whole body so far. Without @p test_protected
+       * the protected nodes' own families are passed over (none of their
+       * bonds can break): the bonds from unprotected nodes to them are
+       * still tested, and n_critical_protected_bonds() counts only those.
        */
       unsigned long
       apply(Damage::BondFailure &failure,
             CorrespondenceModel &model,
-            const GhostExchange *ghosts = nullptr);
+            const GhostExchange *ghosts         = nullptr,
+            const bool           test_protected = true);
 
       /** Count the broken bonds of @p model again (after a restart
        * replaced the bonds' states; collective). */
@@ -67,7 +71,8 @@ namespace perideal
       }
 
       /** Protected bonds (undirected) at their criterion in the latest
-       * apply(), over all processes. */
+       * apply(), over all processes (in one that did not test the
+       * protected nodes' families: those with an unprotected end). */
       unsigned long
       n_critical_protected_bonds() const
       {
@@ -87,7 +92,9 @@ namespace perideal
       /** Restore the protected bonds that find_broken_bonds() marked,
        * count them and clear lost_bond where nothing else broke. */
       void
-      keep_protected_bonds(CorrespondenceModel &model, const MPI_Comm comm);
+      keep_protected_bonds(CorrespondenceModel &model,
+                           const MPI_Comm       comm,
+                           const bool           tested_from_both_ends);
 
       std::vector<std::uint8_t>                  is_protected;
       unsigned long                              n_critical_protected = 0;

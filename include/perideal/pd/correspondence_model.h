@@ -71,9 +71,9 @@ namespace perideal
       }
 
       /** Eq. 14: F and F' of every owned node from positions and
-       * velocities. */
+       * velocities; without @p include_inert, not at the inert nodes. */
       void
-      compute_deformation_gradients();
+      compute_deformation_gradients(const bool include_inert = true);
 
       /**
        * Eq. 15-27 and the constitutive model: for every owned node, the
@@ -223,6 +223,14 @@ namespace perideal
        * node i is scaled by alpha_i (energy-based coupling).
        */
       std::vector<double> weight;
+      /**
+       * Per local node (empty: none): the node's force state has weight
+       * alpha = 0 and its family holds only nodes without unknowns of
+       * their own (a coupling's ghost layer), so nothing it computes
+       * enters the motion. update_stresses() passes it over (its stress
+       * stays that of the start) and compute_deformation_gradients() may.
+       */
+      std::vector<std::uint8_t> inert;
 
 
     private:

@@ -97,6 +97,11 @@ namespace perideal
       {
         energy_requested = true;
       }
+      void
+      request_complete_failure_check() override
+      {
+        complete_check_requested = true;
+      }
       /** Broken bonds, damaged nodes and fragments (the fragments are
        * kept for the fields). */
       TimeIntegration::DamageStatistics
@@ -236,6 +241,10 @@ namespace perideal
       const bool                coupled;
       std::vector<std::uint8_t> slaved;
       bool                      overlap_warning_given = false;
+      /** The step under way tests the bonds between two slaved nodes too
+       * (they never break: only the overlap figures need them) and
+       * computes F at the inert nodes (see CorrespondenceModel::inert). */
+      bool complete_check_requested = true;
       /** Time of the latest forces and of the configuration after it. */
       double time_of_forces = 0, time_of_configuration = 0;
     };

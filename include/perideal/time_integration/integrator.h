@@ -76,6 +76,11 @@ namespace perideal
       void
       request_strain_energy();
 
+      /** The step that advance() makes next tests every bond of every
+       * region (see Region::request_complete_failure_check()). */
+      void
+      request_complete_failure_check();
+
       /** Work of body force, applied forces and reactions on @p region so
        * far (collective). */
       double

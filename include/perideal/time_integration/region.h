@@ -176,6 +176,13 @@ namespace perideal
       request_strain_energy()
       {}
 
+      /** The next break_bonds() tests every bond, also those that never
+       * break (a coupling's overlap), for the figures of an output step;
+       * otherwise a region may pass over bonds that cannot break. */
+      virtual void
+      request_complete_failure_check()
+      {}
+
       /** Damage figures (collective). */
       virtual DamageStatistics
       damage_statistics()

@@ -2,6 +2,7 @@
 #include <perideal/coupling/overlap_coupling.h>
 #include <perideal/geometry/probe_points.h>
 #include <perideal/materials/material_parameters.h>
+#include <perideal/pd/lattice_nodes.h>
 #include <perideal/pd/pd_parameters.h>
 
 #include <deal.II/base/mpi.h>
@@ -73,9 +74,10 @@ namespace perideal
     const PD::Subdomain &
     OverlapCoupling::pd_subdomain(const FEM::FiniteElementRegion &fe_region)
     {
-      dealii::Triangulation<3> lattice;
-      scene.create_triangulation(lattice);
-      const unsigned int n_cells = lattice.n_active_cells();
+      // The cells of the whole body's mesh, which the nodes are made of.
+      const std::vector<dealii::Point<3>> centre =
+        PD::scene_cells(scene).centre;
+      const unsigned int n_cells = centre.size();
       const double       width   = weight->get_width();
       pd_part.contains.assign(n_cells, 0);
       pd_part.weight.assign(n_cells, 0.);
@@ -94,11 +96,10 @@ namespace perideal
         }
       const dealii::Point<3> lo = body.get_boundary_points().first;
       std::vector<int> grid(static_cast<std::size_t>(n[0]) * n[1] * n[2], -1);
-      for (const auto &cell : lattice.active_cell_iterators())
+      for (unsigned int c = 0; c < n_cells; ++c)
         {
-          const unsigned int     c = cell->active_cell_index();
-          const dealii::Point<3> x = cell->center();
-          const double           d = weight->distance_to_zone(x);
+          const dealii::Point<3> &x = centre[c];
+          const double            d = weight->distance_to_zone(x);
           if (d >= width + horizon)
             continue;
           pd_part.contains[c] = 1;

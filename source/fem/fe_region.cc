@@ -582,11 +582,28 @@ namespace perideal
       // becomes unstable. The Rayleigh quotient approaches omega_max^2 from
       // below, so the estimate errs on the large side by a fraction of a
       // percent after these iterations.
-      const ElasticLaw              linear(FEParameters::Law::linear_elastic,
+      const ElasticLaw linear(FEParameters::Law::linear_elastic,
                               material.lame_lambda(),
                               material.shear_modulus());
-      const MatrixFreeInternalForce stiffness(
-        mapping, dof_handler, constraints, linear, DampingParameters(), weight);
+      // With the kernel the run uses (the cell loop is the faster for Q1).
+      std::unique_ptr<MatrixFreeInternalForce> matrix_free_stiffness;
+      std::unique_ptr<InternalForce>           cell_loop_stiffness;
+      if (matrix_free_force)
+        matrix_free_stiffness =
+          std::make_unique<MatrixFreeInternalForce>(mapping,
+                                                    dof_handler,
+                                                    constraints,
+                                                    linear,
+                                                    DampingParameters(),
+                                                    weight);
+      else
+        cell_loop_stiffness =
+          std::make_unique<InternalForce>(mapping,
+                                          dof_handler,
+                                          constraints,
+                                          linear,
+                                          DampingParameters(),
+                                          weight);
       VectorType         x(displacement), Kx(displacement);
       const unsigned int n_owned = x.locally_owned_size();
       for (unsigned int l = 0; l < n_owned; ++l)
@@ -599,7 +616,11 @@ namespace perideal
         {
           constraints.distribute(x);
           x.update_ghost_values();
-          stiffness.compute(x, x, Kx); // Kx = -K x
+          // Kx = -K x
+          if (matrix_free_stiffness)
+            matrix_free_stiffness->compute(x, x, Kx);
+          else
+            cell_loop_stiffness->compute(x, x, Kx);
           double xKx = 0, xMx = 0;
           for (unsigned int l = 0; l < n_owned; ++l)
             if (!prescribed_component[l])

@@ -367,6 +367,8 @@ namespace perideal
             const Pair   x01 = load_pair(&X[i][0]), y01 = load_pair(&y[i][0]);
             const double x2 = X[i][2], y2 = y[i][2];
             const double ai = blended ? alpha[i] : 1.;
+            // A bond between two nodes of weight 0 adds exactly zero.
+            const bool weightless = blended && ai == 0;
             // alpha_i B_i^T by columns of B_i (rows of the stored B^T).
             const double *Bi  = &B[i][0][0];
             const Pair    bi0 = splat(ai) * load_pair(Bi),
@@ -387,6 +389,8 @@ namespace perideal
                 const unsigned int j  = nb[b];
                 const double       w  = wgt[b];
                 const double       aj = blended ? alpha[j] : 1.;
+                if (weightless && aj == 0)
+                  continue;
                 // B^T: row c holds column c of B_j.
                 const double *Bj  = &B[j][0][0];
                 const Pair    d01 = load_pair(&X[j][0]) - x01;

@@ -111,6 +111,42 @@ namespace perideal
 
 
 
+    CellGeometry
+    scene_cells(const Geometry::Scene &scene)
+    {
+      if (!is_lattice_scene(scene))
+        {
+          dealii::Triangulation<3> tria;
+          scene.create_triangulation(tria);
+          return cell_geometry(tria);
+        }
+      CellGeometry cells;
+      Lattice      lattice(scene);
+      const auto  &notches = scene.get_notches();
+      for (std::size_t c = 0; c < lattice.n_cells(); ++c)
+        {
+          const auto             k = lattice.index(c);
+          const dealii::Point<3> x = lattice.centre(k);
+          if (std::none_of(notches.begin(),
+                           notches.end(),
+                           [&](const dealii::BoundingBox<3> &box) {
+                             return box.point_inside(x);
+                           }))
+            {
+              cells.centre.push_back(x);
+              cells.measure.push_back(lattice.measure(k));
+            }
+        }
+      require(!cells.centre.empty(),
+              "Geometry/Notches",
+              "the notches remove every cell of the body");
+      cells.zone.assign(cells.centre.size(),
+                        static_cast<std::uint8_t>(scene.get_zone()));
+      return cells;
+    }
+
+
+
     NodeSet
     create_lattice_nodes(
       const Geometry::Scene               &scene,

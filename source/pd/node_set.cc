@@ -34,31 +34,54 @@ namespace perideal
                  const bool                       reverse_order,
                  const std::vector<std::uint8_t> &keep)
     {
+      return create_nodes(cell_geometry(tria), reverse_order, keep);
+    }
+
+
+
+    CellGeometry
+    cell_geometry(const dealii::Triangulation<3> &tria)
+    {
+      CellGeometry cells;
+      cells.centre.resize(tria.n_active_cells());
+      cells.measure.resize(tria.n_active_cells());
+      cells.zone.resize(tria.n_active_cells());
+      for (const auto &cell : tria.active_cell_iterators())
+        {
+          const unsigned int c = cell->active_cell_index();
+          cells.centre[c]      = cell->center();
+          cells.measure[c]     = cell->measure();
+          cells.zone[c]        = static_cast<std::uint8_t>(cell->material_id());
+        }
+      return cells;
+    }
+
+
+
+    NodeSet
+    create_nodes(const CellGeometry              &cells,
+                 const bool                       reverse_order,
+                 const std::vector<std::uint8_t> &keep)
+    {
       // Cell index of each node (all cells, or the kept ones).
+      const unsigned int        n_cells = cells.centre.size();
       std::vector<unsigned int> cell_of;
-      for (unsigned int c = 0; c < tria.n_active_cells(); ++c)
+      for (unsigned int c = 0; c < n_cells; ++c)
         if (keep.empty() || keep[c])
           cell_of.push_back(c);
       const unsigned int            n = cell_of.size();
       std::vector<dealii::Point<3>> centre(n);
       std::vector<double>           measure(n);
       std::vector<std::uint8_t>     zone(n);
-      std::vector<unsigned int>     node_of(tria.n_active_cells(),
-                                        dealii::numbers::invalid_unsigned_int);
-      for (unsigned int k = 0; k < n; ++k)
-        node_of[cell_of[k]] = k;
-      dealii::Point<3> lo(std::numeric_limits<double>::max(),
+      dealii::Point<3>              lo(std::numeric_limits<double>::max(),
                           std::numeric_limits<double>::max(),
                           std::numeric_limits<double>::max());
-      double           min_volume = std::numeric_limits<double>::max();
-      for (const auto &cell : tria.active_cell_iterators())
+      double min_volume = std::numeric_limits<double>::max();
+      for (unsigned int c = 0; c < n; ++c)
         {
-          const unsigned int c = node_of[cell->active_cell_index()];
-          if (c == dealii::numbers::invalid_unsigned_int)
-            continue;
-          centre[c]  = cell->center();
-          measure[c] = cell->measure();
-          zone[c]    = static_cast<std::uint8_t>(cell->material_id());
+          centre[c]  = cells.centre[cell_of[c]];
+          measure[c] = cells.measure[cell_of[c]];
+          zone[c]    = cells.zone[cell_of[c]];
           min_volume = std::min(min_volume, measure[c]);
           for (unsigned int d = 0; d < 3; ++d)
             lo[d] = std::min(lo[d], centre[c][d]);

@@ -389,12 +389,11 @@ namespace perideal
       const unsigned int rank,
       const unsigned int n_ranks) const
     {
-      // Every process builds the same node list from the mesh of the whole
-      // body and keeps its block of it.
-      dealii::Triangulation<3> tria;
-      scene.create_triangulation(tria);
-      NodeSet all = coupled ? create_nodes(tria, false, subdomain->contains) :
-                              create_nodes(tria);
+      // Every process builds the same node list from the cells of the
+      // whole body and keeps its block of it.
+      const CellGeometry cells = scene_cells(scene);
+      NodeSet all = coupled ? create_nodes(cells, false, subdomain->contains) :
+                              create_nodes(cells);
       std::vector<int> imposed_owner;
       if (coupled)
         {

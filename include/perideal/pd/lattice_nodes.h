@@ -32,6 +32,16 @@ namespace perideal
      * found through the lattice offsets within the horizon, which
      * @p horizon_of_spacing gives for the lattice spacing.
      */
+    /**
+     * Centre, volume and zone of every active cell of @p scene's mesh, as
+     * Scene::create_triangulation() numbers them: for a lattice scene
+     * computed from the lattice without building the mesh (same bits;
+     * the notches' cells left out, the others in lexicographic order), for
+     * any other from the mesh.
+     */
+    CellGeometry
+    scene_cells(const Geometry::Scene &scene);
+
     NodeSet
     create_lattice_nodes(
       const Geometry::Scene               &scene,

@@ -75,6 +75,25 @@ namespace perideal
                  const bool                       reverse_order = false,
                  const std::vector<std::uint8_t> &keep          = {});
 
+    /** Centre, volume and zone of every active cell of a mesh, by active
+     * cell index. */
+    struct CellGeometry
+    {
+      std::vector<dealii::Point<3>> centre;
+      std::vector<double>           measure;
+      std::vector<std::uint8_t>     zone;
+    };
+
+    /** The geometry of the active cells of @p tria. */
+    CellGeometry
+    cell_geometry(const dealii::Triangulation<3> &tria);
+
+    /** create_nodes() from the cells' geometry instead of the mesh. */
+    NodeSet
+    create_nodes(const CellGeometry              &cells,
+                 const bool                       reverse_order = false,
+                 const std::vector<std::uint8_t> &keep          = {});
+
     /**
      * Keep the nodes of @p all (as made by create_nodes()) that process
      * @p rank out of @p n_ranks owns, and as ghosts the other nodes within

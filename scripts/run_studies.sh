@@ -2,7 +2,7 @@
 # Regenerates doc/studies/: the critical time steps by bisection
 # (scripts/critical_time_step.py), every study of prm/studies/ and their
 # tables and plots (scripts/study.py). Not a test: it takes a while (about
-# 1.5 hours on 2 cores; doc/studies/README.md gives the figures).
+# 2 hours on 2 cores; doc/studies/README.md gives the figures).
 # Usage: scripts/run_studies.sh [critical|studies|docs|all] [OUTDIR] [NAME...]
 #   NAME...: only these studies of prm/studies/ (with "studies")
 set -eu

@@ -243,8 +243,10 @@ namespace perideal
       bool                      overlap_warning_given = false;
       /** The step under way tests the bonds between two slaved nodes too
        * (they never break: only the overlap figures need them) and
-       * computes F at the inert nodes (see CorrespondenceModel::inert). */
-      bool complete_check_requested = true;
+       * computes F at the inert nodes (see CorrespondenceModel::inert).
+       * Only the time loop asks, at fixed steps, so that a resumed run
+       * tests what the uninterrupted one tests. */
+      bool complete_check_requested = false;
       /** Time of the latest forces and of the configuration after it. */
       double time_of_forces = 0, time_of_configuration = 0;
     };

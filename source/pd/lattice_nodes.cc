@@ -107,6 +107,19 @@ namespace perideal
       private:
         std::vector<dealii::Point<3>> vertices;
       };
+
+      /** Whether Scene::create_coarse_mesh() removes the cell with centre
+       * @p x (its centre lies in a notch). */
+      bool
+      in_notch(const std::vector<dealii::BoundingBox<3>> &notches,
+               const dealii::Point<3>                    &x)
+      {
+        return std::any_of(notches.begin(),
+                           notches.end(),
+                           [&](const dealii::BoundingBox<3> &box) {
+                             return box.point_inside(x);
+                           });
+      }
     } // namespace
 
 
@@ -127,11 +140,7 @@ namespace perideal
         {
           const auto             k = lattice.index(c);
           const dealii::Point<3> x = lattice.centre(k);
-          if (std::none_of(notches.begin(),
-                           notches.end(),
-                           [&](const dealii::BoundingBox<3> &box) {
-                             return box.point_inside(x);
-                           }))
+          if (!in_notch(notches, x))
             {
               cells.centre.push_back(x);
               cells.measure.push_back(lattice.measure(k));
@@ -171,11 +180,7 @@ namespace perideal
         {
           const auto             k = lattice.index(c);
           const dealii::Point<3> x = lattice.centre(k);
-          if (std::any_of(notches.begin(),
-                          notches.end(),
-                          [&](const dealii::BoundingBox<3> &box) {
-                            return box.point_inside(x);
-                          }))
+          if (in_notch(notches, x))
             {
               removed.push_back(c);
               continue;

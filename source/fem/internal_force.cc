@@ -9,6 +9,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <cmath>
+#include <cstring>
 
 namespace perideal
 {
@@ -115,6 +116,8 @@ namespace perideal
         owned, relevant, dof_handler.get_communicator());
 
       std::vector<dealii::types::global_dof_index> dofs(n_dofs);
+      std::vector<double> cell_table(static_cast<std::size_t>(n_q) * n_base *
+                                     3);
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -139,18 +142,65 @@ namespace perideal
                       fe_values.shape_grad(fe.component_to_system_index(0, a),
                                            q);
                     for (unsigned int d = 0; d < 3; ++d)
-                      gradient.push_back(g[d]);
+                      cell_table[(q * n_base + a) * 3 + d] = g[d];
                   }
                 const double w =
                   weight ? weight(fe_values.quadrature_point(q)) : 1.;
                 weighted_jxw.push_back(fe_values.JxW(q) * w);
                 point_weight.push_back(w);
               }
+            gradient_set.push_back(find_or_add_gradient_set(cell_table));
             length.push_back(cell->minimum_vertex_distance() / fe.degree);
             centre.push_back(cell->center());
             ++n_cells;
           }
       cell_force.resize(static_cast<std::size_t>(n_cells) * n_dofs);
+      set_lookup.clear();
+
+      // The fixed-size kernel needs dof i to move component i % 3 with
+      // base function i / 3 (FESystem's order for FE_Q(p)^3).
+      standard_layout = true;
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        standard_layout =
+          standard_layout && component[i] == i % 3 && base[i] == i / 3;
+    }
+
+
+
+    unsigned int
+    InternalForce::find_or_add_gradient_set(const std::vector<double> &table)
+    {
+      // Cells that are translates of each other (every cell of a box mesh
+      // on one refinement level) have the same gradients to the bit: they
+      // share one table, which keeps the kernel's data in cache.
+      const std::size_t size = table.size();
+      std::size_t       hash = size;
+      for (const double x : table)
+        {
+          std::uint64_t bits;
+          std::memcpy(&bits, &x, sizeof(bits));
+          hash = (hash ^ bits) * 1099511628211ull;
+        }
+      // Equal bits, not equal values: a table shared is the cell's own.
+      const auto range = set_lookup.equal_range(hash);
+      for (auto it = range.first; it != range.second; ++it)
+        if (std::memcmp(table.data(),
+                        &gradient[static_cast<std::size_t>(it->second) * size],
+                        size * sizeof(double)) == 0)
+          return it->second;
+      const unsigned int set = gradient.size() / size;
+      gradient.insert(gradient.end(), table.begin(), table.end());
+      set_lookup.emplace(hash, set);
+      return set;
+    }
+
+
+
+    const double *
+    InternalForce::cell_gradients(const unsigned int c) const
+    {
+      return &gradient[static_cast<std::size_t>(gradient_set[c]) * n_q *
+                       n_base * 3];
     }
 
 
@@ -165,7 +215,149 @@ namespace perideal
       const bool with_energy = local_energy != nullptr;
       if (with_energy)
         cell_energy.resize(n_cells);
+      if (!damped && standard_layout && n_base == 8 && n_q == 8)
+        compute_undamped_cell_forces<8, 8>(u, with_energy);
+      else if (!damped && standard_layout && n_base == 27 && n_q == 27)
+        compute_undamped_cell_forces<27, 27>(u, with_energy);
+      else
+        compute_cell_forces(u, v, with_energy);
+      if (with_energy)
+        {
+          *local_energy = 0;
+          for (unsigned int c = 0; c < n_cells; ++c)
+            *local_energy += cell_energy[c];
+        }
+
+      // Scatter: cells without hanging nodes add directly, the others are
+      // condensed by the constraints.
+      f = 0;
+      dealii::Vector<double>                       cf(n_dofs);
+      std::vector<dealii::types::global_dof_index> dofs(n_dofs);
+      for (unsigned int c = 0; c < n_cells; ++c)
+        {
+          const double *in = &cell_force[static_cast<std::size_t>(c) * n_dofs];
+          if (!constrained[c])
+            for (unsigned int i = 0; i < n_dofs; ++i)
+              f.local_element(local_dof[c * n_dofs + i]) += in[i];
+          else
+            {
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  cf[i]   = in[i];
+                  dofs[i] = global_dof[c * n_dofs + i];
+                }
+              constraints.distribute_local_to_global(cf, dofs, f);
+            }
+        }
+      f.compress(dealii::VectorOperation::add);
+    }
+
+
+
+    template <unsigned int n_base_fixed, unsigned int n_q_fixed>
+    void
+    InternalForce::compute_undamped_cell_forces(const VectorType &u,
+                                                const bool with_energy) const
+    {
+      // compute_cell_forces() without damping, with the loop bounds known
+      // to the compiler and the linear law inline: the same operations in
+      // the same order, hence the same bits.
+      constexpr unsigned int nb = n_base_fixed, nq = n_q_fixed, nd = 3 * nb;
+      const bool   linear = law.get_law() == FEParameters::Law::linear_elastic;
+      const double lambda = law.get_lambda(), mu = law.get_mu();
       auto cells = [&](const unsigned int begin, const unsigned int end) {
+        double cu[nd];
+        for (unsigned int c = begin; c < end; ++c)
+          {
+            const unsigned int *dof = &local_dof[c * nd];
+            for (unsigned int i = 0; i < nd; ++i)
+              cu[i] = u.local_element(dof[i]);
+            double *cf = &cell_force[static_cast<std::size_t>(c) * nd];
+            for (unsigned int i = 0; i < nd; ++i)
+              cf[i] = 0;
+            const double *gc     = cell_gradients(c);
+            double        energy = 0;
+            for (unsigned int q = 0; q < nq; ++q)
+              {
+                const double *g = gc + q * nb * 3;
+                // H in nine scalars, which stay in registers.
+                double h00 = 0, h01 = 0, h02 = 0, h10 = 0, h11 = 0, h12 = 0,
+                       h20 = 0, h21 = 0, h22 = 0;
+                for (unsigned int a = 0; a < nb; ++a)
+                  {
+                    const double g0 = g[3 * a], g1 = g[3 * a + 1],
+                                 g2 = g[3 * a + 2];
+                    const double u0 = cu[3 * a], u1 = cu[3 * a + 1],
+                                 u2 = cu[3 * a + 2];
+                    h00 += u0 * g0;
+                    h01 += u0 * g1;
+                    h02 += u0 * g2;
+                    h10 += u1 * g0;
+                    h11 += u1 * g1;
+                    h12 += u1 * g2;
+                    h20 += u2 * g0;
+                    h21 += u2 * g1;
+                    h22 += u2 * g2;
+                  }
+                Tensor<2, 3> H;
+                H[0][0] = h00;
+                H[0][1] = h01;
+                H[0][2] = h02;
+                H[1][0] = h10;
+                H[1][1] = h11;
+                H[1][2] = h12;
+                H[2][0] = h20;
+                H[2][1] = h21;
+                H[2][2] = h22;
+                Tensor<2, 3> P;
+                double       W = 0;
+                if (linear)
+                  {
+                    const SymmetricTensor<2, 3> E = dealii::symmetrize(H);
+                    P = Tensor<2, 3>(law.elastic_stress(E));
+                    if (with_energy)
+                      {
+                        const double tr = dealii::trace(E);
+                        W               = 0.5 * lambda * tr * tr + mu * (E * E);
+                      }
+                  }
+                else
+                  {
+                    P = law.first_piola(H);
+                    if (with_energy)
+                      W = law.energy_density(H);
+                  }
+                const double JxW = weighted_jxw[c * nq + q];
+                if (with_energy)
+                  energy += W * JxW;
+                const double p00 = P[0][0], p01 = P[0][1], p02 = P[0][2],
+                             p10 = P[1][0], p11 = P[1][1], p12 = P[1][2],
+                             p20 = P[2][0], p21 = P[2][1], p22 = P[2][2];
+                for (unsigned int a = 0; a < nb; ++a)
+                  {
+                    const double g0 = g[3 * a], g1 = g[3 * a + 1],
+                                 g2 = g[3 * a + 2];
+                    cf[3 * a] -= (p00 * g0 + p01 * g1 + p02 * g2) * JxW;
+                    cf[3 * a + 1] -= (p10 * g0 + p11 * g1 + p12 * g2) * JxW;
+                    cf[3 * a + 2] -= (p20 * g0 + p21 * g1 + p22 * g2) * JxW;
+                  }
+              }
+            if (with_energy)
+              cell_energy[c] = energy;
+          }
+      };
+      dealii::parallel::apply_to_subranges(0u, n_cells, cells, 64);
+    }
+
+
+
+    void
+    InternalForce::compute_cell_forces(const VectorType &u,
+                                       const VectorType &v,
+                                       const bool        with_energy) const
+    {
+      const bool damped = damping.active();
+      auto       cells = [&](const unsigned int begin, const unsigned int end) {
         std::vector<double> cu(n_dofs), cv(n_dofs);
         for (unsigned int c = begin; c < end; ++c)
           {
@@ -181,9 +373,7 @@ namespace perideal
             double energy = 0;
             for (unsigned int q = 0; q < n_q; ++q)
               {
-                const double *g =
-                  &gradient[(static_cast<std::size_t>(c) * n_q + q) * n_base *
-                            3];
+                const double *g = cell_gradients(c) + q * n_base * 3;
                 // H = grad u, G = grad v at the point (the element is
                 // primitive: dof i moves component[i] with base[i]).
                 Tensor<2, 3> H, G;
@@ -230,35 +420,6 @@ namespace perideal
           }
       };
       dealii::parallel::apply_to_subranges(0u, n_cells, cells, 64);
-      if (with_energy)
-        {
-          *local_energy = 0;
-          for (unsigned int c = 0; c < n_cells; ++c)
-            *local_energy += cell_energy[c];
-        }
-
-      // Scatter: cells without hanging nodes add directly, the others are
-      // condensed by the constraints.
-      f = 0;
-      dealii::Vector<double>                       cf(n_dofs);
-      std::vector<dealii::types::global_dof_index> dofs(n_dofs);
-      for (unsigned int c = 0; c < n_cells; ++c)
-        {
-          const double *in = &cell_force[static_cast<std::size_t>(c) * n_dofs];
-          if (!constrained[c])
-            for (unsigned int i = 0; i < n_dofs; ++i)
-              f.local_element(local_dof[c * n_dofs + i]) += in[i];
-          else
-            {
-              for (unsigned int i = 0; i < n_dofs; ++i)
-                {
-                  cf[i]   = in[i];
-                  dofs[i] = global_dof[c * n_dofs + i];
-                }
-              constraints.distribute_local_to_global(cf, dofs, f);
-            }
-        }
-      f.compress(dealii::VectorOperation::add);
     }
 
 
@@ -276,10 +437,8 @@ namespace perideal
               cu[i] = u.local_element(local_dof[c * n_dofs + i]);
             for (unsigned int q = 0; q < n_q; ++q)
               {
-                const double *g =
-                  &gradient[(static_cast<std::size_t>(c) * n_q + q) * n_base *
-                            3];
-                Tensor<2, 3> H;
+                const double *g = cell_gradients(c) + q * n_base * 3;
+                Tensor<2, 3>  H;
                 for (unsigned int i = 0; i < n_dofs; ++i)
                   for (unsigned int d = 0; d < 3; ++d)
                     H[component[i]][d] += cu[i] * g[3 * base[i] + d];
@@ -309,9 +468,8 @@ namespace perideal
             {
               if (point_weight[c * n_q + q] < 0.5)
                 continue;
-              const double *g =
-                &gradient[(static_cast<std::size_t>(c) * n_q + q) * n_base * 3];
-              Tensor<2, 3> H;
+              const double *g = cell_gradients(c) + q * n_base * 3;
+              Tensor<2, 3>  H;
               for (unsigned int i = 0; i < n_dofs; ++i)
                 for (unsigned int d = 0; d < 3; ++d)
                   H[component[i]][d] += cu[i] * g[3 * base[i] + d];

@@ -275,6 +275,10 @@ namespace perideal
       // Stored transposed: the force loop reads B's columns as pairs.
       force_operator[i] = dealii::transpose(P * shape_tensor_inverse[i] -
                                             stabilization_modulus * F);
+      // Blended: alpha_i B_i, formed once per node and step instead of at
+      // each of the node's bonds from both ends.
+      if (!weight.empty())
+        force_operator[i] *= weight[i];
     }
 
 
@@ -369,13 +373,12 @@ namespace perideal
             const double ai = blended ? alpha[i] : 1.;
             // A bond between two nodes of weight 0 adds exactly zero.
             const bool weightless = blended && ai == 0;
-            // alpha_i B_i^T by columns of B_i (rows of the stored B^T).
+            // alpha_i B_i^T by columns of B_i (rows of the stored B^T,
+            // which holds alpha_i B_i when blended).
             const double *Bi  = &B[i][0][0];
-            const Pair    bi0 = splat(ai) * load_pair(Bi),
-                       bi1    = splat(ai) * load_pair(Bi + 3),
-                       bi2    = splat(ai) * load_pair(Bi + 6);
-            const double bi20 = ai * Bi[2], bi21 = ai * Bi[5],
-                         bi22 = ai * Bi[8];
+            const Pair    bi0 = load_pair(Bi), bi1 = load_pair(Bi + 3),
+                       bi2    = load_pair(Bi + 6);
+            const double bi20 = Bi[2], bi21 = Bi[5], bi22 = Bi[8];
             // sum_j w |Y - F_i xi|^2 of the control energy, as in
             // stabilization_energy().
             const Tensor<2, 3> &Fi = deformation_gradient[i];
@@ -400,14 +403,12 @@ namespace perideal
                 const double  Y2  = y[j][2] - y2;
                 const double  gy  = (ai + aj) * g;
                 // ((B_a0 xi_0 + B_a1 xi_1) + B_a2 xi_2) + gy Y_a.
-                const Pair g01 =
-                  ((bi0 + splat(aj) * load_pair(Bj)) * splat(d0) +
-                   (bi1 + splat(aj) * load_pair(Bj + 3)) * splat(d1) +
-                   (bi2 + splat(aj) * load_pair(Bj + 6)) * splat(d2)) +
-                  splat(gy) * Y01;
-                const double g2 = (bi20 + aj * Bj[2]) * d0 +
-                                  (bi21 + aj * Bj[5]) * d1 +
-                                  (bi22 + aj * Bj[8]) * d2 + gy * Y2;
+                const Pair g01 = ((bi0 + load_pair(Bj)) * splat(d0) +
+                                  (bi1 + load_pair(Bj + 3)) * splat(d1) +
+                                  (bi2 + load_pair(Bj + 6)) * splat(d2)) +
+                                 splat(gy) * Y01;
+                const double g2 = (bi20 + Bj[2]) * d0 + (bi21 + Bj[5]) * d1 +
+                                  (bi22 + Bj[8]) * d2 + gy * Y2;
                 f01 += splat(w) * g01;
                 f2 += w * g2;
                 if (with_energy)

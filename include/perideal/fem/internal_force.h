@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -116,9 +117,11 @@ namespace perideal
      * reference frame), so a step is a threaded loop of small dense
      * algebra per cell followed by one scatter.
      *
-     * FiniteElementRegion uses MatrixFreeInternalForce, which gives the
-     * same results much faster; this class is its reference (the tests
-     * compare the two) and the baseline of benchmarks/fe_throughput.cc.
+     * Cells that are translates of each other share one gradient table,
+     * and FE_Q(1)^3 and FE_Q(2)^3 without damping get a kernel with fixed
+     * loop bounds. FiniteElementRegion uses this class for Q1 and
+     * MatrixFreeInternalForce for Q2 (Finite elements/Internal force
+     * kernel); the tests compare the two.
      */
     class InternalForce
     {
@@ -159,6 +162,27 @@ namespace perideal
       max_von_mises(const VectorType &u) const;
 
     private:
+      /** The cell forces (and energies) of compute() into cell_force, any
+       * element and law, with damping. */
+      void
+      compute_cell_forces(const VectorType &u,
+                          const VectorType &v,
+                          bool              with_energy) const;
+
+      /** The same without damping for FE_Q(p)^3 with n_base_fixed base
+       * functions and n_q_fixed points (Q1, Q2): fixed loop bounds. */
+      template <unsigned int n_base_fixed, unsigned int n_q_fixed>
+      void
+      compute_undamped_cell_forces(const VectorType &u, bool with_energy) const;
+
+      /** Index of @p table in #gradient, appended if no cell has it yet. */
+      unsigned int
+      find_or_add_gradient_set(const std::vector<double> &table);
+
+      /** grad N_a at the points of cell c: [(q * n_base + a) * 3 + d]. */
+      const double *
+      cell_gradients(unsigned int c) const;
+
       const dealii::Mapping<3>                &mapping;
       const dealii::DoFHandler<3>             &dof_handler;
       const dealii::AffineConstraints<double> &constraints;
@@ -174,8 +198,15 @@ namespace perideal
       std::vector<dealii::types::global_dof_index> global_dof;
       /** 1 if a dof of the cell is constrained (hanging node). */
       std::vector<std::uint8_t> constrained;
-      /** grad N_a at point q: [((c * n_q + q) * n_base + a) * 3 + d]. */
-      std::vector<double> gradient;
+      /** Distinct gradient tables, grad N_a at point q of table t:
+       * [((t * n_q + q) * n_base + a) * 3 + d], and the table of each cell
+       * (translated cells share one). */
+      std::vector<double>       gradient;
+      std::vector<unsigned int> gradient_set;
+      /** Hash of a table to its index (set-up only). */
+      std::unordered_multimap<std::size_t, unsigned int> set_lookup;
+      /** Dof i moves component i % 3 with base function i / 3. */
+      bool standard_layout = false;
       /** JxW times the weight w, and w: [c * n_q + q]. */
       std::vector<double> weighted_jxw, point_weight;
       /** Smallest vertex distance / degree (bulk viscosity length). */

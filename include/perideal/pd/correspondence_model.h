@@ -166,7 +166,8 @@ namespace perideal
       std::size_t
       memory_consumption() const;
 
-      /** B_i of every local node (the ghosts' filled by the exchange). */
+      /** B_i of every local node (the ghosts' filled by the exchange),
+       * times the blending weight alpha_i if there is one. */
       std::vector<dealii::Tensor<2, 3>> &
       get_force_operators()
       {
@@ -241,7 +242,8 @@ namespace perideal
       compute_force_densities_impl(double *family_sums);
 
       /** B_i = P_i K_i^-1 - C_s (c/delta) F_i: with it the force of a
-       * bond is mu w V_j [(B_i + B_j) xi + 2 C_s (c/delta) Y]. */
+       * bond is mu w V_j [(B_i + B_j) xi + 2 C_s (c/delta) Y]. Blended,
+       * alpha_i B_i is stored. */
       void
       compute_force_operator(const unsigned int i);
 

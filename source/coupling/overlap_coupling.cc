@@ -6,6 +6,7 @@
 #include <perideal/pd/pd_parameters.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/parallel.h>
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/vector.h>
 
@@ -255,22 +256,27 @@ namespace perideal
       const FEM::VectorType     &u     = fe->get_displacement();
       const FEM::VectorType     &v     = fe->get_velocity();
       PD::CorrespondenceModel   &model = pd->get_model();
-      for (unsigned int s = 0; s < slaved.size(); ++s)
-        {
-          double             us[3] = {0, 0, 0}, vs[3] = {0, 0, 0};
-          const unsigned int e0 = s * n_cell_dofs;
-          for (unsigned int k = 0; k < n_cell_dofs; ++k)
-            {
-              const double N = shape_value[e0 + k];
-              us[component[k]] += N * u.local_element(local_dof[e0 + k]);
-              vs[component[k]] += N * v.local_element(local_dof[e0 + k]);
-            }
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              model.displacement[slaved[s]][d] = us[d];
-              model.velocity[slaved[s]][d]     = vs[d];
-            }
-        }
+      // Each slaved node is written by one task: no two write alike.
+      auto nodes = [&](const unsigned int begin, const unsigned int end) {
+        for (unsigned int s = begin; s < end; ++s)
+          {
+            double             us[3] = {0, 0, 0}, vs[3] = {0, 0, 0};
+            const unsigned int e0 = s * n_cell_dofs;
+            for (unsigned int k = 0; k < n_cell_dofs; ++k)
+              {
+                const double N = shape_value[e0 + k];
+                us[component[k]] += N * u.local_element(local_dof[e0 + k]);
+                vs[component[k]] += N * v.local_element(local_dof[e0 + k]);
+              }
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                model.displacement[slaved[s]][d] = us[d];
+                model.velocity[slaved[s]][d]     = vs[d];
+              }
+          }
+      };
+      dealii::parallel::apply_to_subranges(
+        0u, static_cast<unsigned int>(slaved.size()), nodes, 512);
     }
 
 

@@ -214,7 +214,7 @@ namespace perideal
       const bool damped      = damping.active();
       const bool with_energy = local_energy != nullptr;
       if (with_energy)
-        cell_energy.resize(n_cells);
+        cell_values.resize(n_cells);
       if (!damped && standard_layout && n_base == 8 && n_q == 8)
         compute_undamped_cell_forces<8, 8>(u, with_energy);
       else if (!damped && standard_layout && n_base == 27 && n_q == 27)
@@ -225,7 +225,7 @@ namespace perideal
         {
           *local_energy = 0;
           for (unsigned int c = 0; c < n_cells; ++c)
-            *local_energy += cell_energy[c];
+            *local_energy += cell_values[c];
         }
 
       // Scatter: cells without hanging nodes add directly, the others are
@@ -343,7 +343,7 @@ namespace perideal
                   }
               }
             if (with_energy)
-              cell_energy[c] = energy;
+              cell_values[c] = energy;
           }
       };
       dealii::parallel::apply_to_subranges(0u, n_cells, cells, 64);
@@ -416,7 +416,7 @@ namespace perideal
                   }
               }
             if (with_energy)
-              cell_energy[c] = energy;
+              cell_values[c] = energy;
           }
       };
       dealii::parallel::apply_to_subranges(0u, n_cells, cells, 64);
@@ -458,28 +458,36 @@ namespace perideal
     std::pair<double, dealii::Point<3>>
     InternalForce::max_von_mises(const VectorType &u) const
     {
+      // The largest value of each cell in parallel, then the largest cell.
+      cell_values.resize(n_cells);
+      auto cells = [&](const unsigned int begin, const unsigned int end) {
+        std::vector<double> cu(n_dofs);
+        for (unsigned int c = begin; c < end; ++c)
+          {
+            for (unsigned int i = 0; i < n_dofs; ++i)
+              cu[i] = u.local_element(local_dof[c * n_dofs + i]);
+            double largest = 0;
+            for (unsigned int q = 0; q < n_q; ++q)
+              {
+                if (point_weight[c * n_q + q] < 0.5)
+                  continue;
+                const double *g = cell_gradients(c) + q * n_base * 3;
+                Tensor<2, 3>  H;
+                for (unsigned int i = 0; i < n_dofs; ++i)
+                  for (unsigned int d = 0; d < 3; ++d)
+                    H[component[i]][d] += cu[i] * g[3 * base[i] + d];
+                const SymmetricTensor<2, 3> s =
+                  dealii::deviator(law.cauchy_stress(H));
+                largest = std::max(largest, std::sqrt(1.5 * (s * s)));
+              }
+            cell_values[c] = largest;
+          }
+      };
+      dealii::parallel::apply_to_subranges(0u, n_cells, cells, 64);
       std::pair<double, dealii::Point<3>> largest(0., dealii::Point<3>());
-      std::vector<double>                 cu(n_dofs);
       for (unsigned int c = 0; c < n_cells; ++c)
-        {
-          for (unsigned int i = 0; i < n_dofs; ++i)
-            cu[i] = u.local_element(local_dof[c * n_dofs + i]);
-          for (unsigned int q = 0; q < n_q; ++q)
-            {
-              if (point_weight[c * n_q + q] < 0.5)
-                continue;
-              const double *g = cell_gradients(c) + q * n_base * 3;
-              Tensor<2, 3>  H;
-              for (unsigned int i = 0; i < n_dofs; ++i)
-                for (unsigned int d = 0; d < 3; ++d)
-                  H[component[i]][d] += cu[i] * g[3 * base[i] + d];
-              const SymmetricTensor<2, 3> s =
-                dealii::deviator(law.cauchy_stress(H));
-              const double von_mises = std::sqrt(1.5 * (s * s));
-              if (von_mises > largest.first)
-                largest = {von_mises, centre[c]};
-            }
-        }
+        if (cell_values[c] > largest.first)
+          largest = {cell_values[c], centre[c]};
       return largest;
     }
   } // namespace FEM

@@ -57,11 +57,33 @@ namespace perideal
 
 
 
+    PermanentComponents
+    permanent_components(const NodeSet                   &nodes,
+                         const BondFamilies              &bonds,
+                         const std::vector<std::uint8_t> &permanent)
+    {
+      const unsigned int n_local = nodes.n_local(), n_owned = nodes.n_owned;
+      DisjointSets       sets(n_local);
+      for (unsigned int i = 0; i < n_owned; ++i)
+        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+          if (bonds.intact[b] && (permanent[i] || permanent[bonds.neighbor[b]]))
+            sets.join(i, bonds.neighbor[b]);
+      PermanentComponents base;
+      base.permanent = permanent;
+      base.root.resize(n_local);
+      for (unsigned int l = 0; l < n_local; ++l)
+        base.root[l] = sets.find(l);
+      return base;
+    }
+
+
+
     Fragments
-    find_fragments(const NodeSet       &nodes,
-                   const BondFamilies  &bonds,
-                   const unsigned int   minimum_size,
-                   const GhostExchange *ghosts)
+    find_fragments(const NodeSet             &nodes,
+                   const BondFamilies        &bonds,
+                   const unsigned int         minimum_size,
+                   const GhostExchange       *ghosts,
+                   const PermanentComponents *base)
     {
       const unsigned int n_local = nodes.n_local(), n_owned = nodes.n_owned;
       const MPI_Comm comm = ghosts ? ghosts->get_communicator() : MPI_COMM_SELF;
@@ -69,12 +91,20 @@ namespace perideal
         dealii::Utilities::MPI::n_mpi_processes(comm);
 
       // Components of the local graph (owned nodes, their intact bonds,
-      // ghosts as ends); they do not change below.
+      // ghosts as ends); they do not change below. A base holds those of
+      // the permanent bonds already (each root its own parent).
       DisjointSets sets(n_local);
+      if (base)
+        sets.parent = base->root;
+      const std::uint8_t *permanent = base ? base->permanent.data() : nullptr;
       for (unsigned int i = 0; i < n_owned; ++i)
-        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-          if (bonds.intact[b])
-            sets.join(i, bonds.neighbor[b]);
+        {
+          if (permanent && permanent[i])
+            continue;
+          for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+            if (bonds.intact[b] && !(permanent && permanent[bonds.neighbor[b]]))
+              sets.join(i, bonds.neighbor[b]);
+        }
       std::vector<unsigned int> root(n_local);
       for (unsigned int l = 0; l < n_local; ++l)
         root[l] = sets.find(l);

@@ -595,11 +595,25 @@ namespace perideal
           unsigned long damaged = 0;
           for (unsigned int i = 0; i < nodes.n_owned; ++i)
             damaged += (model->damage(i) > 0);
-          damaged_nodes    = dealii::Utilities::MPI::sum(damaged, comm);
+          damaged_nodes = dealii::Utilities::MPI::sum(damaged, comm);
+          if (coupled && permanent_bonds_valid)
+            {
+              bool any_detached = false;
+              for (unsigned int i = 0; i < nodes.n_owned; ++i)
+                any_detached = any_detached || model->detached[i];
+              permanent_bonds_valid =
+                !dealii::Utilities::MPI::logical_or(any_detached, comm);
+              if (!permanent_bonds_valid)
+                permanent_bonds.reset();
+              else if (!permanent_bonds)
+                permanent_bonds = std::make_unique<PermanentComponents>(
+                  permanent_components(nodes, model->get_bonds(), slaved));
+            }
           fragments        = find_fragments(nodes,
                                      model->get_bonds(),
                                      failure.minimum_fragment_size,
-                                     ghosts.get());
+                                     ghosts.get(),
+                                     permanent_bonds.get());
           broken_at_damage = breaking.n_broken_bonds();
           damage_known     = true;
         }

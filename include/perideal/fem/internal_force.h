@@ -215,8 +215,9 @@ namespace perideal
       std::vector<dealii::Point<3>> centre;
       /** Cell forces of a step [c * n_dofs + i] (work array). */
       mutable std::vector<double> cell_force;
-      /** Strain energy per cell of the latest compute() that asked. */
-      mutable std::vector<double> cell_energy;
+      /** A value per cell (work array): the strain energy in compute(),
+       * the largest von Mises stress in max_von_mises(). */
+      mutable std::vector<double> cell_values;
       /** @} */
     };
   } // namespace FEM

@@ -7,6 +7,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <cstdint>
 #include <vector>
 
 namespace perideal
@@ -39,6 +40,28 @@ namespace perideal
     };
 
     /**
+     * The connected components of the bonds that cannot break: the intact
+     * bonds with an end at a node marked permanent (a slaved node of a
+     * coupling, whose bonds are protected). find_fragments() starts from
+     * them and joins only the bonds between two other nodes; valid while
+     * those bonds stay intact (no node has been detached).
+     */
+    struct PermanentComponents
+    {
+      /** Per local node: 1 if all its bonds are permanent. */
+      std::vector<std::uint8_t> permanent;
+      /** Per local node: its root in the permanent bonds' components. */
+      std::vector<unsigned int> root;
+    };
+
+    /** The components of the intact bonds of the owned nodes with an end
+     * in @p permanent (one entry per local node). */
+    PermanentComponents
+    permanent_components(const NodeSet                   &nodes,
+                         const BondFamilies              &bonds,
+                         const std::vector<std::uint8_t> &permanent);
+
+    /**
      * The fragments with more than @p minimum_size nodes, computed where
      * the nodes are: every component is labelled by the smallest global id
      * in it, found by alternating a union-find over each process's owned
@@ -46,12 +69,15 @@ namespace perideal
      * changes; the sizes are summed on a home process per label. Memory
      * and messages scale with the nodes of a process, not of the body.
      * Collective over the processes of @p ghosts (nullptr: one process).
+     * With @p base, the union-find starts from its components and passes
+     * over the bonds it holds (the same result, fewer bonds visited).
      */
     Fragments
-    find_fragments(const NodeSet       &nodes,
-                   const BondFamilies  &bonds,
-                   const unsigned int   minimum_size,
-                   const GhostExchange *ghosts);
+    find_fragments(const NodeSet             &nodes,
+                   const BondFamilies        &bonds,
+                   const unsigned int         minimum_size,
+                   const GhostExchange       *ghosts,
+                   const PermanentComponents *base = nullptr);
 
     /** Number of components with more than @p minimum_size nodes. */
     unsigned int

@@ -231,6 +231,11 @@ namespace perideal
       unsigned long damaged_nodes    = 0;
       unsigned long broken_at_damage = 0;
       bool          damage_known     = false;
+      /** Coupled: the components of the slaved nodes' bonds, which cannot
+       * break, for the fragment search; dropped (empty) once a node is
+       * detached, which breaks bonds of any kind. */
+      std::unique_ptr<PermanentComponents> permanent_bonds;
+      bool                                 permanent_bonds_valid = true;
       /** Family sums of the control energy from the latest forces, valid
        * while energy_current (see request_strain_energy()). */
       std::vector<double> stabilization_sums;

@@ -118,6 +118,7 @@ namespace perideal
       std::vector<dealii::types::global_dof_index> dofs(n_dofs);
       std::vector<double> cell_table(static_cast<std::size_t>(n_q) * n_base *
                                      3);
+      std::unordered_multimap<std::size_t, unsigned int> set_lookup;
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -149,13 +150,13 @@ namespace perideal
                 weighted_jxw.push_back(fe_values.JxW(q) * w);
                 point_weight.push_back(w);
               }
-            gradient_set.push_back(find_or_add_gradient_set(cell_table));
+            gradient_set.push_back(
+              find_or_add_gradient_set(cell_table, set_lookup));
             length.push_back(cell->minimum_vertex_distance() / fe.degree);
             centre.push_back(cell->center());
             ++n_cells;
           }
       cell_force.resize(static_cast<std::size_t>(n_cells) * n_dofs);
-      set_lookup.clear();
 
       // The fixed-size kernel needs dof i to move component i % 3 with
       // base function i / 3 (FESystem's order for FE_Q(p)^3).
@@ -168,7 +169,9 @@ namespace perideal
 
 
     unsigned int
-    InternalForce::find_or_add_gradient_set(const std::vector<double> &table)
+    InternalForce::find_or_add_gradient_set(
+      const std::vector<double>                          &table,
+      std::unordered_multimap<std::size_t, unsigned int> &lookup)
     {
       // Cells that are translates of each other (every cell of a box mesh
       // on one refinement level) have the same gradients to the bit: they
@@ -182,7 +185,7 @@ namespace perideal
           hash = (hash ^ bits) * 1099511628211ull;
         }
       // Equal bits, not equal values: a table shared is the cell's own.
-      const auto range = set_lookup.equal_range(hash);
+      const auto range = lookup.equal_range(hash);
       for (auto it = range.first; it != range.second; ++it)
         if (std::memcmp(table.data(),
                         &gradient[static_cast<std::size_t>(it->second) * size],
@@ -190,7 +193,7 @@ namespace perideal
           return it->second;
       const unsigned int set = gradient.size() / size;
       gradient.insert(gradient.end(), table.begin(), table.end());
-      set_lookup.emplace(hash, set);
+      lookup.emplace(hash, set);
       return set;
     }
 

@@ -175,9 +175,12 @@ namespace perideal
       void
       compute_undamped_cell_forces(const VectorType &u, bool with_energy) const;
 
-      /** Index of @p table in #gradient, appended if no cell has it yet. */
+      /** Index of @p table in #gradient, appended if no cell has it yet;
+       * @p lookup maps a table's hash to the indices with it (set-up). */
       unsigned int
-      find_or_add_gradient_set(const std::vector<double> &table);
+      find_or_add_gradient_set(
+        const std::vector<double>                          &table,
+        std::unordered_multimap<std::size_t, unsigned int> &lookup);
 
       /** grad N_a at the points of cell c: [(q * n_base + a) * 3 + d]. */
       const double *
@@ -203,8 +206,6 @@ namespace perideal
        * (translated cells share one). */
       std::vector<double>       gradient;
       std::vector<unsigned int> gradient_set;
-      /** Hash of a table to its index (set-up only). */
-      std::unordered_multimap<std::size_t, unsigned int> set_lookup;
       /** Dof i moves component i % 3 with base function i / 3. */
       bool standard_layout = false;
       /** JxW times the weight w, and w: [c * n_q + q]. */

@@ -18,6 +18,16 @@ namespace perideal
     is_lattice_scene(const Geometry::Scene &scene);
 
     /**
+     * Centre, volume and zone of every active cell of @p scene's mesh, as
+     * Scene::create_triangulation() numbers them: for a lattice scene
+     * computed from the lattice without building the mesh (same bits;
+     * the notches' cells left out, the others in lexicographic order), for
+     * any other from the mesh.
+     */
+    CellGeometry
+    scene_cells(const Geometry::Scene &scene);
+
+    /**
      * The nodes of process @p rank out of @p n_ranks for a lattice scene,
      * without building the mesh or the node list of the whole body: the
      * same NodeSet as distribute_nodes(create_nodes(tria), rank, n_ranks,
@@ -32,16 +42,6 @@ namespace perideal
      * found through the lattice offsets within the horizon, which
      * @p horizon_of_spacing gives for the lattice spacing.
      */
-    /**
-     * Centre, volume and zone of every active cell of @p scene's mesh, as
-     * Scene::create_triangulation() numbers them: for a lattice scene
-     * computed from the lattice without building the mesh (same bits;
-     * the notches' cells left out, the others in lexicographic order), for
-     * any other from the mesh.
-     */
-    CellGeometry
-    scene_cells(const Geometry::Scene &scene);
-
     NodeSet
     create_lattice_nodes(
       const Geometry::Scene               &scene,

@@ -1,3 +1,4 @@
+#include <perideal/base/huge_pages.h>
 #include <perideal/base/input_error.h>
 #include <perideal/base/parameter_tools.h>
 #include <perideal/damage/bond_failure.h>
@@ -262,6 +263,7 @@ namespace perideal
         values.clear();
         if (dist.kind == "constant")
           return;
+        Base::reserve_on_huge_pages(values, bonds.n_bonds);
         values.resize(bonds.n_bonds);
         for (unsigned int i = 0; i < bonds.n_owned; ++i)
           for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)

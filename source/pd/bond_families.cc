@@ -1,3 +1,4 @@
+#include <perideal/base/huge_pages.h>
 #include <perideal/pd/bond_families.h>
 
 #include <algorithm>
@@ -105,8 +106,8 @@ namespace perideal
         {
           const std::size_t capacity =
             static_cast<std::size_t>(1.1 * per_node + 8) * nodes.n_owned;
-          bonds.neighbor.reserve(capacity);
-          bonds.weight.reserve(capacity);
+          Base::reserve_on_huge_pages(bonds.neighbor, capacity);
+          Base::reserve_on_huge_pages(bonds.weight, capacity);
         }
       std::vector<std::pair<unsigned int, unsigned int>> family;
       std::vector<const dealii::BoundingBox<3> *>        near_voids;
@@ -171,7 +172,7 @@ namespace perideal
           bonds.family_volume[i] = sum;
           bonds.offset[i + 1]    = bonds.neighbor.size();
         }
-      bonds.intact.assign(bonds.n_bonds(), 1);
+      Base::assign_on_huge_pages(bonds.intact, bonds.n_bonds(), 1);
       return bonds;
     }
   } // namespace PD

@@ -1,3 +1,4 @@
+#include <perideal/base/huge_pages.h>
 #include <perideal/base/input_error.h>
 #include <perideal/materials/flanagan_taylor.h>
 #include <perideal/pd/correspondence_model.h>
@@ -70,21 +71,28 @@ namespace perideal
                            voids);
       const unsigned int n_local = nodes.n_local();
       const unsigned int n_owned = nodes.n_owned;
-      displacement.assign(n_local, Tensor<1, 3>());
-      velocity.assign(n_local, Tensor<1, 3>());
+      Base::assign_on_huge_pages(displacement, n_local, Tensor<1, 3>());
+      Base::assign_on_huge_pages(velocity, n_local, Tensor<1, 3>());
+      Base::reserve_on_huge_pages(current_position, n_local);
       current_position = nodes.reference_position;
-      force_density.assign(n_owned, Tensor<1, 3>());
+      Base::assign_on_huge_pages(force_density, n_owned, Tensor<1, 3>());
       const Tensor<2, 3> I = dealii::unit_symmetric_tensor<3>();
-      shape_tensor_inverse.assign(n_owned, I);
-      deformation_gradient.assign(n_owned, I);
-      deformation_gradient_rate.assign(n_owned, Tensor<2, 3>());
-      rotation.assign(n_owned, I);
-      left_stretch.assign(n_owned, I);
-      material_state.assign(n_owned, Materials::MaterialState());
-      cauchy_stress.assign(n_owned, SymmetricTensor<2, 3>());
-      strain_energy_density.assign(n_owned, 0.);
-      detached.assign(n_local, 0);
-      force_operator.assign(n_local, Tensor<2, 3>());
+      Base::assign_on_huge_pages(shape_tensor_inverse, n_owned, I);
+      Base::assign_on_huge_pages(deformation_gradient, n_owned, I);
+      Base::assign_on_huge_pages(deformation_gradient_rate,
+                                 n_owned,
+                                 Tensor<2, 3>());
+      Base::assign_on_huge_pages(rotation, n_owned, I);
+      Base::assign_on_huge_pages(left_stretch, n_owned, I);
+      Base::assign_on_huge_pages(material_state,
+                                 n_owned,
+                                 Materials::MaterialState());
+      Base::assign_on_huge_pages(cauchy_stress,
+                                 n_owned,
+                                 SymmetricTensor<2, 3>());
+      Base::assign_on_huge_pages(strain_energy_density, n_owned, 0.);
+      Base::assign_on_huge_pages(detached, n_local, 0);
+      Base::assign_on_huge_pages(force_operator, n_local, Tensor<2, 3>());
     }
 
 
@@ -148,13 +156,26 @@ namespace perideal
     CorrespondenceModel::initialize()
     {
       worst_condition = {0., 0};
+      // The shape tensors in parallel, then the first failure and the
+      // worst condition in node order (the same message on any number of
+      // threads).
+      std::vector<double>       condition(nodes.n_owned, 0.);
+      std::vector<std::uint8_t> regular(nodes.n_owned, 0);
+      dealii::parallel::apply_to_subranges(
+        0u,
+        nodes.n_owned,
+        [&](const unsigned int begin, const unsigned int end) {
+          for (unsigned int i = begin; i < end; ++i)
+            regular[i] =
+              compute_shape_tensor(i, &condition[i], warning_condition);
+        },
+        grain_size);
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        if (double condition = 0;
-            compute_shape_tensor(i, &condition, warning_condition))
+        if (regular[i])
           {
-            if (condition > warning_condition &&
-                condition > worst_condition.first)
-              worst_condition = {condition, i};
+            if (condition[i] > warning_condition &&
+                condition[i] > worst_condition.first)
+              worst_condition = {condition[i], i};
           }
         else
           {
@@ -169,8 +190,14 @@ namespace perideal
             throw InputError("Peridynamics/Horizon factor", msg.str());
           }
       node_time_steps.resize(nodes.n_owned);
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        node_time_steps[i] = node_time_step(i);
+      dealii::parallel::apply_to_subranges(
+        0u,
+        nodes.n_owned,
+        [&](const unsigned int begin, const unsigned int end) {
+          for (unsigned int i = begin; i < end; ++i)
+            node_time_steps[i] = node_time_step(i);
+        },
+        grain_size);
       update_minimum_node_time_step();
       compute_deformation_gradients();
       for (unsigned int i = 0; i < nodes.n_owned; ++i)

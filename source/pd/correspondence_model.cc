@@ -45,6 +45,29 @@ namespace perideal
       {
         return Pair{a, a};
       }
+
+
+      /**
+       * sum_j w |Y - F xi|^2 of a family from @p yy = sum_j w |Y|^2,
+       * @p N = sum_j w Y (x) xi, @p F = N K^-1 and @p Kinv: F minimises the
+       * sum, which with eta = Y - xi and H = F - I is sum w |eta|^2 -
+       * H : (H K), and sum w |eta|^2 = yy - 2 tr N + tr K. yy is of the
+       * size of sum w |xi|^2, so the result keeps its round-off (about
+       * 1e-16 of the control energy at unit strain), far below what the
+       * energy check resolves. Out of line: inlined, it costs the bond
+       * loop its registers.
+       */
+      __attribute__((noinline)) double
+      control_family_sum(const double        yy,
+                         const Tensor<2, 3> &N,
+                         const Tensor<2, 3> &F,
+                         const Tensor<2, 3> &Kinv)
+      {
+        const Tensor<2, 3> H = F - dealii::unit_symmetric_tensor<3>();
+        const Tensor<2, 3> K = dealii::invert(Kinv);
+        return (yy - 2. * dealii::trace(N) + dealii::trace(K)) -
+               dealii::scalar_product(H, H * K);
+      }
     } // namespace
 
 
@@ -219,7 +242,22 @@ namespace perideal
 
 
     void
-    CorrespondenceModel::compute_deformation_gradients(const bool include_inert)
+    CorrespondenceModel::compute_deformation_gradients(const bool include_inert,
+                                                       double    *family_sums)
+    {
+      if (family_sums == nullptr)
+        compute_deformation_gradients_impl<false>(include_inert, nullptr);
+      else
+        compute_deformation_gradients_impl<true>(include_inert, family_sums);
+    }
+
+
+
+    template <bool with_energy>
+    void
+    CorrespondenceModel::compute_deformation_gradients_impl(
+      const bool include_inert,
+      double    *family_sums)
     {
       const std::uint8_t *skip =
         include_inert || inert.empty() ? nullptr : inert.data();
@@ -232,6 +270,8 @@ namespace perideal
       auto chunk      = [&](const unsigned int begin, const unsigned int end) {
         for (unsigned int i = begin; i < end; ++i)
           {
+            if (with_energy)
+              family_sums[i] = 0;
             if (detached[i] || (skip && skip[i]))
               continue;
             // N = sum w V Y (x) xi,  N' = sum w V (v_j - v_i) (x) xi; row
@@ -242,6 +282,8 @@ namespace perideal
             const double x2  = X[i][2];
             const double yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
             const double vi0 = v[i][0], vi1 = v[i][1], vi2 = v[i][2];
+            // sum w |Y|^2 for control_family_sum().
+            double yy = 0;
             for (unsigned int b = off[i]; b < off[i + 1]; ++b)
               {
                 const unsigned int j    = nb[b];
@@ -263,6 +305,8 @@ namespace perideal
                     nd01[r] += splat(V[r]) * e01;
                     nd2[r] += V[r] * e2;
                   }
+                if (with_energy)
+                  yy += w * (Y[0] * Y[0] + Y[1] * Y[1] + Y[2] * Y[2]);
               }
             Tensor<2, 3> N, Nd;
             for (unsigned int r = 0; r < 3; ++r)
@@ -276,6 +320,11 @@ namespace perideal
               }
             deformation_gradient[i]      = N * shape_tensor_inverse[i];
             deformation_gradient_rate[i] = Nd * shape_tensor_inverse[i];
+            if (with_energy)
+              family_sums[i] = control_family_sum(yy,
+                                                  N,
+                                                  deformation_gradient[i],
+                                                  shape_tensor_inverse[i]);
           }
       };
       dealii::parallel::apply_to_subranges(0u,

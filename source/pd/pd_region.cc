@@ -457,6 +457,7 @@ namespace perideal
     {
       dealii::TimerOutput::Scope scope(timer, "pd: configuration");
       energy_current       = false;
+      estimate_current     = false;
       const NodeSet &nodes = model->get_nodes();
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         model->current_position[i] =
@@ -486,7 +487,14 @@ namespace perideal
     {
       dealii::TimerOutput::Scope scope(timer, "pd: deformation gradients");
       // The inert nodes' F serves only the figures of a complete step.
-      model->compute_deformation_gradients(complete_check_requested);
+      if (estimate_requested)
+        estimated_sums.resize(model->get_nodes().n_owned);
+      model->compute_deformation_gradients(complete_check_requested,
+                                           estimate_requested ?
+                                             estimated_sums.data() :
+                                             nullptr);
+      estimate_current   = estimate_requested;
+      estimate_requested = false;
     }
 
 
@@ -576,8 +584,9 @@ namespace perideal
         e += (coupled ? model->weight[i] : 1.) * nodes.volume[i] *
              model->strain_energy_density[i];
       return dealii::Utilities::MPI::sum(
-        e + model->stabilization_energy(energy_current ? &stabilization_sums :
-                                                         nullptr),
+        e + model->stabilization_energy(energy_current   ? &stabilization_sums :
+                                        estimate_current ? &estimated_sums :
+                                                           nullptr),
         comm);
     }
 
@@ -968,10 +977,12 @@ namespace perideal
       model->recompute_node_time_steps();
       breaking.recount(*model, comm);
       // Recompute the step ratio and the damage figures at their next call.
-      broken_at_ratio  = std::numeric_limits<unsigned long>::max();
-      damage_known     = false;
-      energy_current   = false;
-      energy_requested = false;
+      broken_at_ratio    = std::numeric_limits<unsigned long>::max();
+      damage_known       = false;
+      energy_current     = false;
+      energy_requested   = false;
+      estimate_current   = false;
+      estimate_requested = false;
     }
   } // namespace PD
 } // namespace perideal

@@ -333,8 +333,10 @@ namespace perideal
           const double time_after = schedule.time(k, state.t_base, end_time);
           const bool   output_ahead =
             last || time_after >= state.next_output - 1e-9 * step_dt;
-          if (energy_check.active() || output_ahead)
+          if (output_ahead)
             integrator.request_strain_energy();
+          else if (energy_check.active())
+            integrator.request_strain_energy_estimate();
           // Bonds that cannot break (a coupling's overlap) are tested for
           // the output's figures and, for the warning, every few steps.
           if (output_ahead || step % complete_failure_check_interval == 0)

@@ -70,10 +70,20 @@ namespace perideal
         return worst_condition;
       }
 
-      /** Eq. 14: F and F' of every owned node from positions and
-       * velocities; without @p include_inert, not at the inert nodes. */
+      /**
+       * Eq. 14: F and F' of every owned node from positions and
+       * velocities; without @p include_inert, not at the inert nodes.
+       * With @p family_sums (n_owned entries), also the family sums
+       * sum_j w |Y - F_i xi|^2 of stabilization_energy(), in the same pass:
+       * F minimises that sum, so it equals sum_j w |Y - xi|^2 - H : (H K)
+       * with H = F - I, one accumulation per bond instead of the force
+       * loop's evaluation of Y - F xi. The two agree to round-off of the
+       * sums' scale, except at nodes whose bonds break before the forces
+       * (here the broken bonds still count).
+       */
       void
-      compute_deformation_gradients(const bool include_inert = true);
+      compute_deformation_gradients(const bool include_inert = true,
+                                    double    *family_sums   = nullptr);
 
       /**
        * Eq. 15-27 and the constitutive model: for every owned node, the
@@ -235,6 +245,13 @@ namespace perideal
 
 
     private:
+      /** compute_deformation_gradients() without or with the family
+       * sums. */
+      template <bool with_energy>
+      void
+      compute_deformation_gradients_impl(const bool include_inert,
+                                         double    *family_sums);
+
       /** compute_force_densities() without or with the weights, and
        * with the family sums of the control energy if @p family_sums. */
       template <bool blended, bool with_energy>

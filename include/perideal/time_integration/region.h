@@ -176,6 +176,16 @@ namespace perideal
       request_strain_energy()
       {}
 
+      /** The next step needs strain_energy() for the energy check only:
+       * a region may evaluate it by a cheaper route that agrees with the
+       * output's figure to round-off of the energy in play. By default
+       * the same as request_strain_energy(). */
+      virtual void
+      request_strain_energy_estimate()
+      {
+        request_strain_energy();
+      }
+
       /** The next break_bonds() tests every bond, also those that never
        * break (a coupling's overlap), for the figures of an output step;
        * otherwise a region may pass over bonds that cannot break. */

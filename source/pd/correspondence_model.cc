@@ -275,48 +275,50 @@ namespace perideal
             if (detached[i] || (skip && skip[i]))
               continue;
             // N = sum w V Y (x) xi,  N' = sum w V (v_j - v_i) (x) xi; row
-            // a as (N_a0, N_a1) in a pair and N_a2 alone.
-            Pair         n01[3] = {}, nd01[3] = {};
-            double       n2[3] = {}, nd2[3] = {};
+            // a as (N_a0, N_a1) and (N'_a0, N'_a1) in pairs, (N_a2, N'_a2)
+            // in a third: nine registers for the eighteen sums, so that
+            // the loop's invariants stay in registers too.
+            Pair         n01[3] = {}, nd01[3] = {}, n2nd2[3] = {};
             const Pair   x01 = load_pair(&X[i][0]);
             const double x2  = X[i][2];
-            const double yi0 = y[i][0], yi1 = y[i][1], yi2 = y[i][2];
-            const double vi0 = v[i][0], vi1 = v[i][1], vi2 = v[i][2];
-            // sum w |Y|^2 for control_family_sum().
-            double yy = 0;
+            // (y_i, v_i) by component.
+            const Pair yv_i[3] = {Pair{y[i][0], v[i][0]},
+                                  Pair{y[i][1], v[i][1]},
+                                  Pair{y[i][2], v[i][2]}};
+            // (sum w |Y|^2, sum w |V|^2); the first for control_family_sum().
+            Pair yy_vv = {};
             for (unsigned int b = off[i]; b < off[i + 1]; ++b)
               {
-                const unsigned int j    = nb[b];
-                const double       w    = wgt[b];
-                const Pair         d01  = load_pair(&X[j][0]) - x01;
-                const double       d2   = X[j][2] - x2;
-                const Pair         e01  = splat(w) * d01;
-                const double       e2   = w * d2;
-                const double       Y[3] = {y[j][0] - yi0,
-                                           y[j][1] - yi1,
-                                           y[j][2] - yi2};
-                const double       V[3] = {v[j][0] - vi0,
-                                           v[j][1] - vi1,
-                                           v[j][2] - vi2};
+                const unsigned int j   = nb[b];
+                const double       w   = wgt[b];
+                const Pair         d01 = load_pair(&X[j][0]) - x01;
+                const double       d2  = X[j][2] - x2;
+                const Pair         e01 = splat(w) * d01;
+                const Pair         e2  = splat(w * d2);
+                // (Y_r, V_r) = (y_j - y_i, v_j - v_i) of component r.
+                const Pair YV[3] = {Pair{y[j][0], v[j][0]} - yv_i[0],
+                                    Pair{y[j][1], v[j][1]} - yv_i[1],
+                                    Pair{y[j][2], v[j][2]} - yv_i[2]};
                 for (unsigned int r = 0; r < 3; ++r)
                   {
-                    n01[r] += splat(Y[r]) * e01;
-                    n2[r] += Y[r] * e2;
-                    nd01[r] += splat(V[r]) * e01;
-                    nd2[r] += V[r] * e2;
+                    n01[r] += splat(YV[r][0]) * e01;
+                    nd01[r] += splat(YV[r][1]) * e01;
+                    n2nd2[r] += YV[r] * e2;
                   }
                 if (with_energy)
-                  yy += w * (Y[0] * Y[0] + Y[1] * Y[1] + Y[2] * Y[2]);
+                  yy_vv +=
+                    splat(w) * (YV[0] * YV[0] + YV[1] * YV[1] + YV[2] * YV[2]);
               }
+            const double yy = yy_vv[0];
             Tensor<2, 3> N, Nd;
             for (unsigned int r = 0; r < 3; ++r)
               {
                 N[r][0]  = n01[r][0];
                 N[r][1]  = n01[r][1];
-                N[r][2]  = n2[r];
+                N[r][2]  = n2nd2[r][0];
                 Nd[r][0] = nd01[r][0];
                 Nd[r][1] = nd01[r][1];
-                Nd[r][2] = nd2[r];
+                Nd[r][2] = n2nd2[r][1];
               }
             deformation_gradient[i]      = N * shape_tensor_inverse[i];
             deformation_gradient_rate[i] = Nd * shape_tensor_inverse[i];

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace perideal
@@ -40,6 +41,54 @@ namespace perideal
         }
       return t1 - t0 > 1e-12;
     }
+
+
+
+    namespace
+    {
+      /**
+       * Sort @p keys (position << 32 | index, positions unique) by
+       * position: least significant digit first, 8 bits a pass, over the
+       * bytes in which the positions differ (three for a family in a
+       * million-node lattice). A family's sort by comparisons cost about
+       * 18 ns per bond, mostly mispredicted branches; this has none.
+       */
+      void
+      sort_by_position(std::vector<std::uint64_t> &keys,
+                       std::vector<std::uint64_t> &buffer)
+      {
+        const std::size_t n = keys.size();
+        if (n < 32)
+          {
+            std::sort(keys.begin(), keys.end());
+            return;
+          }
+        std::uint32_t any = 0, all = ~0u;
+        for (const std::uint64_t k : keys)
+          {
+            any |= static_cast<std::uint32_t>(k >> 32);
+            all &= static_cast<std::uint32_t>(k >> 32);
+          }
+        const std::uint32_t differ = any ^ all;
+        buffer.resize(n);
+        std::uint64_t *from = keys.data(), *to = buffer.data();
+        for (unsigned int shift = 32; shift < 64; shift += 8)
+          {
+            if (((differ >> (shift - 32)) & 0xffu) == 0)
+              continue;
+            std::array<unsigned int, 257> start{};
+            for (std::size_t k = 0; k < n; ++k)
+              ++start[((from[k] >> shift) & 0xffu) + 1];
+            for (unsigned int d = 0; d < 256; ++d)
+              start[d + 1] += start[d];
+            for (std::size_t k = 0; k < n; ++k)
+              to[start[(from[k] >> shift) & 0xffu]++] = from[k];
+            std::swap(from, to);
+          }
+        if (from != keys.data())
+          std::copy(from, from + n, keys.data());
+      }
+    } // namespace
 
 
 
@@ -109,8 +158,10 @@ namespace perideal
           Base::reserve_on_huge_pages(bonds.neighbor, capacity);
           Base::reserve_on_huge_pages(bonds.weight, capacity);
         }
-      std::vector<std::pair<unsigned int, unsigned int>> family;
-      std::vector<const dealii::BoundingBox<3> *>        near_voids;
+      // (position << 32 | neighbour): the sort needs only the positions,
+      // which are unique.
+      std::vector<std::uint64_t>                  family, sort_buffer;
+      std::vector<const dealii::BoundingBox<3> *> near_voids;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
           // Only a void within a horizon of i can cut one of its bonds.
@@ -153,16 +204,18 @@ namespace perideal
                                                                   X[j],
                                                                   *v);
                                      }))
-                      family.emplace_back(nodes.position(j), j);
+                      family.push_back(
+                        (std::uint64_t(nodes.position(j)) << 32) | j);
                   }
               }
           // Families in Morton order of the neighbours, independent of the
           // partition: sums over a family add in the same order on any
           // number of processes.
-          std::sort(family.begin(), family.end());
+          sort_by_position(family, sort_buffer);
           double sum = 0;
-          for (const auto &[position, j] : family)
+          for (const std::uint64_t key : family)
             {
+              const unsigned int j = key & 0xffffffffu;
               bonds.neighbor.push_back(j);
               const double wv =
                 influence(X[i].distance(X[j])) * nodes.volume[j];

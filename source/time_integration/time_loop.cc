@@ -329,7 +329,8 @@ namespace perideal
           const bool         last    = k == schedule.n_steps;
           const double       step_dt = schedule.step_size(k);
           // An output step ahead: the regions evaluate their strain
-          // energy with the forces of this step, not in a pass of its own.
+          // energy with the forces of this step, not in a pass of its own;
+          // other steps, for the energy check, by their cheaper route.
           const double time_after = schedule.time(k, state.t_base, end_time);
           const bool   output_ahead =
             last || time_after >= state.next_output - 1e-9 * step_dt;

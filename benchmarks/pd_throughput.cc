@@ -15,7 +15,8 @@
 // Prints directed bonds per second (each i->j entry counts once per step),
 // node-steps per second, the set-up time (nodes, families, ghosts, shape
 // tensors), the seconds per section, and the peak resident memory of all
-// processes together per node and per directed bond. Scratch output goes to
+// processes together per node and per directed bond, and the same with the
+// shared library pages counted once (physical memory). Scratch output goes to
 // a temporary directory that is removed at the end.
 
 #include <perideal/app/application.h>
@@ -39,16 +40,34 @@ using namespace perideal;
 
 namespace
 {
-  /** Peak resident memory of this process [bytes] (VmHWM). */
+  /** A field of /proc/self/status in bytes ("VmHWM:", "RssFile:"). */
   double
-  peak_memory()
+  status_bytes(const std::string &field)
   {
     std::ifstream in("/proc/self/status");
     std::string   line;
     while (std::getline(in, line))
-      if (line.rfind("VmHWM:", 0) == 0)
-        return std::stod(line.substr(6)) * 1024.;
+      if (line.rfind(field, 0) == 0)
+        return std::stod(line.substr(field.size())) * 1024.;
     return 0;
+  }
+
+  /** Peak resident memory of this process [bytes] (VmHWM). */
+  double
+  peak_memory()
+  {
+    return status_bytes("VmHWM:");
+  }
+
+  /**
+   * Resident pages of mapped files [bytes] (RssFile): mostly the shared
+   * libraries' code, which every process of a node maps from one copy in
+   * the page cache.
+   */
+  double
+  file_memory()
+  {
+    return status_bytes("RssFile:");
   }
 } // namespace
 
@@ -83,6 +102,10 @@ main(int argc, char **argv)
         }
     }
   MultithreadInfo::set_thread_limit(n_threads);
+  // The libraries are mapped by now. File pages only grow while the run
+  // executes more code, so the peak less this figure bounds the peak of the
+  // process's own (anonymous) memory from above.
+  const double file_memory_at_start = file_memory();
 
   // Scratch directory, the same name on every process.
   std::string scratch;
@@ -155,6 +178,12 @@ main(int argc, char **argv)
     Utilities::MPI::sum(double(model.get_bonds().n_bonds()), comm);
   const double memory     = Utilities::MPI::sum(peak_memory(), comm);
   const double max_memory = Utilities::MPI::max(peak_memory(), comm);
+  const double own_memory = peak_memory() - file_memory_at_start;
+  // Physical memory of all processes: each one's own pages, and the file
+  // pages once (the processes run the same code from the same libraries).
+  const double physical_memory = Utilities::MPI::sum(own_memory, comm) +
+                                 Utilities::MPI::max(file_memory(), comm);
+  const double max_own_memory = Utilities::MPI::max(own_memory, comm);
   const double pd_memory =
     Utilities::MPI::sum(double(model.memory_consumption()), comm);
   const unsigned long broken = region.n_broken_bonds();
@@ -176,6 +205,11 @@ main(int argc, char **argv)
                 << " MiB (largest process " << max_memory / 1048576.
                 << " MiB) = " << memory / n_nodes << " B per node, "
                 << memory / n_bonds << " B per directed bond\n"
+                << "  own memory, all processes  " << physical_memory / 1048576.
+                << " MiB with the file pages once (largest process "
+                << max_own_memory / 1048576.
+                << " MiB without them): peak less the file pages mapped "
+                   "at start\n"
                 << "  PD data                    " << pd_memory / n_nodes
                 << " B per node, " << pd_memory / n_bonds
                 << " B per directed bond\n";

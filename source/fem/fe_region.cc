@@ -4,6 +4,7 @@
 #include <perideal/fem/fe_region.h>
 #include <perideal/fem/field_data.h>
 #include <perideal/fem/lumped_mass.h>
+#include <perideal/fem/matrix_free_force.h>
 #include <perideal/geometry/probe_points.h>
 
 #include <deal.II/base/mpi.h>
@@ -117,6 +118,24 @@ namespace perideal
                          43758.5453;
         return 2. * (s - std::floor(s)) - 1.;
       }
+
+      /** The internal force kernel "Finite elements/Internal force kernel"
+       * names: deal.II's matrix-free evaluation or the cell loop. */
+      std::unique_ptr<ForceKernel>
+      make_force_kernel(const bool                               matrix_free,
+                        const dealii::Mapping<3>                &mapping,
+                        const dealii::DoFHandler<3>             &dof_handler,
+                        const dealii::AffineConstraints<double> &constraints,
+                        const ElasticLaw                        &law,
+                        const DampingParameters                 &damping,
+                        const WeightFunction                    &weight)
+      {
+        if (matrix_free)
+          return std::make_unique<MatrixFreeInternalForce>(
+            mapping, dof_handler, constraints, law, damping, weight);
+        return std::make_unique<InternalForce>(
+          mapping, dof_handler, constraints, law, damping, weight);
+      }
     } // namespace
 
 
@@ -171,12 +190,13 @@ namespace perideal
       damping.quadratic  = parameters.bulk_viscosity_quadratic;
       damping.density    = material.density;
       damping.wave_speed = material.dilatational_wave_speed();
-      if (parameters.matrix_free)
-        matrix_free_force = std::make_unique<MatrixFreeInternalForce>(
-          mapping, dof_handler, constraints, *law, damping, weight);
-      else
-        cell_loop_force = std::make_unique<InternalForce>(
-          mapping, dof_handler, constraints, *law, damping, weight);
+      internal_force     = make_force_kernel(parameters.matrix_free,
+                                         mapping,
+                                         dof_handler,
+                                         constraints,
+                                         *law,
+                                         damping,
+                                         weight);
     }
 
 
@@ -586,24 +606,14 @@ namespace perideal
                               material.lame_lambda(),
                               material.shear_modulus());
       // With the kernel the run uses (the cell loop is the faster for Q1).
-      std::unique_ptr<MatrixFreeInternalForce> matrix_free_stiffness;
-      std::unique_ptr<InternalForce>           cell_loop_stiffness;
-      if (matrix_free_force)
-        matrix_free_stiffness =
-          std::make_unique<MatrixFreeInternalForce>(mapping,
-                                                    dof_handler,
-                                                    constraints,
-                                                    linear,
-                                                    DampingParameters(),
-                                                    weight);
-      else
-        cell_loop_stiffness =
-          std::make_unique<InternalForce>(mapping,
-                                          dof_handler,
-                                          constraints,
-                                          linear,
-                                          DampingParameters(),
-                                          weight);
+      const std::unique_ptr<ForceKernel> stiffness =
+        make_force_kernel(parameters.matrix_free,
+                          mapping,
+                          dof_handler,
+                          constraints,
+                          linear,
+                          DampingParameters(),
+                          weight);
       VectorType         x(displacement), Kx(displacement);
       const unsigned int n_owned = x.locally_owned_size();
       for (unsigned int l = 0; l < n_owned; ++l)
@@ -617,10 +627,7 @@ namespace perideal
           constraints.distribute(x);
           x.update_ghost_values();
           // Kx = -K x
-          if (matrix_free_stiffness)
-            matrix_free_stiffness->compute(x, x, Kx);
-          else
-            cell_loop_stiffness->compute(x, x, Kx);
+          stiffness->compute(x, x, Kx);
           double xKx = 0, xMx = 0;
           for (unsigned int l = 0; l < n_owned; ++l)
             if (!prescribed_component[l])
@@ -747,10 +754,7 @@ namespace perideal
         // Both kernels give the energy on the way when it is asked for
         // (output steps, the energy check).
         double *energy = energy_requested ? &local_strain_energy : nullptr;
-        if (matrix_free_force)
-          matrix_free_force->compute(displacement, velocity, force, energy);
-        else
-          cell_loop_force->compute(displacement, velocity, force, energy);
+        internal_force->compute(displacement, velocity, force, energy);
         energy_current   = energy_requested;
         energy_requested = false;
       }
@@ -895,9 +899,7 @@ namespace perideal
     {
       if (coupled && material.model != "elastic" && !yield_warning_given)
         {
-          const auto   local   = matrix_free_force ?
-                                   matrix_free_force->max_von_mises(displacement) :
-                                   cell_loop_force->max_von_mises(displacement);
+          const auto   local   = internal_force->max_von_mises(displacement);
           const double largest = dealii::Utilities::MPI::max(local.first, comm);
           if (largest > material.yield_strength)
             {
@@ -934,9 +936,7 @@ namespace perideal
     {
       if (energy_current)
         return dealii::Utilities::MPI::sum(local_strain_energy, comm);
-      return matrix_free_force ?
-               matrix_free_force->strain_energy(displacement) :
-               cell_loop_force->strain_energy(displacement);
+      return internal_force->strain_energy(displacement);
     }
 
 

@@ -3,7 +3,6 @@
 
 #include <perideal/fem/fe_parameters.h>
 #include <perideal/fem/internal_force.h>
-#include <perideal/fem/matrix_free_force.h>
 #include <perideal/fem/subdomain.h>
 #include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/scene.h>
@@ -207,10 +206,9 @@ namespace perideal
       dealii::IndexSet                  locally_owned, locally_relevant;
       dealii::AffineConstraints<double> constraints;
       std::unique_ptr<ElasticLaw>       law;
-      /** The internal force, one of the two kernels (FEParameters). */
-      std::unique_ptr<MatrixFreeInternalForce> matrix_free_force;
-      std::unique_ptr<InternalForce>           cell_loop_force;
-      double                                   h_min = 0;
+      /** The internal force, by the kernel FEParameters names. */
+      std::unique_ptr<ForceKernel> internal_force;
+      double                       h_min = 0;
 
       VectorType displacement, velocity, force, mass, inverse_mass;
       /** Reference position of each locally relevant dof. */

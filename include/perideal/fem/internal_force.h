@@ -2,6 +2,7 @@
 #define perideal_fem_internal_force_h
 
 #include <perideal/fem/fe_parameters.h>
+#include <perideal/fem/force_kernel.h>
 
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
@@ -20,8 +21,6 @@ namespace perideal
 {
   namespace FEM
   {
-    using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
-
     /**
      * The elastic law of the finite element side, written in terms of the
      * displacement gradient H = grad_X u (F = I + H): small-strain linear
@@ -123,7 +122,7 @@ namespace perideal
      * MatrixFreeInternalForce for Q2 (Finite elements/Internal force
      * kernel); the tests compare the two.
      */
-    class InternalForce
+    class InternalForce : public ForceKernel
     {
     public:
       using Damping = DampingParameters;
@@ -147,19 +146,19 @@ namespace perideal
       compute(const VectorType &u,
               const VectorType &v,
               VectorType       &f,
-              double           *local_energy = nullptr) const;
+              double           *local_energy = nullptr) const override;
 
       /** Strain energy int w W(grad u) dV over the whole body
        * (collective). */
       double
-      strain_energy(const VectorType &u) const;
+      strain_energy(const VectorType &u) const override;
 
       /** The largest von Mises stress at the quadrature points of this
        * process's cells where the weight w is at least 1/2 (where the finite
        * elements carry most of the energy) at displacement @p u, and the
        * centre of its cell (not collective). */
       std::pair<double, dealii::Point<3>>
-      max_von_mises(const VectorType &u) const;
+      max_von_mises(const VectorType &u) const override;
 
     private:
       /** The cell forces (and energies) of compute() into cell_force, any

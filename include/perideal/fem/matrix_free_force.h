@@ -35,7 +35,7 @@ namespace perideal
      * The thread count is read when the object is built
      * (MultithreadInfo::set_thread_limit() before the constructor).
      */
-    class MatrixFreeInternalForce
+    class MatrixFreeInternalForce : public ForceKernel
     {
     public:
       using Damping = DampingParameters;
@@ -51,7 +51,7 @@ namespace perideal
         const Damping                           &damping = Damping(),
         const WeightFunction                    &weight  = WeightFunction());
 
-      ~MatrixFreeInternalForce();
+      ~MatrixFreeInternalForce() override;
 
       /**
        * f = internal force at displacement @p u and velocity @p v (v is
@@ -66,18 +66,18 @@ namespace perideal
       compute(const VectorType &u,
               const VectorType &v,
               VectorType       &f,
-              double           *local_energy = nullptr) const;
+              double           *local_energy = nullptr) const override;
 
       /** Strain energy int w W(grad u) dV over the whole body
        * (collective). */
       double
-      strain_energy(const VectorType &u) const;
+      strain_energy(const VectorType &u) const override;
 
       /** The largest von Mises stress at the quadrature points of this
        * process's cells where the weight w is at least 1/2, and the centre
        * of its cell (not collective), as InternalForce::max_von_mises(). */
       std::pair<double, dealii::Point<3>>
-      max_von_mises(const VectorType &u) const;
+      max_von_mises(const VectorType &u) const override;
 
       /** Give @p v MatrixFree's layout (owned dofs and the ghosts of the
        * owned cells); such vectors skip the copies of compute(). */

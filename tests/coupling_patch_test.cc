@@ -178,7 +178,7 @@ namespace
           {
             const Tensor<1, 3> xi =
               nodes.reference_position[bonds.neighbor[b]] - X;
-            sum += bonds.weight[b] * std::pow(xi[0], 3) * xi;
+            sum += bonds.weight_of(b, nodes.volume) * std::pow(xi[0], 3) * xi;
           }
         const Tensor<1, 3> g = (1. / 6.) * a3 *
                                (sigma * (model.shape_tensor_inverse[i] * sum)) *

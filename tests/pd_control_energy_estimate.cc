@@ -69,10 +69,10 @@ main(int argc, char **argv)
   std::vector<double> unit(n, 0.);
   for (unsigned int i = 0; i < n; ++i)
     for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-      unit[i] +=
-        bonds.weight[b] * (nodes.reference_position[bonds.neighbor[b]] -
-                           nodes.reference_position[i])
-                            .norm_square();
+      unit[i] += bonds.weight_of(b, nodes.volume) *
+                 (nodes.reference_position[bonds.neighbor[b]] -
+                  nodes.reference_position[i])
+                   .norm_square();
   const double scale = model.stabilization_energy(&unit);
 
   std::vector<double> sums(n);

@@ -65,6 +65,8 @@ namespace perideal
       const bool pass_over_protected = !test_protected && !is_protected.empty();
       if (pass_over_protected)
         view.passed_over = is_protected.data();
+      if (!is_protected.empty())
+        save_guarded_status(bonds);
       failure.find_broken_bonds(view, strain, lost_bond);
       const MPI_Comm comm = ghosts ? ghosts->get_communicator() : MPI_COMM_SELF;
       if (!is_protected.empty())
@@ -75,8 +77,7 @@ namespace perideal
           {
             changed.push_back(i);
             for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-              if (!bonds.intact[b])
-                bonds.weight[b] = 0;
+              bonds.clear_weight_if_broken(b);
           }
       if (!dealii::Utilities::MPI::logical_or(!changed.empty(), comm))
         return n_broken;
@@ -97,9 +98,8 @@ namespace perideal
                   if (bonds.intact[b] && bonds.neighbor[b] >= n_owned &&
                       model.detached[bonds.neighbor[b]])
                     {
-                      bonds.intact[b] = 0;
-                      bonds.weight[b] = 0;
-                      lost            = true;
+                      bonds.mark_broken(b);
+                      lost = true;
                     }
                 if (lost)
                   hit.push_back(i);
@@ -128,22 +128,57 @@ namespace perideal
 
 
     void
+    BondBreaking::save_guarded_status(const BondFamilies &bonds)
+    {
+      const unsigned int n_owned = bonds.offset.size() - 1;
+      if (!guarded_found)
+        {
+          guarded.clear();
+          for (unsigned int i = 0; i < n_owned; ++i)
+            {
+              bool has_protected = is_protected[i] != 0;
+              for (unsigned int b = bonds.offset[i];
+                   !has_protected && b < bonds.offset[i + 1];
+                   ++b)
+                has_protected = is_protected[bonds.neighbor[b]] != 0;
+              if (has_protected)
+                guarded.push_back(i);
+            }
+          guarded_found = true;
+        }
+      guarded_status.clear();
+      for (const unsigned int i : guarded)
+        guarded_status.insert(guarded_status.end(),
+                              bonds.intact.begin() + bonds.offset[i],
+                              bonds.intact.begin() + bonds.offset[i + 1]);
+    }
+
+
+
+    void
     BondBreaking::keep_protected_bonds(CorrespondenceModel &model,
                                        const MPI_Comm       comm,
                                        const bool tested_from_both_ends)
     {
-      BondFamilies      &bonds   = model.get_bonds();
-      const auto        &X       = model.get_nodes().reference_position;
-      const unsigned int n_owned = model.get_nodes().n_owned;
-      unsigned long      n_local = 0;
-      double             first[3];
-      for (unsigned int i = 0; i < n_owned; ++i)
-        if (lost_bond[i])
+      BondFamilies &bonds   = model.get_bonds();
+      const auto   &X       = model.get_nodes().reference_position;
+      unsigned long n_local = 0;
+      double        first[3];
+      // Only the guarded nodes have protected bonds; any other node that
+      // lost a bond keeps lost_bond.
+      std::size_t next = 0;
+      for (const unsigned int i : guarded)
+        {
+          const std::size_t first_status = next;
+          next += bonds.offset[i + 1] - bonds.offset[i];
+          if (!lost_bond[i])
+            continue;
           {
-            // A bond marked in this call still has its weight.
+            // A bond marked in this call was intact before it.
             bool other_break = false;
             for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-              if (!bonds.intact[b] && bonds.weight[b] != 0)
+              if (!bonds.intact[b] &&
+                  guarded_status[first_status + (b - bonds.offset[i])])
                 {
                   const unsigned int j = bonds.neighbor[b];
                   if (is_protected[i] || is_protected[j])
@@ -160,6 +195,7 @@ namespace perideal
                 }
             lost_bond[i] = other_break;
           }
+        }
       // Directed counts: each bond is tested from both ends, or only from
       // its unprotected one.
       const unsigned long n_directed =

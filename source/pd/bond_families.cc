@@ -143,6 +143,7 @@ namespace perideal
       std::vector<unsigned int>().swap(node_bin);
 
       BondFamilies bonds;
+      bonds.per_bond_weights = !influence.is_constant();
       bonds.offset.resize(nodes.n_owned + 1, 0);
       bonds.family_volume.resize(nodes.n_owned);
       const double limit2 = std::pow(horizon * (1 + 1e-10), 2);
@@ -156,7 +157,8 @@ namespace perideal
           const std::size_t capacity =
             static_cast<std::size_t>(1.1 * per_node + 8) * nodes.n_owned;
           Base::reserve_on_huge_pages(bonds.neighbor, capacity);
-          Base::reserve_on_huge_pages(bonds.weight, capacity);
+          if (bonds.per_bond_weights)
+            Base::reserve_on_huge_pages(bonds.weight, capacity);
         }
       // (position << 32 | neighbour): the sort needs only the positions,
       // which are unique.
@@ -217,10 +219,15 @@ namespace perideal
             {
               const unsigned int j = key & 0xffffffffu;
               bonds.neighbor.push_back(j);
-              const double wv =
-                influence(X[i].distance(X[j])) * nodes.volume[j];
-              bonds.weight.push_back(wv);
-              sum += wv;
+              if (bonds.per_bond_weights)
+                {
+                  const double wv =
+                    influence(X[i].distance(X[j])) * nodes.volume[j];
+                  bonds.weight.push_back(wv);
+                  sum += wv;
+                }
+              else
+                sum += nodes.volume[j];
             }
           bonds.family_volume[i] = sum;
           bonds.offset[i + 1]    = bonds.neighbor.size();

@@ -132,7 +132,7 @@ namespace perideal
       for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
         {
           const Tensor<1, 3> xi = X[bonds.neighbor[b]] - X[i];
-          const double       w  = bonds.weight[b];
+          const double       w  = bonds.weight_of(b, nodes.volume);
           k[0] += w * (xi[0] * xi[0]);
           k[1] += w * (xi[1] * xi[1]);
           k[2] += w * (xi[2] * xi[2]);
@@ -266,73 +266,75 @@ namespace perideal
       const auto *v   = velocity.data();
       const auto *off = bonds.offset.data();
       const auto *nb  = bonds.neighbor.data();
-      const auto *wgt = bonds.weight.data();
-      auto chunk      = [&](const unsigned int begin, const unsigned int end) {
-        for (unsigned int i = begin; i < end; ++i)
-          {
-            if (with_energy)
-              family_sums[i] = 0;
-            if (detached[i] || (skip && skip[i]))
-              continue;
-            // N = sum w V Y (x) xi,  N' = sum w V (v_j - v_i) (x) xi; row
-            // a as (N_a0, N_a1) and (N'_a0, N'_a1) in pairs, (N_a2, N'_a2)
-            // in a third: nine registers for the eighteen sums, so that
-            // the loop's invariants stay in registers too.
-            Pair         n01[3] = {}, nd01[3] = {}, n2nd2[3] = {};
-            const Pair   x01 = load_pair(&X[i][0]);
-            const double x2  = X[i][2];
-            // (y_i, v_i) by component.
-            const Pair yv_i[3] = {Pair{y[i][0], v[i][0]},
-                                  Pair{y[i][1], v[i][1]},
-                                  Pair{y[i][2], v[i][2]}};
-            // (sum w |Y|^2, sum w |V|^2); the first for control_family_sum().
-            Pair yy_vv = {};
-            for (unsigned int b = off[i]; b < off[i + 1]; ++b)
-              {
-                const unsigned int j   = nb[b];
-                const double       w   = wgt[b];
-                const Pair         d01 = load_pair(&X[j][0]) - x01;
-                const double       d2  = X[j][2] - x2;
-                const Pair         e01 = splat(w) * d01;
-                const Pair         e2  = splat(w * d2);
-                // (Y_r, V_r) = (y_j - y_i, v_j - v_i) of component r.
-                const Pair YV[3] = {Pair{y[j][0], v[j][0]} - yv_i[0],
-                                    Pair{y[j][1], v[j][1]} - yv_i[1],
-                                    Pair{y[j][2], v[j][2]} - yv_i[2]};
-                for (unsigned int r = 0; r < 3; ++r)
-                  {
-                    n01[r] += splat(YV[r][0]) * e01;
-                    nd01[r] += splat(YV[r][1]) * e01;
-                    n2nd2[r] += YV[r] * e2;
-                  }
-                if (with_energy)
-                  yy_vv +=
-                    splat(w) * (YV[0] * YV[0] + YV[1] * YV[1] + YV[2] * YV[2]);
-              }
-            const double yy = yy_vv[0];
-            Tensor<2, 3> N, Nd;
-            for (unsigned int r = 0; r < 3; ++r)
-              {
-                N[r][0]  = n01[r][0];
-                N[r][1]  = n01[r][1];
-                N[r][2]  = n2nd2[r][0];
-                Nd[r][0] = nd01[r][0];
-                Nd[r][1] = nd01[r][1];
-                Nd[r][2] = n2nd2[r][1];
-              }
-            deformation_gradient[i]      = N * shape_tensor_inverse[i];
-            deformation_gradient_rate[i] = Nd * shape_tensor_inverse[i];
-            if (with_energy)
-              family_sums[i] = control_family_sum(yy,
-                                                  N,
-                                                  deformation_gradient[i],
-                                                  shape_tensor_inverse[i]);
-          }
-      };
-      dealii::parallel::apply_to_subranges(0u,
-                                           nodes.n_owned,
-                                           chunk,
-                                           grain_size);
+      bonds.visit_weights(nodes.volume, [&](const auto weights) {
+        auto chunk = [&, weights](const unsigned int begin,
+                                  const unsigned int end) {
+          for (unsigned int i = begin; i < end; ++i)
+            {
+              if (with_energy)
+                family_sums[i] = 0;
+              if (detached[i] || (skip && skip[i]))
+                continue;
+              // N = sum w V Y (x) xi,  N' = sum w V (v_j - v_i) (x) xi; row
+              // a as (N_a0, N_a1) and (N'_a0, N'_a1) in pairs, (N_a2, N'_a2)
+              // in a third: nine registers for the eighteen sums, so that
+              // the loop's invariants stay in registers too.
+              Pair         n01[3] = {}, nd01[3] = {}, n2nd2[3] = {};
+              const Pair   x01 = load_pair(&X[i][0]);
+              const double x2  = X[i][2];
+              // (y_i, v_i) by component.
+              const Pair yv_i[3] = {Pair{y[i][0], v[i][0]},
+                                    Pair{y[i][1], v[i][1]},
+                                    Pair{y[i][2], v[i][2]}};
+              // (sum w |Y|^2, sum w |V|^2); the first for control_family_sum().
+              Pair yy_vv = {};
+              for (unsigned int b = off[i]; b < off[i + 1]; ++b)
+                {
+                  const unsigned int j   = nb[b];
+                  const double       w   = weights(b, j);
+                  const Pair         d01 = load_pair(&X[j][0]) - x01;
+                  const double       d2  = X[j][2] - x2;
+                  const Pair         e01 = splat(w) * d01;
+                  const Pair         e2  = splat(w * d2);
+                  // (Y_r, V_r) = (y_j - y_i, v_j - v_i) of component r.
+                  const Pair YV[3] = {Pair{y[j][0], v[j][0]} - yv_i[0],
+                                      Pair{y[j][1], v[j][1]} - yv_i[1],
+                                      Pair{y[j][2], v[j][2]} - yv_i[2]};
+                  for (unsigned int r = 0; r < 3; ++r)
+                    {
+                      n01[r] += splat(YV[r][0]) * e01;
+                      nd01[r] += splat(YV[r][1]) * e01;
+                      n2nd2[r] += YV[r] * e2;
+                    }
+                  if (with_energy)
+                    yy_vv += splat(w) *
+                             (YV[0] * YV[0] + YV[1] * YV[1] + YV[2] * YV[2]);
+                }
+              const double yy = yy_vv[0];
+              Tensor<2, 3> N, Nd;
+              for (unsigned int r = 0; r < 3; ++r)
+                {
+                  N[r][0]  = n01[r][0];
+                  N[r][1]  = n01[r][1];
+                  N[r][2]  = n2nd2[r][0];
+                  Nd[r][0] = nd01[r][0];
+                  Nd[r][1] = nd01[r][1];
+                  Nd[r][2] = n2nd2[r][1];
+                }
+              deformation_gradient[i]      = N * shape_tensor_inverse[i];
+              deformation_gradient_rate[i] = Nd * shape_tensor_inverse[i];
+              if (with_energy)
+                family_sums[i] = control_family_sum(yy,
+                                                    N,
+                                                    deformation_gradient[i],
+                                                    shape_tensor_inverse[i]);
+            }
+        };
+        dealii::parallel::apply_to_subranges(0u,
+                                             nodes.n_owned,
+                                             chunk,
+                                             grain_size);
+      });
     }
 
 
@@ -432,84 +434,87 @@ namespace perideal
       const auto   *y     = current_position.data();
       const auto   *off   = bonds.offset.data();
       const auto   *nb    = bonds.neighbor.data();
-      const auto   *wgt   = bonds.weight.data();
       const auto   *B     = force_operator.data();
       const double  g     = stabilization_modulus;
       const double *alpha = blended ? weight.data() : nullptr;
-      auto chunk = [&](const unsigned int begin, const unsigned int end) {
-        for (unsigned int i = begin; i < end; ++i)
-          {
-            // Components 0 and 1 in a pair, 2 alone. Each bond adds
-            // w [(alpha_i B_i + alpha_j B_j) xi + (alpha_i + alpha_j) g Y],
-            // term for term the negative of what it adds to j: the pair
-            // forces cancel exactly and momentum is conserved to round-off
-            // of the node sums.
-            Pair         f01 = {};
-            double       f2  = 0;
-            const Pair   x01 = load_pair(&X[i][0]), y01 = load_pair(&y[i][0]);
-            const double x2 = X[i][2], y2 = y[i][2];
-            const double ai = blended ? alpha[i] : 1.;
-            // A bond between two nodes of weight 0 adds exactly zero.
-            const bool weightless = blended && ai == 0;
-            // alpha_i B_i^T by columns of B_i (rows of the stored B^T,
-            // which holds alpha_i B_i when blended).
-            const double *Bi  = &B[i][0][0];
-            const Pair    bi0 = load_pair(Bi), bi1 = load_pair(Bi + 3),
-                       bi2    = load_pair(Bi + 6);
-            const double bi20 = Bi[2], bi21 = Bi[5], bi22 = Bi[8];
-            // sum_j w |Y - F_i xi|^2 of the control energy, as in
-            // stabilization_energy().
-            const Tensor<2, 3> &Fi = deformation_gradient[i];
-            // Columns of F_i: rows 0 and 1 in a pair, row 2 alone.
-            const Pair fc0 = {Fi[0][0], Fi[1][0]}, fc1 = {Fi[0][1], Fi[1][1]},
-                       fc2  = {Fi[0][2], Fi[1][2]};
-            Pair   energy01 = {};
-            double energy2  = 0;
-            for (unsigned int b = off[i]; b < off[i + 1]; ++b)
-              {
-                const unsigned int j  = nb[b];
-                const double       w  = wgt[b];
-                const double       aj = blended ? alpha[j] : 1.;
-                if (weightless && aj == 0)
-                  continue;
-                // B^T: row c holds column c of B_j.
-                const double *Bj  = &B[j][0][0];
-                const Pair    d01 = load_pair(&X[j][0]) - x01;
-                const double  d0 = d01[0], d1 = d01[1];
-                const double  d2  = X[j][2] - x2;
-                const Pair    Y01 = load_pair(&y[j][0]) - y01;
-                const double  Y2  = y[j][2] - y2;
-                const double  gy  = (ai + aj) * g;
-                // ((B_a0 xi_0 + B_a1 xi_1) + B_a2 xi_2) + gy Y_a.
-                const Pair g01 = ((bi0 + load_pair(Bj)) * splat(d0) +
-                                  (bi1 + load_pair(Bj + 3)) * splat(d1) +
-                                  (bi2 + load_pair(Bj + 6)) * splat(d2)) +
-                                 splat(gy) * Y01;
-                const double g2 = (bi20 + Bj[2]) * d0 + (bi21 + Bj[5]) * d1 +
-                                  (bi22 + Bj[8]) * d2 + gy * Y2;
-                f01 += splat(w) * g01;
-                f2 += w * g2;
-                if (with_energy)
-                  {
-                    const Pair z01 = Y01 - (fc0 * splat(d0) + fc1 * splat(d1) +
-                                            fc2 * splat(d2));
-                    const double z2 =
-                      Y2 - (Fi[2][0] * d0 + Fi[2][1] * d1 + Fi[2][2] * d2);
-                    energy01 += splat(w) * (z01 * z01);
-                    energy2 += w * (z2 * z2);
-                  }
-              }
-            if (with_energy)
-              family_sums[i] = (energy01[0] + energy01[1]) + energy2;
-            force_density[i][0] = f01[0];
-            force_density[i][1] = f01[1];
-            force_density[i][2] = f2;
-          }
-      };
-      dealii::parallel::apply_to_subranges(0u,
-                                           nodes.n_owned,
-                                           chunk,
-                                           grain_size);
+      bonds.visit_weights(nodes.volume, [&](const auto weights) {
+        auto chunk = [&, weights](const unsigned int begin,
+                                  const unsigned int end) {
+          for (unsigned int i = begin; i < end; ++i)
+            {
+              // Components 0 and 1 in a pair, 2 alone. Each bond adds
+              // w [(alpha_i B_i + alpha_j B_j) xi + (alpha_i + alpha_j) g Y],
+              // term for term the negative of what it adds to j: the pair
+              // forces cancel exactly and momentum is conserved to round-off
+              // of the node sums.
+              Pair         f01 = {};
+              double       f2  = 0;
+              const Pair   x01 = load_pair(&X[i][0]), y01 = load_pair(&y[i][0]);
+              const double x2 = X[i][2], y2 = y[i][2];
+              const double ai = blended ? alpha[i] : 1.;
+              // A bond between two nodes of weight 0 adds exactly zero.
+              const bool weightless = blended && ai == 0;
+              // alpha_i B_i^T by columns of B_i (rows of the stored B^T,
+              // which holds alpha_i B_i when blended).
+              const double *Bi  = &B[i][0][0];
+              const Pair    bi0 = load_pair(Bi), bi1 = load_pair(Bi + 3),
+                         bi2    = load_pair(Bi + 6);
+              const double bi20 = Bi[2], bi21 = Bi[5], bi22 = Bi[8];
+              // sum_j w |Y - F_i xi|^2 of the control energy, as in
+              // stabilization_energy().
+              const Tensor<2, 3> &Fi = deformation_gradient[i];
+              // Columns of F_i: rows 0 and 1 in a pair, row 2 alone.
+              const Pair fc0 = {Fi[0][0], Fi[1][0]}, fc1 = {Fi[0][1], Fi[1][1]},
+                         fc2  = {Fi[0][2], Fi[1][2]};
+              Pair   energy01 = {};
+              double energy2  = 0;
+              for (unsigned int b = off[i]; b < off[i + 1]; ++b)
+                {
+                  const unsigned int j  = nb[b];
+                  const double       w  = weights(b, j);
+                  const double       aj = blended ? alpha[j] : 1.;
+                  if (weightless && aj == 0)
+                    continue;
+                  // B^T: row c holds column c of B_j.
+                  const double *Bj  = &B[j][0][0];
+                  const Pair    d01 = load_pair(&X[j][0]) - x01;
+                  const double  d0 = d01[0], d1 = d01[1];
+                  const double  d2  = X[j][2] - x2;
+                  const Pair    Y01 = load_pair(&y[j][0]) - y01;
+                  const double  Y2  = y[j][2] - y2;
+                  const double  gy  = (ai + aj) * g;
+                  // ((B_a0 xi_0 + B_a1 xi_1) + B_a2 xi_2) + gy Y_a.
+                  const Pair g01 = ((bi0 + load_pair(Bj)) * splat(d0) +
+                                    (bi1 + load_pair(Bj + 3)) * splat(d1) +
+                                    (bi2 + load_pair(Bj + 6)) * splat(d2)) +
+                                   splat(gy) * Y01;
+                  const double g2 = (bi20 + Bj[2]) * d0 + (bi21 + Bj[5]) * d1 +
+                                    (bi22 + Bj[8]) * d2 + gy * Y2;
+                  f01 += splat(w) * g01;
+                  f2 += w * g2;
+                  if (with_energy)
+                    {
+                      const Pair z01 =
+                        Y01 -
+                        (fc0 * splat(d0) + fc1 * splat(d1) + fc2 * splat(d2));
+                      const double z2 =
+                        Y2 - (Fi[2][0] * d0 + Fi[2][1] * d1 + Fi[2][2] * d2);
+                      energy01 += splat(w) * (z01 * z01);
+                      energy2 += w * (z2 * z2);
+                    }
+                }
+              if (with_energy)
+                family_sums[i] = (energy01[0] + energy01[1]) + energy2;
+              force_density[i][0] = f01[0];
+              force_density[i][1] = f01[1];
+              force_density[i][2] = f2;
+            }
+        };
+        dealii::parallel::apply_to_subranges(0u,
+                                             nodes.n_owned,
+                                             chunk,
+                                             grain_size);
+      });
     }
 
 
@@ -580,7 +585,7 @@ namespace perideal
         if (bonds.intact[b])
           {
             const unsigned int j  = bonds.neighbor[b];
-            const double       wV = bonds.weight[b];
+            const double       wV = bonds.weight_of(b, nodes.volume);
             gain += wV * (Kinv * (X[j] - X[i])).norm();
             family += wV;
           }
@@ -618,7 +623,7 @@ namespace perideal
     {
       double intact = 0;
       for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-        intact += bonds.weight[b];
+        intact += bonds.weight_of(b, nodes.volume);
       const double all = bonds.family_volume[i];
       return all > 0 ? 1. - intact / all : 1.;
     }
@@ -655,7 +660,7 @@ namespace perideal
                 const Tensor<1, 3> z =
                   (current_position[j] - current_position[i]) -
                   deformation_gradient[i] * (X[j] - X[i]);
-                sum += bonds.weight[b] * z.norm_square();
+                sum += bonds.weight_of(b, nodes.volume) * z.norm_square();
               }
             family_sum[i] = sum;
           }

@@ -944,8 +944,7 @@ namespace perideal
                     for (unsigned int s = 0; s < family_size[k]; ++s)
                       {
                         bonds.intact[b0 + s] = intact[first + s];
-                        if (!bonds.intact[b0 + s])
-                          bonds.weight[b0 + s] = 0;
+                        bonds.clear_weight_if_broken(b0 + s);
                       }
                   }
                 first += family_size[k];

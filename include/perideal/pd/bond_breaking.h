@@ -67,7 +67,8 @@ namespace perideal
       void
       protect(std::vector<std::uint8_t> protected_node)
       {
-        is_protected = std::move(protected_node);
+        is_protected  = std::move(protected_node);
+        guarded_found = false;
       }
 
       /** Protected bonds (undirected) at their criterion in the latest
@@ -96,7 +97,19 @@ namespace perideal
                            const MPI_Comm       comm,
                            const bool           tested_from_both_ends);
 
-      std::vector<std::uint8_t>                  is_protected;
+      /** Keep the status of every bond of the guarded nodes, so that
+       * keep_protected_bonds() tells the bonds marked in this call from
+       * those broken before (by a detachment). */
+      void
+      save_guarded_status(const BondFamilies &bonds);
+
+      std::vector<std::uint8_t> is_protected;
+      /** The owned nodes with a bond that has a protected end (ascending),
+       * found at the first apply() after protect(), and the status of
+       * their bonds, family after family, before the latest check. */
+      std::vector<unsigned int>                  guarded;
+      bool                                       guarded_found = false;
+      std::vector<std::uint8_t>                  guarded_status;
       unsigned long                              n_critical_protected = 0;
       dealii::Point<3>                           critical_position;
       std::vector<dealii::SymmetricTensor<2, 3>> strain;

@@ -26,8 +26,17 @@ namespace perideal
       /** Local index of the other end j. */
       std::vector<unsigned int> neighbor;
       /**
-       * mu w(|xi|) V_j: the weight every bond sum uses. Breaking a bond
-       * sets it to zero, so the hot loops need no branch on bond status.
+       * Whether the weights mu w(|xi|) V_j are stored per bond (in
+       * weight): only for an influence function that varies with |xi|.
+       * With the constant one (the paper's, w = 1) the weight is mu V_j,
+       * read from the bond status and the node volume: 8 bytes per bond
+       * fewer to hold and to stream through every bond loop, and the
+       * same value to the bit.
+       */
+      bool per_bond_weights = false;
+      /**
+       * mu w(|xi|) V_j per bond when per_bond_weights (else empty).
+       * Breaking a bond sets it to zero.
        */
       std::vector<double> weight;
       /** Bond status mu (1 intact, 0 broken; breaking is irreversible). */
@@ -45,6 +54,71 @@ namespace perideal
         return neighbor.size();
       }
 
+      /** mu V_j: the weight of bond @p b with the constant influence
+       * function (@p volume: the node volumes). */
+      struct StatusWeights
+      {
+        const std::uint8_t *intact;
+        const double       *volume;
+        double
+        operator()(const unsigned int b, const unsigned int j) const
+        {
+          return intact[b] ? volume[j] : 0.;
+        }
+      };
+
+      /** The stored weight of bond @p b. */
+      struct StoredWeights
+      {
+        const double *weight;
+        double
+        operator()(const unsigned int b, const unsigned int /*j*/) const
+        {
+          return weight[b];
+        }
+      };
+
+      /**
+       * Call @p f with the weights as a function w(b, j) of the bond and
+       * its neighbour, StatusWeights or StoredWeights: the bond loops are
+       * compiled for each, with no test per bond of which one applies.
+       */
+      template <typename Function>
+      void
+      visit_weights(const std::vector<double> &volume, const Function &f) const
+      {
+        if (per_bond_weights)
+          f(StoredWeights{weight.data()});
+        else
+          f(StatusWeights{intact.data(), volume.data()});
+      }
+
+      /** mu w(|xi|) V_j of bond @p b (@p volume: the node volumes). */
+      double
+      weight_of(const unsigned int b, const std::vector<double> &volume) const
+      {
+        return per_bond_weights ? weight[b] :
+                                  (intact[b] ? volume[neighbor[b]] : 0.);
+      }
+
+      /** Mark bond @p b broken: its status and, if stored, its weight. */
+      void
+      mark_broken(const unsigned int b)
+      {
+        intact[b] = 0;
+        if (per_bond_weights)
+          weight[b] = 0;
+      }
+
+      /** Give a bond whose status was set to broken its weight of zero
+       * (stored weights only; the status is the weight otherwise). */
+      void
+      clear_weight_if_broken(const unsigned int b)
+      {
+        if (per_bond_weights && !intact[b])
+          weight[b] = 0;
+      }
+
       /**
        * Break bond @p b of owned node @p i and, if j is owned, its reverse
        * j->i, found in j's family (breaking is rare: a scan of one family
@@ -55,16 +129,14 @@ namespace perideal
                  const unsigned int b,
                  const unsigned int n_owned)
       {
-        intact[b]            = 0;
-        weight[b]            = 0;
+        mark_broken(b);
         const unsigned int j = neighbor[b];
         if (j >= n_owned)
           return;
         for (unsigned int r = offset[j]; r < offset[j + 1]; ++r)
           if (neighbor[r] == i)
             {
-              intact[r] = 0;
-              weight[r] = 0;
+              mark_broken(r);
               return;
             }
       }

@@ -22,6 +22,13 @@ namespace perideal
       double
       operator()(const double r) const;
 
+      /** Whether w is 1 for every r (the constant function). */
+      bool
+      is_constant() const
+      {
+        return kind == Kind::constant;
+      }
+
       /** Names accepted by the constructor, '|'-separated. */
       static std::string
       names();

@@ -3,6 +3,7 @@
 #include <perideal/coupling/coupling_parameters.h>
 #include <perideal/fem/fe_parameters.h>
 #include <perideal/geometry/scene.h>
+#include <perideal/pd/influence_function.h>
 #include <perideal/pd/pd_parameters.h>
 
 #include <sys/resource.h>
@@ -21,15 +22,18 @@ namespace perideal
     namespace
     {
       /*
-       * Bytes per item. A bond holds its neighbour (4 B), its weight (8 B)
-       * and its status (1 B); a node's own arrays (positions, velocities,
-       * force, stress, deformation gradient, rotation, shape tensor, plastic
-       * strain, ghost copies) come to about 900 B. With 116 bonds per node
-       * these reproduce the measured 21.4 B per directed bond of the
-       * notched bar at 1.07 M nodes (doc/performance.md, "Memory").
+       * Bytes per item. A bond holds its neighbour (4 B) and its status
+       * (1 B), and its weight (8 B) only with an influence function that
+       * is not constant; a node's own arrays (positions, velocities, force,
+       * stress, deformation gradient, rotation, shape tensor, plastic
+       * strain, ghost copies) come to at most about 900 B. With 116 bonds
+       * per node these bound the measured 11.6 B per directed bond of PD
+       * data of the notched bar at 1.07 M nodes (doc/performance.md,
+       * "Memory") from above.
        */
-      constexpr double bytes_per_bond = 13;
-      constexpr double bytes_per_node = 900;
+      constexpr double bytes_per_bond        = 5;
+      constexpr double bytes_per_bond_weight = 8;
+      constexpr double bytes_per_node        = 900;
       /** A mesh cell on every process where the mesh path builds the
        * whole body's mesh and node list (mesh files, refined or coupled
        * scenes): deal.II's serial Triangulation and the node list. */
@@ -164,6 +168,7 @@ namespace perideal
       const bool replicated =
         model != "pd" || !scene.is_box() || scene.get_global_refinements() > 0;
       MemoryEstimate e;
+      double         bond_bytes       = bytes_per_bond;
       double         replicated_bytes = 0;
       double         fe_coarse_cells  = 0;
 
@@ -173,6 +178,9 @@ namespace perideal
           pd.parse_parameters(prm);
           const double horizon = pd.horizon_for_spacing(spacing);
           e.pd_nodes           = extent.n_cells;
+          if (!PD::InfluenceFunction(pd.influence_function, horizon)
+                 .is_constant())
+            bond_bytes += bytes_per_bond_weight;
           if (model == "coupled")
             {
               // Nodes in the PD zone, the overlap and the ghost layer.
@@ -225,9 +233,9 @@ namespace perideal
           replicated_bytes += bytes_per_replicated_cell * fe_coarse_cells;
         }
 
-      const double shared =
-        bytes_per_bond * e.bonds + bytes_per_node * e.pd_nodes +
-        bytes_per_fe_cell * e.fe_cells + bytes_per_fe_dof * e.fe_dofs;
+      const double shared = bond_bytes * e.bonds + bytes_per_node * e.pd_nodes +
+                            bytes_per_fe_cell * e.fe_cells +
+                            bytes_per_fe_dof * e.fe_dofs;
       const double share = n_processes > 1 ? share_overhead / n_processes : 1;
       e.bytes_per_process =
         bytes_per_process + replicated_bytes + shared * share;

@@ -128,24 +128,29 @@ namespace perideal
 
 
     void
+    BondBreaking::protect(std::vector<std::uint8_t> protected_node,
+                          const BondFamilies       &bonds)
+    {
+      is_protected = std::move(protected_node);
+      guarded.clear();
+      const unsigned int n_owned = bonds.offset.size() - 1;
+      for (unsigned int i = 0; i < n_owned; ++i)
+        {
+          bool has_protected = is_protected[i] != 0;
+          for (unsigned int b = bonds.offset[i];
+               !has_protected && b < bonds.offset[i + 1];
+               ++b)
+            has_protected = is_protected[bonds.neighbor[b]] != 0;
+          if (has_protected)
+            guarded.push_back(i);
+        }
+    }
+
+
+
+    void
     BondBreaking::save_guarded_status(const BondFamilies &bonds)
     {
-      const unsigned int n_owned = bonds.offset.size() - 1;
-      if (!guarded_found)
-        {
-          guarded.clear();
-          for (unsigned int i = 0; i < n_owned; ++i)
-            {
-              bool has_protected = is_protected[i] != 0;
-              for (unsigned int b = bonds.offset[i];
-                   !has_protected && b < bonds.offset[i + 1];
-                   ++b)
-                has_protected = is_protected[bonds.neighbor[b]] != 0;
-              if (has_protected)
-                guarded.push_back(i);
-            }
-          guarded_found = true;
-        }
       guarded_status.clear();
       for (const unsigned int i : guarded)
         guarded_status.insert(guarded_status.end(),
@@ -173,28 +178,26 @@ namespace perideal
           next += bonds.offset[i + 1] - bonds.offset[i];
           if (!lost_bond[i])
             continue;
-          {
-            // A bond marked in this call was intact before it.
-            bool other_break = false;
-            for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-              if (!bonds.intact[b] &&
-                  guarded_status[first_status + (b - bonds.offset[i])])
-                {
-                  const unsigned int j = bonds.neighbor[b];
-                  if (is_protected[i] || is_protected[j])
-                    {
-                      bonds.intact[b] = 1;
-                      // Where: the protected end (in the overlap or the
-                      // ghost layer).
-                      if (n_local++ == 0)
-                        for (unsigned int d = 0; d < 3; ++d)
-                          first[d] = is_protected[i] ? X[i][d] : X[j][d];
-                    }
-                  else
-                    other_break = true;
-                }
-            lost_bond[i] = other_break;
-          }
+          // A bond marked in this call was intact before it.
+          bool other_break = false;
+          for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+            if (!bonds.intact[b] &&
+                guarded_status[first_status + (b - bonds.offset[i])])
+              {
+                const unsigned int j = bonds.neighbor[b];
+                if (is_protected[i] || is_protected[j])
+                  {
+                    bonds.intact[b] = 1;
+                    // Where: the protected end (in the overlap or the
+                    // ghost layer).
+                    if (n_local++ == 0)
+                      for (unsigned int d = 0; d < 3; ++d)
+                        first[d] = is_protected[i] ? X[i][d] : X[j][d];
+                  }
+                else
+                  other_break = true;
+              }
+          lost_bond[i] = other_break;
         }
       // Directed counts: each bond is tested from both ends, or only from
       // its unprotected one.

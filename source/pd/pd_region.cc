@@ -95,9 +95,9 @@ namespace perideal
               slaved[l]        = subdomain->slaved[c];
               model->weight[l] = subdomain->weight[c];
             }
-          breaking.protect(slaved);
-          // The ghost layer's nodes beyond the reach of every free node.
           const BondFamilies &bonds = model->get_bonds();
+          breaking.protect(slaved, bonds);
+          // The ghost layer's nodes beyond the reach of every free node.
           model->inert.assign(node_set.n_local(), 0);
           for (unsigned int i = 0; i < node_set.n_owned; ++i)
             if (slaved[i] && model->weight[i] == 0)

@@ -62,14 +62,12 @@ namespace perideal
       /**
        * Bonds with an end where @p protected_node (per local node) is
        * non-zero never break (the overlap and ghost layer of a coupling):
-       * a criterion reached on one is counted instead.
+       * a criterion reached on one is counted instead. @p bonds: the
+       * families of the body, to find the owned nodes with such a bond.
        */
       void
-      protect(std::vector<std::uint8_t> protected_node)
-      {
-        is_protected  = std::move(protected_node);
-        guarded_found = false;
-      }
+      protect(std::vector<std::uint8_t> protected_node,
+              const BondFamilies       &bonds);
 
       /** Protected bonds (undirected) at their criterion in the latest
        * apply(), over all processes (in one that did not test the
@@ -105,10 +103,9 @@ namespace perideal
 
       std::vector<std::uint8_t> is_protected;
       /** The owned nodes with a bond that has a protected end (ascending),
-       * found at the first apply() after protect(), and the status of
-       * their bonds, family after family, before the latest check. */
+       * found by protect(), and the status of their bonds, family after
+       * family, before the latest check. */
       std::vector<unsigned int>                  guarded;
-      bool                                       guarded_found = false;
       std::vector<std::uint8_t>                  guarded_status;
       unsigned long                              n_critical_protected = 0;
       dealii::Point<3>                           critical_position;

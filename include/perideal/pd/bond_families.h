@@ -97,8 +97,10 @@ namespace perideal
       double
       weight_of(const unsigned int b, const std::vector<double> &volume) const
       {
-        return per_bond_weights ? weight[b] :
-                                  (intact[b] ? volume[neighbor[b]] : 0.);
+        const unsigned int j = neighbor[b];
+        return per_bond_weights ?
+                 StoredWeights{weight.data()}(b, j) :
+                 StatusWeights{intact.data(), volume.data()}(b, j);
       }
 
       /** Mark bond @p b broken: its status and, if stored, its weight. */

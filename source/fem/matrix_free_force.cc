@@ -1,8 +1,10 @@
 #include <perideal/fem/matrix_free_force.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/parallel.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/thread_management.h>
 #include <deal.II/base/vectorization.h>
 #include <deal.II/matrix_free/fe_evaluation.h>
 #include <deal.II/matrix_free/matrix_free.h>
@@ -108,7 +110,9 @@ namespace perideal
       /** Vectors in MatrixFree's layout for states given in another one,
        * and the local index in that other layout of each of MatrixFree's
        * ghosts (for the partitioner it was made for). */
-      mutable VectorType                u_work, v_work, f_work;
+      mutable VectorType u_work, v_work, f_work;
+      /** The second half's forces (see cell_halves()). */
+      mutable VectorType                f_second;
       mutable std::vector<unsigned int> ghost_source;
       /** Strain energy of each cell batch from the last force pass that
        * asked for it: summed in batch order, the same on any number of
@@ -120,6 +124,20 @@ namespace perideal
       explicit Data(const ElasticLaw &law)
         : law(law)
       {}
+
+      /**
+       * The loop of MatrixFree::cell_loop() with @p cells, in two halves of
+       * the cell batches: the first into @p dst, the second into f_second,
+       * added in this order, on two threads when there are two. Debian's
+       * deal.II is built on oneTBB, which turns MatrixFree's own task
+       * scheme off; the fixed split gives the same sums on one thread and
+       * on two.
+       */
+      template <typename Cells>
+      void
+      cell_halves(const Cells      &cells,
+                  VectorType       &dst,
+                  const VectorType &u) const;
 
       /** @p in itself if it has MatrixFree's layout, else its copy in
        * @p work (with ghosts if @p in has them). */
@@ -293,7 +311,44 @@ namespace perideal
                   batch_energy[b] += energy[l];
             }
         };
-      matrix_free.cell_loop(cells, dst, u, true);
+      cell_halves(cells, dst, u);
+    }
+
+
+
+    template <typename Cells>
+    void
+    MatrixFreeInternalForce::Data::cell_halves(const Cells      &cells,
+                                               VectorType       &dst,
+                                               const VectorType &u) const
+    {
+      const bool set_ghosts = !u.has_ghost_elements();
+      if (set_ghosts)
+        u.update_ghost_values();
+      dst                          = 0.;
+      f_second                     = 0.;
+      const unsigned int n_batches = matrix_free.n_cell_batches();
+      const Range first(0, n_batches / 2), second(n_batches / 2, n_batches);
+      if (dealii::MultithreadInfo::n_threads() > 1)
+        {
+          dealii::Threads::Task<void> task = dealii::Threads::new_task(
+            [&]() { cells(matrix_free, f_second, u, second); });
+          cells(matrix_free, dst, u, first);
+          task.join();
+        }
+      else
+        {
+          cells(matrix_free, dst, u, first);
+          cells(matrix_free, f_second, u, second);
+        }
+      // Owned and ghost entries; the ghosts' sums go to their owners.
+      const unsigned int n_entries =
+        dst.locally_owned_size() + dst.get_partitioner()->n_ghost_indices();
+      for (unsigned int k = 0; k < n_entries; ++k)
+        dst.local_element(k) += f_second.local_element(k);
+      dst.compress(dealii::VectorOperation::add);
+      if (set_ghosts)
+        u.zero_out_ghost_values();
     }
 
 
@@ -430,6 +485,7 @@ namespace perideal
       data->matrix_free.initialize_dof_vector(data->u_work);
       data->v_work.reinit(data->u_work);
       data->f_work.reinit(data->u_work);
+      data->f_second.reinit(data->u_work);
     }
 
 

@@ -182,15 +182,22 @@ namespace perideal
       // The shape tensors in parallel, then the first failure and the
       // worst condition in node order (the same message on any number of
       // threads).
+      // The stable step of a node right after its K^-1, while its
+      // family's positions are still in the cache.
       std::vector<double>       condition(nodes.n_owned, 0.);
       std::vector<std::uint8_t> regular(nodes.n_owned, 0);
+      node_time_steps.resize(nodes.n_owned);
       dealii::parallel::apply_to_subranges(
         0u,
         nodes.n_owned,
         [&](const unsigned int begin, const unsigned int end) {
           for (unsigned int i = begin; i < end; ++i)
-            regular[i] =
-              compute_shape_tensor(i, &condition[i], warning_condition);
+            {
+              regular[i] =
+                compute_shape_tensor(i, &condition[i], warning_condition);
+              if (regular[i])
+                node_time_steps[i] = node_time_step(i);
+            }
         },
         grain_size);
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
@@ -212,15 +219,6 @@ namespace perideal
                 << horizon << " m, spacing " << nodes.spacing << " m).";
             throw InputError("Peridynamics/Horizon factor", msg.str());
           }
-      node_time_steps.resize(nodes.n_owned);
-      dealii::parallel::apply_to_subranges(
-        0u,
-        nodes.n_owned,
-        [&](const unsigned int begin, const unsigned int end) {
-          for (unsigned int i = begin; i < end; ++i)
-            node_time_steps[i] = node_time_step(i);
-        },
-        grain_size);
       update_minimum_node_time_step();
       compute_deformation_gradients();
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
@@ -581,14 +579,26 @@ namespace perideal
       const auto         &X    = nodes.reference_position;
       const Tensor<2, 3> &Kinv = shape_tensor_inverse[i];
       double              gain = 0, family = 0;
-      for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-        if (bonds.intact[b])
-          {
-            const unsigned int j  = bonds.neighbor[b];
-            const double       wV = bonds.weight_of(b, nodes.volume);
-            gain += wV * (Kinv * (X[j] - X[i])).norm();
-            family += wV;
-          }
+      // |K^-1 xi| on raw doubles, in the order of Tensor's products.
+      const double k00 = Kinv[0][0], k01 = Kinv[0][1], k02 = Kinv[0][2],
+                   k10 = Kinv[1][0], k11 = Kinv[1][1], k12 = Kinv[1][2],
+                   k20 = Kinv[2][0], k21 = Kinv[2][1], k22 = Kinv[2][2];
+      const double x0 = X[i][0], x1 = X[i][1], x2 = X[i][2];
+      bonds.visit_weights(nodes.volume, [&](const auto weights) {
+        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+          if (bonds.intact[b])
+            {
+              const unsigned int j  = bonds.neighbor[b];
+              const double       wV = weights(b, j);
+              const double       d0 = X[j][0] - x0, d1 = X[j][1] - x1,
+                           d2 = X[j][2] - x2;
+              const double g0 = k00 * d0 + k01 * d1 + k02 * d2;
+              const double g1 = k10 * d0 + k11 * d1 + k12 * d2;
+              const double g2 = k20 * d0 + k21 * d1 + k22 * d2;
+              gain += wV * std::sqrt(g0 * g0 + g1 * g1 + g2 * g2);
+              family += wV;
+            }
+      });
       const double omega2 =
         4. * (p_wave_modulus * gain * gain + stabilization_modulus * family) /
         density;

@@ -1,4 +1,5 @@
 #include <perideal/base/input_error.h>
+#include <perideal/base/thread_limit.h>
 #include <perideal/fem/lumped_mass.h>
 
 #include <deal.II/base/mpi.h>
@@ -36,6 +37,9 @@ namespace perideal
       std::vector<dealii::types::global_dof_index> dofs(n_dofs);
       dealii::Vector<double>                       cell_mass(n_dofs);
 
+      // On one thread: deal.II's FEValues give the last bits of JxW
+      // differently on two (Base::ScopedSingleThread).
+      const Base::ScopedSingleThread one_thread;
       mass = 0;
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())

@@ -1,13 +1,13 @@
-// One and two threads give the same run: the default scene (the coupled
-// notched bar) over 0 - 10 us, cracks running at the notch. The PD node
-// loops write each node's own entries and add its family in a fixed order,
-// so thread count cannot change them; the finite element cells are summed
-// in chunks whose order changes with the thread count, so the probes must
-// agree to 1e-12 of each quantity's largest magnitude, and the broken-bond
-// counts at every output exactly. The Q2 velocity-gradient bar over
-// 0 - 8 us gives the same probes to the bit: its forces come from the
-// matrix-free kernel in two fixed halves of the cells (concurrent on two
-// threads), and its lumped mass is computed on one thread.
+// One and two threads give the same run to the bit: the default scene
+// (the coupled notched bar, Q1 cell loop) over 0 - 10 us, cracks running
+// at the notch, and the Q2 velocity-gradient bar (matrix-free kernel) over
+// 0 - 8 us. The PD node loops write each node's own entries and add its
+// family in a fixed order; the FE cell loop computes each cell's forces on
+// the threads and adds them in cell order; the matrix-free kernel adds two
+// fixed halves of the cells; and the FEValues of the set-up (the lumped
+// mass, the cell loop's gradients) run on one thread, because deal.II's
+// differ in the last bits with the thread count. So the probes must be the
+// same, and the broken-bond counts at every output.
 
 #include <perideal/app/simulation.h>
 
@@ -64,33 +64,29 @@ main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   perideal_tests::initlog();
-  run("coupled_notched_bar", 200, 1, "one_thread");
-  run("coupled_notched_bar", 200, 2, "two_threads");
-  const double worst =
-    perideal_tests::probe_difference("one_thread/probes.csv",
-                                     "two_threads/probes.csv");
-  std::cout << "largest probe difference " << worst
-            << " of the quantity's scale" << std::endl;
-  perideal_tests::check(worst <= 1e-12,
-                        "probes agree to 1e-12 on 1 and 2 threads");
-  const auto one   = perideal_tests::read_csv("one_thread/statistics.csv");
-  const auto two   = perideal_tests::read_csv("two_threads/statistics.csv");
-  bool       bonds = !one.empty() && one.size() == two.size() &&
+  for (const auto &[scene, n_steps] :
+       {std::pair<std::string, unsigned int>{"coupled_notched_bar", 200},
+        std::pair<std::string, unsigned int>{"fem_velocity_gradient_bar", 160}})
+    {
+      run(scene, n_steps, 1, scene + "_one_thread");
+      run(scene, n_steps, 2, scene + "_two_threads");
+      const double worst =
+        perideal_tests::probe_difference(scene + "_one_thread/probes.csv",
+                                         scene + "_two_threads/probes.csv");
+      std::cout << scene << ": largest probe difference " << worst
+                << " of the quantity's scale" << std::endl;
+      perideal_tests::check(worst == 0,
+                            scene + ": the same probes on 1 and 2 threads");
+    }
+  const auto one =
+    perideal_tests::read_csv("coupled_notched_bar_one_thread/statistics.csv");
+  const auto two =
+    perideal_tests::read_csv("coupled_notched_bar_two_threads/statistics.csv");
+  bool bonds = !one.empty() && one.size() == two.size() &&
                one.back().at("broken_bonds") > 0;
   for (unsigned int k = 0; bonds && k < one.size(); ++k)
     bonds = one[k].at("broken_bonds") == two[k].at("broken_bonds");
   perideal_tests::check(bonds,
                         "bonds broke, the same at every output on 1 and 2 "
-                        "threads");
-
-  run("fem_velocity_gradient_bar", 160, 1, "fe_one_thread");
-  run("fem_velocity_gradient_bar", 160, 2, "fe_two_threads");
-  const double fe_worst =
-    perideal_tests::probe_difference("fe_one_thread/probes.csv",
-                                     "fe_two_threads/probes.csv");
-  std::cout << "Q2 bar: largest probe difference " << fe_worst
-            << " of the quantity's scale" << std::endl;
-  perideal_tests::check(fe_worst == 0,
-                        "Q2 matrix-free bar: the same probes on 1 and 2 "
                         "threads");
 }

@@ -1,3 +1,4 @@
+#include <perideal/base/thread_limit.h>
 #include <perideal/fem/internal_force.h>
 
 #include <deal.II/base/mpi.h>
@@ -119,6 +120,9 @@ namespace perideal
       std::vector<double> cell_table(static_cast<std::size_t>(n_q) * n_base *
                                      3);
       std::unordered_multimap<std::size_t, unsigned int> set_lookup;
+      // FEValues on one thread: the same bits on any number
+      // (Base::ScopedSingleThread).
+      const Base::ScopedSingleThread one_thread;
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {

@@ -10,10 +10,10 @@ namespace perideal
     /**
      * Runs the enclosing scope on one thread (MultithreadInfo's limit set
      * to 1) and restores the limit at its end. For set-up work whose last
-     * bits depend, inside deal.II, on the number of threads: the FEValues
-     * of the lumped mass gave masses one unit in the last place apart on
-     * one and on two threads. Done on one thread, they are the same for
-     * every thread count, and so is the run.
+     * bits depend, inside deal.II, on the number of threads: FEValues gave
+     * lumped masses (and the cell loop's gradients) one unit in the last
+     * place apart on one and on two threads. Done on one thread, they are
+     * the same for every thread count, and so is the run.
      */
     class ScopedSingleThread
     {

@@ -241,32 +241,46 @@ namespace perideal
       std::array<int, 3> reach;
       for (unsigned int d = 0; d < 3; ++d)
         reach[d] = static_cast<int>(std::ceil(horizon / lattice.delta[d])) + 1;
+      // The offsets whose cell centres can lie within the horizon: those
+      // of the horizon sphere, with a margin far above the round-off of
+      // the centres (the test of each candidate below decides). About a
+      // sixth of the box of offsets.
+      std::vector<std::array<int, 3>> offsets;
+      if (n_ranks > 1)
+        for (int dz = -reach[2]; dz <= reach[2]; ++dz)
+          for (int dy = -reach[1]; dy <= reach[1]; ++dy)
+            for (int dx = -reach[0]; dx <= reach[0]; ++dx)
+              {
+                const double ox = dx * lattice.delta[0],
+                             oy = dy * lattice.delta[1],
+                             oz = dz * lattice.delta[2];
+                if (ox * ox + oy * oy + oz * oz <= limit2 * (1 + 1e-6))
+                  offsets.push_back({{dx, dy, dz}});
+              }
       std::vector<std::uint8_t> ghost(n, 0);
       if (n_ranks > 1)
         for (unsigned int p = begin; p < end; ++p)
           {
             const auto             k = lattice.index(cell_of_position[p]);
             const dealii::Point<3> x = lattice.centre(k);
-            for (int dz = -reach[2]; dz <= reach[2]; ++dz)
-              for (int dy = -reach[1]; dy <= reach[1]; ++dy)
-                for (int dx = -reach[0]; dx <= reach[0]; ++dx)
-                  {
-                    const long jx = long(k[0]) + dx, jy = long(k[1]) + dy,
-                               jz = long(k[2]) + dz;
-                    if (jx < 0 || jy < 0 || jz < 0 || jx >= lattice.n[0] ||
-                        jy >= lattice.n[1] || jz >= lattice.n[2])
-                      continue;
-                    const unsigned int q =
-                      position_of_cell[lattice.cell(jx, jy, jz)];
-                    if (q == none || (q >= begin && q < end) || ghost[q])
-                      continue;
-                    const std::array<unsigned int, 3> kj = {
-                      static_cast<unsigned int>(jx),
-                      static_cast<unsigned int>(jy),
-                      static_cast<unsigned int>(jz)};
-                    if (x.distance_square(lattice.centre(kj)) <= limit2)
-                      ghost[q] = 1;
-                  }
+            for (const auto &[dx, dy, dz] : offsets)
+              {
+                const long jx = long(k[0]) + dx, jy = long(k[1]) + dy,
+                           jz = long(k[2]) + dz;
+                if (jx < 0 || jy < 0 || jz < 0 || jx >= lattice.n[0] ||
+                    jy >= lattice.n[1] || jz >= lattice.n[2])
+                  continue;
+                const unsigned int q =
+                  position_of_cell[lattice.cell(jx, jy, jz)];
+                if (q == none || (q >= begin && q < end) || ghost[q])
+                  continue;
+                const std::array<unsigned int, 3> kj = {
+                  static_cast<unsigned int>(jx),
+                  static_cast<unsigned int>(jy),
+                  static_cast<unsigned int>(jz)};
+                if (x.distance_square(lattice.centre(kj)) <= limit2)
+                  ghost[q] = 1;
+              }
           }
 
       NodeSet nodes;

@@ -179,11 +179,10 @@ namespace perideal
     CorrespondenceModel::initialize()
     {
       worst_condition = {0., 0};
-      // The shape tensors in parallel, then the first failure and the
-      // worst condition in node order (the same message on any number of
-      // threads).
-      // The stable step of a node right after its K^-1, while its
-      // family's positions are still in the cache.
+      // The shape tensors in parallel, each node's stable step right after
+      // its K^-1 (its family's positions still in the cache), then the
+      // first failure and the worst condition in node order (the same
+      // message on any number of threads).
       std::vector<double>       condition(nodes.n_owned, 0.);
       std::vector<std::uint8_t> regular(nodes.n_owned, 0);
       node_time_steps.resize(nodes.n_owned);

@@ -246,17 +246,16 @@ namespace perideal
       // the centres (the test of each candidate below decides). About a
       // sixth of the box of offsets.
       std::vector<std::array<int, 3>> offsets;
-      if (n_ranks > 1)
-        for (int dz = -reach[2]; dz <= reach[2]; ++dz)
-          for (int dy = -reach[1]; dy <= reach[1]; ++dy)
-            for (int dx = -reach[0]; dx <= reach[0]; ++dx)
-              {
-                const double ox = dx * lattice.delta[0],
-                             oy = dy * lattice.delta[1],
-                             oz = dz * lattice.delta[2];
-                if (ox * ox + oy * oy + oz * oz <= limit2 * (1 + 1e-6))
-                  offsets.push_back({{dx, dy, dz}});
-              }
+      for (int dz = -reach[2]; dz <= reach[2]; ++dz)
+        for (int dy = -reach[1]; dy <= reach[1]; ++dy)
+          for (int dx = -reach[0]; dx <= reach[0]; ++dx)
+            {
+              const double ox = dx * lattice.delta[0],
+                           oy = dy * lattice.delta[1],
+                           oz = dz * lattice.delta[2];
+              if (ox * ox + oy * oy + oz * oz <= limit2 * (1 + 1e-6))
+                offsets.push_back({{dx, dy, dz}});
+            }
       std::vector<std::uint8_t> ghost(n, 0);
       if (n_ranks > 1)
         for (unsigned int p = begin; p < end; ++p)

@@ -1,7 +1,9 @@
-// Throughput of the finite element internal force: the matrix-free
-// evaluation the FE region uses (FEM::MatrixFreeInternalForce) against the
-// cell-loop assembly it replaced (FEM::InternalForce), Q1 and Q2, linear
-// and St. Venant-Kirchhoff, with 1 and 2 threads. The mesh is a 0.1 m cube
+// Throughput of the finite element internal force: deal.II's matrix-free
+// evaluation (FEM::MatrixFreeInternalForce) and the cell loop
+// (FEM::InternalForce; shared element stiffness matrices for the linear
+// law), Q1 and Q2, linear and St. Venant-Kirchhoff, with 1 and 2 threads,
+// and the largest difference of the two forces relative to the largest
+// force. The mesh is a 0.1 m cube
 // refined once globally and once more in a ball (hanging nodes), about
 // 0.6 M dofs for either degree (Q1 on 56^3 cells, Q2 on 28^3). Prints
 // DoF-evaluations per second: global dofs times evaluations over wall
@@ -25,6 +27,7 @@
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/grid/grid_generator.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -90,8 +93,7 @@ main(int argc, char **argv)
       const double n_dofs = dof_handler.n_dofs();
       out << "Q" << p << ": " << tria.n_global_active_cells() << " cells, "
           << dof_handler.n_dofs() << " dofs, " << n_evaluations
-          << " evaluations (reference assembly: "
-          << std::max(1u, n_evaluations / 10) << ")" << std::endl;
+          << " evaluations of each kernel" << std::endl;
 
       // A pseudo-random displacement (the cost does not depend on it),
       // constrained, with ghosts.
@@ -132,14 +134,25 @@ main(int argc, char **argv)
               });
 
               setup.restart();
-              const FEM::InternalForce reference(mapping,
+              const FEM::InternalForce cell_loop(mapping,
                                                  dof_handler,
                                                  constraints,
                                                  elastic);
-              const double             setup_ref = setup.wall_time();
-              const unsigned int       n_ref = std::max(1u, n_evaluations / 10);
-              const double             t_ref =
-                time_calls(n_ref, [&]() { reference.compute(u, u, f); });
+              const double             setup_loop = setup.wall_time();
+              FEM::VectorType          f_loop(f);
+              const double t_loop  = time_calls(n_evaluations, [&]() {
+                cell_loop.compute(u, u, f_loop);
+              });
+              double       largest = 0, difference = 0;
+              for (unsigned int i = 0; i < f.locally_owned_size(); ++i)
+                {
+                  largest    = std::max(largest, std::abs(f.local_element(i)));
+                  difference = std::max(difference,
+                                        std::abs(f.local_element(i) -
+                                                 f_loop.local_element(i)));
+                }
+              largest    = Utilities::MPI::max(largest, MPI_COMM_WORLD);
+              difference = Utilities::MPI::max(difference, MPI_COMM_WORLD);
 
               out << "  " << n_ranks << " x " << n_threads << " threads, "
                   << (law == FEM::FEParameters::Law::linear_elastic ? "linear" :
@@ -147,10 +160,11 @@ main(int argc, char **argv)
                   << ": matrix-free " << n_dofs * n_evaluations / t_mf / 1e6
                   << " M/s (in place "
                   << n_dofs * n_evaluations / t_in_place / 1e6
-                  << " M/s), reference assembly "
-                  << n_dofs * n_ref / t_ref / 1e6
-                  << " M/s DoF-evaluations; set-up " << setup_mf << " s / "
-                  << setup_ref << " s" << std::endl;
+                  << " M/s), cell loop "
+                  << n_dofs * n_evaluations / t_loop / 1e6
+                  << " M/s DoF-evaluations; difference " << difference / largest
+                  << "; set-up " << setup_mf << " s / " << setup_loop << " s"
+                  << std::endl;
             }
         }
     }

@@ -42,10 +42,12 @@ namespace perideal
         Selection("auto|matrix-free|cell loop"),
         "How the internal force is evaluated, with the same result to "
         "round-off: 'matrix-free' (deal.II's MatrixFree/FEEvaluation, sum "
-        "factorisation), 'cell loop' (stored gradients per quadrature "
-        "point), or 'auto': matrix-free for p >= 2, cell loop for p = 1 "
-        "(faster there with a deal.II built without vectorisation, as "
-        "Debian's; doc/performance.md).");
+        "factorisation), 'cell loop' (shared element stiffness matrices for "
+        "the linear law without damping, stored gradients per quadrature "
+        "point otherwise), or 'auto': the cell loop for p = 1 and for the "
+        "undamped linear law at p = 2, matrix-free otherwise (the faster "
+        "with a deal.II built without vectorisation, as Debian's; "
+        "doc/performance.md).");
       prm.declare_entry("Refinement boxes",
                         Base::to_string(defaults.refinement_boxes),
                         Anything(),
@@ -115,19 +117,27 @@ namespace perideal
       require(p >= 1 && p <= 4,
               "Finite elements/Polynomial degree",
               "must be 1, 2, 3 or 4 (got " + std::to_string(p) + ")");
-      degree = static_cast<unsigned int>(p);
-      law    = prm.get("Material law") == "St Venant-Kirchhoff" ?
-                 Law::st_venant_kirchhoff :
-                 Law::linear_elastic;
-      const std::string kernel = prm.get("Internal force kernel");
-      matrix_free =
-        kernel == "matrix-free" || (kernel == "auto" && degree >= 2);
-      refinement_boxes         = Base::parse_boxes(prm.get("Refinement boxes"),
+      degree                = static_cast<unsigned int>(p);
+      law                   = prm.get("Material law") == "St Venant-Kirchhoff" ?
+                                Law::st_venant_kirchhoff :
+                                Law::linear_elastic;
+      refinement_boxes      = Base::parse_boxes(prm.get("Refinement boxes"),
                                            "Finite elements/Refinement boxes");
-      box_refinements          = prm.get_integer("Box refinements");
-      stiffness_damping        = prm.get_double("Stiffness damping");
-      bulk_viscosity_linear    = prm.get_double("Bulk viscosity linear");
+      box_refinements       = prm.get_integer("Box refinements");
+      stiffness_damping     = prm.get_double("Stiffness damping");
+      bulk_viscosity_linear = prm.get_double("Bulk viscosity linear");
       bulk_viscosity_quadratic = prm.get_double("Bulk viscosity quadratic");
+      // The cell loop's shared stiffness matrices (linear law, no damping)
+      // are the fastest kernel for Q1 and Q2; otherwise sum factorisation
+      // wins from Q2 on.
+      const bool undamped = stiffness_damping == 0 &&
+                            bulk_viscosity_linear == 0 &&
+                            bulk_viscosity_quadratic == 0;
+      const bool stiffness_matrices =
+        law == Law::linear_elastic && undamped && degree <= 2;
+      const std::string kernel = prm.get("Internal force kernel");
+      matrix_free              = kernel == "matrix-free" ||
+                    (kernel == "auto" && degree >= 2 && !stiffness_matrices);
       prm.leave_subsection();
     }
 

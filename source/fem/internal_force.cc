@@ -9,6 +9,7 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/vector.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -168,6 +169,22 @@ namespace perideal
       for (unsigned int i = 0; i < n_dofs; ++i)
         standard_layout =
           standard_layout && component[i] == i % 3 && base[i] == i / 3;
+
+      // The linear law without damping on Q1 and Q2: the force of cells
+      // that share a stiffness matrix is f = -K u (ElementStiffness).
+      stiffness_kernel =
+        standard_layout && !damping.active() &&
+        law.get_law() == FEParameters::Law::linear_elastic &&
+        ((n_base == 8 && n_q == 8) || (n_base == 27 && n_q == 27));
+      if (stiffness_kernel)
+        stiffness.reinit(n_cells,
+                         n_base,
+                         n_q,
+                         gradient_set,
+                         gradient,
+                         weighted_jxw,
+                         law.get_lambda(),
+                         law.get_mu());
     }
 
 
@@ -222,6 +239,10 @@ namespace perideal
       const bool with_energy = local_energy != nullptr;
       if (with_energy)
         cell_values.resize(n_cells);
+      if (stiffness_kernel && n_base == 8)
+        return compute_by_stiffness<8, 8>(u, f, local_energy);
+      if (stiffness_kernel && n_base == 27)
+        return compute_by_stiffness<27, 27>(u, f, local_energy);
       if (!damped && standard_layout && n_base == 8 && n_q == 8)
         compute_undamped_cell_forces<8, 8>(u, with_energy);
       else if (!damped && standard_layout && n_base == 27 && n_q == 27)
@@ -262,16 +283,96 @@ namespace perideal
 
 
     template <unsigned int n_base_fixed, unsigned int n_q_fixed>
+    double
+    InternalForce::undamped_cell_force(const unsigned int c,
+                                       const double      *cu,
+                                       double            *cf,
+                                       const bool         with_energy) const
+    {
+      // compute_cell_forces() for one cell without damping, with the loop
+      // bounds known to the compiler and the linear law inline: the same
+      // operations in the same order, hence the same bits.
+      constexpr unsigned int nb = n_base_fixed, nq = n_q_fixed, nd = 3 * nb;
+      const bool   linear = law.get_law() == FEParameters::Law::linear_elastic;
+      const double lambda = law.get_lambda(), mu = law.get_mu();
+      for (unsigned int i = 0; i < nd; ++i)
+        cf[i] = 0;
+      const double *gc     = cell_gradients(c);
+      double        energy = 0;
+      for (unsigned int q = 0; q < nq; ++q)
+        {
+          const double *g = gc + q * nb * 3;
+          // H in nine scalars, which stay in registers.
+          double h00 = 0, h01 = 0, h02 = 0, h10 = 0, h11 = 0, h12 = 0, h20 = 0,
+                 h21 = 0, h22 = 0;
+          for (unsigned int a = 0; a < nb; ++a)
+            {
+              const double g0 = g[3 * a], g1 = g[3 * a + 1], g2 = g[3 * a + 2];
+              const double u0 = cu[3 * a], u1 = cu[3 * a + 1],
+                           u2 = cu[3 * a + 2];
+              h00 += u0 * g0;
+              h01 += u0 * g1;
+              h02 += u0 * g2;
+              h10 += u1 * g0;
+              h11 += u1 * g1;
+              h12 += u1 * g2;
+              h20 += u2 * g0;
+              h21 += u2 * g1;
+              h22 += u2 * g2;
+            }
+          Tensor<2, 3> H;
+          H[0][0] = h00;
+          H[0][1] = h01;
+          H[0][2] = h02;
+          H[1][0] = h10;
+          H[1][1] = h11;
+          H[1][2] = h12;
+          H[2][0] = h20;
+          H[2][1] = h21;
+          H[2][2] = h22;
+          Tensor<2, 3> P;
+          double       W = 0;
+          if (linear)
+            {
+              const SymmetricTensor<2, 3> E = dealii::symmetrize(H);
+              P = Tensor<2, 3>(law.elastic_stress(E));
+              if (with_energy)
+                {
+                  const double tr = dealii::trace(E);
+                  W               = 0.5 * lambda * tr * tr + mu * (E * E);
+                }
+            }
+          else
+            {
+              P = law.first_piola(H);
+              if (with_energy)
+                W = law.energy_density(H);
+            }
+          const double JxW = weighted_jxw[c * nq + q];
+          if (with_energy)
+            energy += W * JxW;
+          const double p00 = P[0][0], p01 = P[0][1], p02 = P[0][2],
+                       p10 = P[1][0], p11 = P[1][1], p12 = P[1][2],
+                       p20 = P[2][0], p21 = P[2][1], p22 = P[2][2];
+          for (unsigned int a = 0; a < nb; ++a)
+            {
+              const double g0 = g[3 * a], g1 = g[3 * a + 1], g2 = g[3 * a + 2];
+              cf[3 * a] -= (p00 * g0 + p01 * g1 + p02 * g2) * JxW;
+              cf[3 * a + 1] -= (p10 * g0 + p11 * g1 + p12 * g2) * JxW;
+              cf[3 * a + 2] -= (p20 * g0 + p21 * g1 + p22 * g2) * JxW;
+            }
+        }
+      return energy;
+    }
+
+
+
+    template <unsigned int n_base_fixed, unsigned int n_q_fixed>
     void
     InternalForce::compute_undamped_cell_forces(const VectorType &u,
                                                 const bool with_energy) const
     {
-      // compute_cell_forces() without damping, with the loop bounds known
-      // to the compiler and the linear law inline: the same operations in
-      // the same order, hence the same bits.
-      constexpr unsigned int nb = n_base_fixed, nq = n_q_fixed, nd = 3 * nb;
-      const bool   linear = law.get_law() == FEParameters::Law::linear_elastic;
-      const double lambda = law.get_lambda(), mu = law.get_mu();
+      constexpr unsigned int nd = 3 * n_base_fixed;
       auto cells = [&](const unsigned int begin, const unsigned int end) {
         double cu[nd];
         for (unsigned int c = begin; c < end; ++c)
@@ -279,81 +380,90 @@ namespace perideal
             const unsigned int *dof = &local_dof[c * nd];
             for (unsigned int i = 0; i < nd; ++i)
               cu[i] = u.local_element(dof[i]);
-            double *cf = &cell_force[static_cast<std::size_t>(c) * nd];
-            for (unsigned int i = 0; i < nd; ++i)
-              cf[i] = 0;
-            const double *gc     = cell_gradients(c);
-            double        energy = 0;
-            for (unsigned int q = 0; q < nq; ++q)
-              {
-                const double *g = gc + q * nb * 3;
-                // H in nine scalars, which stay in registers.
-                double h00 = 0, h01 = 0, h02 = 0, h10 = 0, h11 = 0, h12 = 0,
-                       h20 = 0, h21 = 0, h22 = 0;
-                for (unsigned int a = 0; a < nb; ++a)
-                  {
-                    const double g0 = g[3 * a], g1 = g[3 * a + 1],
-                                 g2 = g[3 * a + 2];
-                    const double u0 = cu[3 * a], u1 = cu[3 * a + 1],
-                                 u2 = cu[3 * a + 2];
-                    h00 += u0 * g0;
-                    h01 += u0 * g1;
-                    h02 += u0 * g2;
-                    h10 += u1 * g0;
-                    h11 += u1 * g1;
-                    h12 += u1 * g2;
-                    h20 += u2 * g0;
-                    h21 += u2 * g1;
-                    h22 += u2 * g2;
-                  }
-                Tensor<2, 3> H;
-                H[0][0] = h00;
-                H[0][1] = h01;
-                H[0][2] = h02;
-                H[1][0] = h10;
-                H[1][1] = h11;
-                H[1][2] = h12;
-                H[2][0] = h20;
-                H[2][1] = h21;
-                H[2][2] = h22;
-                Tensor<2, 3> P;
-                double       W = 0;
-                if (linear)
-                  {
-                    const SymmetricTensor<2, 3> E = dealii::symmetrize(H);
-                    P = Tensor<2, 3>(law.elastic_stress(E));
-                    if (with_energy)
-                      {
-                        const double tr = dealii::trace(E);
-                        W               = 0.5 * lambda * tr * tr + mu * (E * E);
-                      }
-                  }
-                else
-                  {
-                    P = law.first_piola(H);
-                    if (with_energy)
-                      W = law.energy_density(H);
-                  }
-                const double JxW = weighted_jxw[c * nq + q];
-                if (with_energy)
-                  energy += W * JxW;
-                const double p00 = P[0][0], p01 = P[0][1], p02 = P[0][2],
-                             p10 = P[1][0], p11 = P[1][1], p12 = P[1][2],
-                             p20 = P[2][0], p21 = P[2][1], p22 = P[2][2];
-                for (unsigned int a = 0; a < nb; ++a)
-                  {
-                    const double g0 = g[3 * a], g1 = g[3 * a + 1],
-                                 g2 = g[3 * a + 2];
-                    cf[3 * a] -= (p00 * g0 + p01 * g1 + p02 * g2) * JxW;
-                    cf[3 * a + 1] -= (p10 * g0 + p11 * g1 + p12 * g2) * JxW;
-                    cf[3 * a + 2] -= (p20 * g0 + p21 * g1 + p22 * g2) * JxW;
-                  }
-              }
+            const double energy = undamped_cell_force<n_base_fixed, n_q_fixed>(
+              c,
+              cu,
+              &cell_force[static_cast<std::size_t>(c) * nd],
+              with_energy);
             if (with_energy)
               cell_values[c] = energy;
           }
       };
       dealii::parallel::apply_to_subranges(0u, n_cells, cells, 64);
+    }
+
+
+
+    template <unsigned int n_base_fixed, unsigned int n_q_fixed>
+    void
+    InternalForce::compute_by_stiffness(const VectorType &u,
+                                        VectorType       &f,
+                                        double           *local_energy) const
+    {
+      // Two fixed halves of the cells, the first into f and the second
+      // into f_second, added in that order: the same sums on one thread
+      // (one half after the other) and on two (side by side).
+      constexpr unsigned int nd          = 3 * n_base_fixed;
+      constexpr unsigned int n_padded    = (nd + 7) / 8 * 8;
+      const bool             with_energy = local_energy != nullptr;
+      if (f_second.size() != f.size() ||
+          f_second.get_partitioner()->n_ghost_indices() !=
+            f.get_partitioner()->n_ghost_indices())
+        f_second.reinit(f);
+      auto half = [&](const unsigned int begin,
+                      const unsigned int end,
+                      VectorType        &dst,
+                      double            &energy) {
+        double                                       cu[nd];
+        alignas(64) double                           cf[n_padded];
+        dealii::Vector<double>                       cf_vector(nd);
+        std::vector<dealii::types::global_dof_index> dofs(nd);
+        energy = 0;
+        for (unsigned int c = begin; c < end; ++c)
+          {
+            const std::size_t first = static_cast<std::size_t>(c) * nd;
+            for (unsigned int i = 0; i < nd; ++i)
+              cu[i] = u.local_element(local_dof[first + i]);
+            const unsigned int m = stiffness.matrix(c);
+            if (m == ElementStiffness::no_matrix)
+              energy += undamped_cell_force<n_base_fixed, n_q_fixed>(
+                c, cu, cf, with_energy);
+            else
+              {
+                stiffness.minus_product(m, cu, cf);
+                if (with_energy)
+                  {
+                    // W = u.K u / 2 = -u.f / 2.
+                    double e = 0;
+                    for (unsigned int i = 0; i < nd; ++i)
+                      e += cu[i] * cf[i];
+                    energy -= 0.5 * e;
+                  }
+              }
+            // Into dst: directly, or condensed by the hanging-node
+            // constraints.
+            if (!constrained[c])
+              for (unsigned int i = 0; i < nd; ++i)
+                dst.local_element(local_dof[first + i]) += cf[i];
+            else
+              {
+                for (unsigned int i = 0; i < nd; ++i)
+                  {
+                    cf_vector[i] = cf[i];
+                    dofs[i]      = global_dof[first + i];
+                  }
+                constraints.distribute_local_to_global(cf_vector, dofs, dst);
+              }
+          }
+      };
+      double energy[2];
+      run_in_two_halves(
+        f,
+        f_second,
+        [&](VectorType &out) { half(0, n_cells / 2, out, energy[0]); },
+        [&](VectorType &out) { half(n_cells / 2, n_cells, out, energy[1]); });
+      if (with_energy)
+        *local_energy = energy[0] + energy[1];
     }
 
 

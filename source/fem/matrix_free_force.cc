@@ -325,28 +325,13 @@ namespace perideal
       const bool set_ghosts = !u.has_ghost_elements();
       if (set_ghosts)
         u.update_ghost_values();
-      dst                          = 0.;
-      f_second                     = 0.;
       const unsigned int n_batches = matrix_free.n_cell_batches();
       const Range first(0, n_batches / 2), second(n_batches / 2, n_batches);
-      if (dealii::MultithreadInfo::n_threads() > 1)
-        {
-          dealii::Threads::Task<void> task = dealii::Threads::new_task(
-            [&]() { cells(matrix_free, f_second, u, second); });
-          cells(matrix_free, dst, u, first);
-          task.join();
-        }
-      else
-        {
-          cells(matrix_free, dst, u, first);
-          cells(matrix_free, f_second, u, second);
-        }
-      // Owned and ghost entries; the ghosts' sums go to their owners.
-      const unsigned int n_entries =
-        dst.locally_owned_size() + dst.get_partitioner()->n_ghost_indices();
-      for (unsigned int k = 0; k < n_entries; ++k)
-        dst.local_element(k) += f_second.local_element(k);
-      dst.compress(dealii::VectorOperation::add);
+      run_in_two_halves(
+        dst,
+        f_second,
+        [&](VectorType &out) { cells(matrix_free, out, u, first); },
+        [&](VectorType &out) { cells(matrix_free, out, u, second); });
       if (set_ghosts)
         u.zero_out_ghost_values();
     }

@@ -1,6 +1,7 @@
 #ifndef perideal_fem_internal_force_h
 #define perideal_fem_internal_force_h
 
+#include <perideal/fem/element_stiffness.h>
 #include <perideal/fem/fe_parameters.h>
 #include <perideal/fem/force_kernel.h>
 
@@ -160,6 +161,14 @@ namespace perideal
       std::pair<double, dealii::Point<3>>
       max_von_mises(const VectorType &u) const override;
 
+      /** Number of element stiffness matrices shared by this process's
+       * cells (0 unless the law is linear without damping, Q1 or Q2). */
+      unsigned int
+      n_stiffness_matrices() const
+      {
+        return stiffness_kernel ? stiffness.n_matrices() : 0;
+      }
+
     private:
       /** The cell forces (and energies) of compute() into cell_force, any
        * element and law, with damping. */
@@ -173,6 +182,25 @@ namespace perideal
       template <unsigned int n_base_fixed, unsigned int n_q_fixed>
       void
       compute_undamped_cell_forces(const VectorType &u, bool with_energy) const;
+
+      /** The force of cell @p c (displacements @p cu) into @p cf by the
+       * kernel of compute_undamped_cell_forces(); returns its strain
+       * energy if @p with_energy. */
+      template <unsigned int n_base_fixed, unsigned int n_q_fixed>
+      double
+      undamped_cell_force(const unsigned int c,
+                          const double      *cu,
+                          double            *cf,
+                          const bool         with_energy) const;
+
+      /** compute() for the linear law without damping (Q1, Q2): f = -K u
+       * for the cells with a shared matrix, the fixed-size kernel for the
+       * others, scattered in two fixed halves. */
+      template <unsigned int n_base_fixed, unsigned int n_q_fixed>
+      void
+      compute_by_stiffness(const VectorType &u,
+                           VectorType       &f,
+                           double           *local_energy) const;
 
       /** Index of @p table in #gradient, appended if no cell has it yet;
        * @p lookup maps a table's hash to the indices with it (set-up). */
@@ -213,6 +241,11 @@ namespace perideal
       std::vector<double> length;
       /** Cell centres (for messages). */
       std::vector<dealii::Point<3>> centre;
+      /** Shared stiffness matrices (linear law without damping). */
+      bool             stiffness_kernel = false;
+      ElementStiffness stiffness;
+      /** The second half's forces in compute_by_stiffness(). */
+      mutable VectorType f_second;
       /** Cell forces of a step [c * n_dofs + i] (work array). */
       mutable std::vector<double> cell_force;
       /** A value per cell (work array): the strain energy in compute(),

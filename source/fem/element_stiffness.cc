@@ -1,0 +1,201 @@
+#include <perideal/fem/element_stiffness.h>
+
+#include <cstdint>
+#include <cstring>
+#include <map>
+
+namespace perideal
+{
+  namespace FEM
+  {
+    namespace
+    {
+#if defined(__AVX512F__)
+      constexpr unsigned int row_lanes = 8;
+#elif defined(__AVX__)
+      constexpr unsigned int row_lanes = 4;
+#else
+      constexpr unsigned int row_lanes = 2;
+#endif
+      /** Rows of K in one SIMD register. */
+      using RowLanes =
+        double __attribute__((vector_size(row_lanes * sizeof(double))));
+
+      /** Registers that hold sums while the columns stream past. */
+      constexpr unsigned int block = 12;
+
+
+
+      /**
+       * Rows [first, first + count) of registers of y = -K x: the block's
+       * sums stay in registers, each column's part of the block is one
+       * load per register.
+       */
+      template <unsigned int nd,
+                unsigned int n_vec,
+                unsigned int first,
+                unsigned int count>
+      inline void
+      minus_product_block(const RowLanes *K, const double *x, double *y)
+      {
+        RowLanes sum[count];
+#pragma GCC unroll 16
+        for (unsigned int b = 0; b < count; ++b)
+          for (unsigned int l = 0; l < row_lanes; ++l)
+            sum[b][l] = 0.;
+        for (unsigned int j = 0; j < nd; ++j)
+          {
+            RowLanes xj;
+            for (unsigned int l = 0; l < row_lanes; ++l)
+              xj[l] = x[j];
+            const RowLanes *column = K + j * n_vec + first;
+#pragma GCC unroll 16
+            for (unsigned int b = 0; b < count; ++b)
+              sum[b] += column[b] * xj;
+          }
+#pragma GCC unroll 16
+        for (unsigned int b = 0; b < count; ++b)
+          for (unsigned int l = 0; l < row_lanes; ++l)
+            y[(first + b) * row_lanes + l] = -sum[b][l];
+      }
+
+
+
+      /** y = -K x for nd x nd, block after block of registers. */
+      template <unsigned int nd, unsigned int first = 0>
+      inline void
+      minus_product_fixed(const RowLanes *K, const double *x, double *y)
+      {
+        constexpr unsigned int n_vec = (nd + row_lanes - 1) / row_lanes;
+        constexpr unsigned int count =
+          n_vec - first < block ? n_vec - first : block;
+        minus_product_block<nd, n_vec, first, count>(K, x, y);
+        if constexpr (first + count < n_vec)
+          minus_product_fixed<nd, first + count>(K, x, y);
+      }
+    } // namespace
+
+
+
+    unsigned int
+    ElementStiffness::n_row_lanes()
+    {
+      return row_lanes;
+    }
+
+
+
+    void
+    ElementStiffness::reinit(const unsigned int               n_cells,
+                             const unsigned int               n_base,
+                             const unsigned int               n_q,
+                             const std::vector<unsigned int> &gradient_set,
+                             const std::vector<double>       &gradient,
+                             const std::vector<double>       &weighted_jxw,
+                             const double                     lambda,
+                             const double                     mu,
+                             const unsigned int               min_cells)
+    {
+      n_dofs = 3 * n_base;
+      n_rows = (n_dofs + row_lanes - 1) / row_lanes * row_lanes;
+
+      // The group of each cell: its table and the bits of its weighted
+      // JxW (equal bits give equal matrices).
+      std::map<std::vector<std::uint64_t>, unsigned int> group_of_key;
+      std::vector<unsigned int>                          group(n_cells);
+      std::vector<unsigned int>                          first_cell;
+      std::vector<unsigned int>                          group_size;
+      std::vector<std::uint64_t>                         key(n_q + 1);
+      for (unsigned int c = 0; c < n_cells; ++c)
+        {
+          key[0] = gradient_set[c];
+          std::memcpy(&key[1],
+                      &weighted_jxw[static_cast<std::size_t>(c) * n_q],
+                      n_q * sizeof(double));
+          const auto inserted =
+            group_of_key.emplace(key,
+                                 static_cast<unsigned int>(group_size.size()));
+          if (inserted.second)
+            {
+              first_cell.push_back(c);
+              group_size.push_back(0);
+            }
+          group[c] = inserted.first->second;
+          ++group_size[group[c]];
+        }
+
+      std::vector<unsigned int> matrix_of_group(group_size.size(), no_matrix);
+      n_stored = 0;
+      for (unsigned int g = 0; g < group_size.size(); ++g)
+        if (group_size[g] >= min_cells)
+          matrix_of_group[g] = n_stored++;
+      const std::size_t size = static_cast<std::size_t>(n_dofs) * n_rows;
+      matrices.resize_fast(n_stored * size);
+      std::memset(matrices.data(), 0, matrices.size() * sizeof(double));
+
+      // K_(3a+alpha)(3b+beta) = sum_q JxW_q [lambda g_a,alpha g_b,beta
+      //   + mu (delta_alpha,beta g_a . g_b + g_a,beta g_b,alpha)],
+      // stored by columns 3b+beta.
+      for (unsigned int g = 0; g < group_size.size(); ++g)
+        {
+          if (matrix_of_group[g] == no_matrix)
+            continue;
+          const unsigned int c = first_cell[g];
+          double            *K = &matrices[matrix_of_group[g] * size];
+          const double      *table =
+            &gradient[static_cast<std::size_t>(gradient_set[c]) * n_q * n_base *
+                      3];
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const double jxw =
+                weighted_jxw[static_cast<std::size_t>(c) * n_q + q];
+              const double *gq = table + q * n_base * 3;
+              for (unsigned int a = 0; a < n_base; ++a)
+                for (unsigned int b = 0; b < n_base; ++b)
+                  {
+                    const double *ga = gq + 3 * a, *gb = gq + 3 * b;
+                    const double  dot =
+                      ga[0] * gb[0] + ga[1] * gb[1] + ga[2] * gb[2];
+                    for (unsigned int alpha = 0; alpha < 3; ++alpha)
+                      for (unsigned int beta = 0; beta < 3; ++beta)
+                        K[(3 * b + beta) * n_rows + 3 * a + alpha] +=
+                          jxw * (lambda * ga[alpha] * gb[beta] +
+                                 mu * ((alpha == beta ? dot : 0.) +
+                                       ga[beta] * gb[alpha]));
+                  }
+            }
+        }
+
+      matrix_of_cell.resize(n_cells);
+      for (unsigned int c = 0; c < n_cells; ++c)
+        matrix_of_cell[c] = matrix_of_group[group[c]];
+    }
+
+
+
+    void
+    ElementStiffness::minus_product(const unsigned int m,
+                                    const double      *x,
+                                    double            *y) const
+    {
+      const RowLanes *K = reinterpret_cast<const RowLanes *>(
+        &matrices[static_cast<std::size_t>(m) * n_dofs * n_rows]);
+      if (n_dofs == 24)
+        minus_product_fixed<24>(K, x, y);
+      else if (n_dofs == 81)
+        minus_product_fixed<81>(K, x, y);
+      else
+        {
+          const double *Kd =
+            &matrices[static_cast<std::size_t>(m) * n_dofs * n_rows];
+          for (unsigned int i = 0; i < n_rows; ++i)
+            y[i] = 0;
+          for (unsigned int j = 0; j < n_dofs; ++j)
+            for (unsigned int i = 0; i < n_rows; ++i)
+              y[i] += Kd[j * n_rows + i] * x[j];
+          for (unsigned int i = 0; i < n_rows; ++i)
+            y[i] = -y[i];
+        }
+    }
+  } // namespace FEM
+} // namespace perideal

@@ -17,62 +17,120 @@ namespace perideal
 #else
       constexpr unsigned int row_lanes = 2;
 #endif
-      /** Rows of K in one SIMD register. */
-      using RowLanes =
-        double __attribute__((vector_size(row_lanes * sizeof(double))));
+      /** Rows of a stored column: a multiple of every register width
+       * used (the portable build also runs 4 rows per AVX2 register where
+       * the processor has it). */
+      constexpr unsigned int row_padding = row_lanes > 4 ? row_lanes : 4;
 
       /** Registers that hold sums while the columns stream past. */
       constexpr unsigned int block = 12;
 
 
 
+      /** A GCC/Clang vector of @p lanes doubles. */
+      template <unsigned int lanes>
+      struct LaneType;
+      template <>
+      struct LaneType<2>
+      {
+        typedef double type __attribute__((vector_size(16)));
+      };
+      template <>
+      struct LaneType<4>
+      {
+        typedef double type __attribute__((vector_size(32)));
+      };
+      template <>
+      struct LaneType<8>
+      {
+        typedef double type __attribute__((vector_size(64)));
+      };
+
+
+
       /**
-       * Rows [first, first + count) of registers of y = -K x: the block's
-       * sums stay in registers, each column's part of the block is one
-       * load per register.
+       * Rows [first, first + count) of registers of y = -K x, with
+       * @p lanes rows per register: the block's sums stay in registers,
+       * each column's part of the block is one load per register.
        */
-      template <unsigned int nd,
+      template <unsigned int lanes,
+                unsigned int nd,
                 unsigned int n_vec,
                 unsigned int first,
                 unsigned int count>
-      inline void
-      minus_product_block(const RowLanes *K, const double *x, double *y)
+      __attribute__((always_inline)) inline void
+      minus_product_block(const double *K, const double *x, double *y)
       {
-        RowLanes sum[count];
+        using Lanes     = typename LaneType<lanes>::type;
+        const Lanes *Kv = reinterpret_cast<const Lanes *>(K);
+        Lanes        sum[count];
 #pragma GCC unroll 16
         for (unsigned int b = 0; b < count; ++b)
-          for (unsigned int l = 0; l < row_lanes; ++l)
+          for (unsigned int l = 0; l < lanes; ++l)
             sum[b][l] = 0.;
         for (unsigned int j = 0; j < nd; ++j)
           {
-            RowLanes xj;
-            for (unsigned int l = 0; l < row_lanes; ++l)
+            Lanes xj;
+            for (unsigned int l = 0; l < lanes; ++l)
               xj[l] = x[j];
-            const RowLanes *column = K + j * n_vec + first;
+            const Lanes *column = Kv + j * n_vec + first;
 #pragma GCC unroll 16
             for (unsigned int b = 0; b < count; ++b)
               sum[b] += column[b] * xj;
           }
 #pragma GCC unroll 16
         for (unsigned int b = 0; b < count; ++b)
-          for (unsigned int l = 0; l < row_lanes; ++l)
-            y[(first + b) * row_lanes + l] = -sum[b][l];
+          for (unsigned int l = 0; l < lanes; ++l)
+            y[(first + b) * lanes + l] = -sum[b][l];
       }
 
 
 
       /** y = -K x for nd x nd, block after block of registers. */
-      template <unsigned int nd, unsigned int first = 0>
-      inline void
-      minus_product_fixed(const RowLanes *K, const double *x, double *y)
+      template <unsigned int lanes, unsigned int nd, unsigned int first = 0>
+      __attribute__((always_inline)) inline void
+      minus_product_fixed(const double *K, const double *x, double *y)
       {
-        constexpr unsigned int n_vec = (nd + row_lanes - 1) / row_lanes;
+        constexpr unsigned int n_rows =
+          (nd + row_padding - 1) / row_padding * row_padding;
+        constexpr unsigned int n_vec = n_rows / lanes;
         constexpr unsigned int count =
           n_vec - first < block ? n_vec - first : block;
-        minus_product_block<nd, n_vec, first, count>(K, x, y);
+        minus_product_block<lanes, nd, n_vec, first, count>(K, x, y);
         if constexpr (first + count < n_vec)
-          minus_product_fixed<nd, first + count>(K, x, y);
+          minus_product_fixed<lanes, nd, first + count>(K, x, y);
       }
+
+
+
+      void
+      minus_product_24(const double *K, const double *x, double *y)
+      {
+        minus_product_fixed<row_lanes, 24>(K, x, y);
+      }
+
+      void
+      minus_product_81(const double *K, const double *x, double *y)
+      {
+        minus_product_fixed<row_lanes, 81>(K, x, y);
+      }
+
+#if !defined(__AVX__)
+      // The same sums with 4 rows per AVX2 register, chosen at run time:
+      // the binary stays portable. Without FMA the products and sums are
+      // those of the SSE2 kernel, bit for bit.
+      __attribute__((target("avx2"))) void
+      minus_product_24_avx2(const double *K, const double *x, double *y)
+      {
+        minus_product_fixed<4, 24>(K, x, y);
+      }
+
+      __attribute__((target("avx2"))) void
+      minus_product_81_avx2(const double *K, const double *x, double *y)
+      {
+        minus_product_fixed<4, 81>(K, x, y);
+      }
+#endif
     } // namespace
 
 
@@ -80,6 +138,10 @@ namespace perideal
     unsigned int
     ElementStiffness::n_row_lanes()
     {
+#if !defined(__AVX__)
+      if (__builtin_cpu_supports("avx2"))
+        return 4;
+#endif
       return row_lanes;
     }
 
@@ -96,8 +158,22 @@ namespace perideal
                              const double                     mu,
                              const unsigned int               min_cells)
     {
-      n_dofs = 3 * n_base;
-      n_rows = (n_dofs + row_lanes - 1) / row_lanes * row_lanes;
+      n_dofs  = 3 * n_base;
+      n_rows  = (n_dofs + row_padding - 1) / row_padding * row_padding;
+      product = nullptr;
+      if (n_dofs == 24)
+        product = minus_product_24;
+      else if (n_dofs == 81)
+        product = minus_product_81;
+#if !defined(__AVX__)
+      if (__builtin_cpu_supports("avx2"))
+        {
+          if (n_dofs == 24)
+            product = minus_product_24_avx2;
+          else if (n_dofs == 81)
+            product = minus_product_81_avx2;
+        }
+#endif
 
       // The group of each cell: its table and the bits of its weighted
       // JxW (equal bits give equal matrices).
@@ -178,12 +254,8 @@ namespace perideal
                                     const double      *x,
                                     double            *y) const
     {
-      const RowLanes *K = reinterpret_cast<const RowLanes *>(
-        &matrices[static_cast<std::size_t>(m) * n_dofs * n_rows]);
-      if (n_dofs == 24)
-        minus_product_fixed<24>(K, x, y);
-      else if (n_dofs == 81)
-        minus_product_fixed<81>(K, x, y);
+      if (product)
+        product(&matrices[static_cast<std::size_t>(m) * n_dofs * n_rows], x, y);
       else
         {
           const double *Kd =

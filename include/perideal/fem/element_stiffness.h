@@ -21,9 +21,10 @@ namespace perideal
      *
      * The product runs down the columns of K with several rows per SIMD
      * register (a GCC/Clang vector type: 2 doubles in the portable build,
-     * 4 or 8 with PERIDEAL_NATIVE on AVX or AVX-512): Debian's deal.II is
-     * built without vectorisation, and this gives the lanes back to the
-     * linear kernel. Every row sums K_ij u_j over j in order from zero, so
+     * 4 where the processor has AVX2, chosen at run time, and 4 or 8 with
+     * PERIDEAL_NATIVE on AVX or AVX-512): Debian's deal.II is built
+     * without vectorisation, and this gives the lanes back to the linear
+     * kernel. Every row sums K_ij u_j over j in order from zero, so
      * the result does not depend on the register width.
      */
     class ElementStiffness
@@ -85,6 +86,8 @@ namespace perideal
 
     private:
       unsigned int n_dofs = 0, n_rows = 0, n_stored = 0;
+      /** The fixed-size product for n_dofs (Q1, Q2), for this processor. */
+      void (*product)(const double *, const double *, double *) = nullptr;
       /** K of matrix m by columns: [(m * n_dofs + j) * n_rows + i]. */
       dealii::AlignedVector<double> matrices;
       std::vector<unsigned int>     matrix_of_cell;

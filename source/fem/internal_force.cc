@@ -406,9 +406,10 @@ namespace perideal
       constexpr unsigned int nd          = 3 * n_base_fixed;
       constexpr unsigned int n_padded    = (nd + 7) / 8 * 8;
       const bool             with_energy = local_energy != nullptr;
-      if (f_second.size() != f.size() ||
-          f_second.get_partitioner()->n_ghost_indices() !=
-            f.get_partitioner()->n_ghost_indices())
+      // The layout of f (the same ghosts), allocated on the first call.
+      if (f_second.get_partitioner() != f.get_partitioner() &&
+          (f_second.size() != f.size() ||
+           !f_second.get_partitioner()->is_compatible(*f.get_partitioner())))
         f_second.reinit(f);
       auto half = [&](const unsigned int begin,
                       const unsigned int end,

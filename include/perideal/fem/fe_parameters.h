@@ -75,9 +75,11 @@ namespace perideal
       /**
        * Whether the internal force goes through MatrixFree
        * (MatrixFreeInternalForce) or the cell loop (InternalForce); the
-       * two agree to round-off. "auto": matrix-free for p >= 2, where it
-       * pays with a deal.II that batches one cell (Debian's is built
-       * without vectorisation), the cell loop for p = 1.
+       * two agree to round-off. "auto": the cell loop for p = 1, and for
+       * p = 2 with the linear law without damping (its shared element
+       * stiffness matrices); matrix-free otherwise, where sum
+       * factorisation pays even with a deal.II that batches one cell
+       * (Debian's is built without vectorisation).
        */
       bool matrix_free = false;
 

@@ -119,9 +119,11 @@ namespace perideal
      *
      * Cells that are translates of each other share one gradient table,
      * and FE_Q(1)^3 and FE_Q(2)^3 without damping get a kernel with fixed
-     * loop bounds. FiniteElementRegion uses this class for Q1 and
-     * MatrixFreeInternalForce for Q2 (Finite elements/Internal force
-     * kernel); the tests compare the two.
+     * loop bounds; with the linear law, cells that also share their
+     * weighted JxW share an element stiffness matrix (ElementStiffness)
+     * and their force is f = -K u. FiniteElementRegion uses this class or
+     * MatrixFreeInternalForce as FEParameters::matrix_free says (Finite
+     * elements/Internal force kernel); the tests compare the two.
      */
     class InternalForce : public ForceKernel
     {

@@ -1,10 +1,12 @@
 // One and two threads give the same run to the bit: the default scene
 // (the coupled notched bar, Q1 cell loop) over 0 - 10 us, cracks running
-// at the notch, and the Q2 velocity-gradient bar (matrix-free kernel) over
-// 0 - 8 us. The PD node loops write each node's own entries and add its
-// family in a fixed order; the FE cell loop computes each cell's forces on
-// the threads and adds them in cell order; the matrix-free kernel adds two
-// fixed halves of the cells; and the FEValues of the set-up (the lumped
+// at the notch, and the Q2 velocity-gradient bar over 0 - 8 us with both
+// FE kernels (the cell loop's shared stiffness matrices, what auto
+// chooses, and the matrix-free kernel). The PD node loops write each
+// node's own entries and add its family in a fixed order; both FE kernels
+// add two fixed halves of the cells (the cell loop's point kernel, where
+// it runs alone, adds the cells in cell order); and the FEValues of the
+// set-up (the lumped
 // mass, the cell loop's gradients) run on one thread, because deal.II's
 // differ in the last bits with the thread count. So the probes must be the
 // same, and the broken-bond counts at every output.
@@ -28,6 +30,7 @@ namespace
   /** Run prm/@p scene.prm for @p n_steps steps of 5e-8 s. */
   void
   run(const std::string &scene,
+      const std::string &kernel,
       const unsigned int n_steps,
       const unsigned int n_threads,
       const std::string &directory)
@@ -40,6 +43,10 @@ namespace
                                ".prm");
     perideal_tests::set_parameter(prm, "Output/Directory", directory);
     perideal_tests::set_parameter(prm, "Output/Field formats", "none");
+    if (!kernel.empty())
+      perideal_tests::set_parameter(prm,
+                                    "Finite elements/Internal force kernel",
+                                    kernel);
     IO::OutputParameters output;
     output.parse_parameters(prm);
     std::filesystem::create_directories(directory);
@@ -64,19 +71,28 @@ main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   perideal_tests::initlog();
-  for (const auto &[scene, n_steps] :
-       {std::pair<std::string, unsigned int>{"coupled_notched_bar", 200},
-        std::pair<std::string, unsigned int>{"fem_velocity_gradient_bar", 160}})
+  struct Case
+  {
+    std::string  scene, kernel;
+    unsigned int n_steps;
+  };
+  for (const Case &c : {Case{"coupled_notched_bar", "", 200},
+                        Case{"fem_velocity_gradient_bar", "", 160},
+                        Case{"fem_velocity_gradient_bar", "matrix-free", 160}})
     {
-      run(scene, n_steps, 1, scene + "_one_thread");
-      run(scene, n_steps, 2, scene + "_two_threads");
+      const std::string name =
+        c.scene + (c.kernel.empty() ? "" : " (" + c.kernel + ")");
+      const std::string stem =
+        c.scene + (c.kernel.empty() ? "" : "_" + c.kernel);
+      run(c.scene, c.kernel, c.n_steps, 1, stem + "_one_thread");
+      run(c.scene, c.kernel, c.n_steps, 2, stem + "_two_threads");
       const double worst =
-        perideal_tests::probe_difference(scene + "_one_thread/probes.csv",
-                                         scene + "_two_threads/probes.csv");
-      std::cout << scene << ": largest probe difference " << worst
+        perideal_tests::probe_difference(stem + "_one_thread/probes.csv",
+                                         stem + "_two_threads/probes.csv");
+      std::cout << name << ": largest probe difference " << worst
                 << " of the quantity's scale" << std::endl;
       perideal_tests::check(worst == 0,
-                            scene + ": the same probes on 1 and 2 threads");
+                            name + ": the same probes on 1 and 2 threads");
     }
   const auto one =
     perideal_tests::read_csv("coupled_notched_bar_one_thread/statistics.csv");

@@ -1,6 +1,9 @@
 #include <perideal/base/input_error.h>
 #include <perideal/io/csv_file.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -106,7 +109,8 @@ namespace perideal
 
     void
     write_file_atomically(const std::string &filename,
-                          const std::string &content)
+                          const std::string &content,
+                          const Replace      how)
     {
       const std::string tmp = filename + ".tmp";
       {
@@ -117,6 +121,21 @@ namespace perideal
         if (!out)
           throw std::runtime_error("cannot write '" + tmp + "'");
       }
+#ifdef RENAME_EXCHANGE
+      if (how == Replace::swap && ::renameat2(AT_FDCWD,
+                                              tmp.c_str(),
+                                              AT_FDCWD,
+                                              filename.c_str(),
+                                              RENAME_EXCHANGE) == 0)
+        {
+          // The old content, now under the temporary name; if it stays
+          // (the process killed here), the next write replaces it.
+          ::unlink(tmp.c_str());
+          return;
+        }
+#else
+      (void)how;
+#endif
       if (std::rename(tmp.c_str(), filename.c_str()) != 0)
         throw std::runtime_error("cannot rename '" + tmp + "' to '" + filename +
                                  "'");

@@ -608,7 +608,9 @@ namespace perideal
       vtu_series.emplace_back(time, name);
       std::ostringstream pvd;
       dealii::DataOutBase::write_pvd_record(pvd, vtu_series);
-      write_file_atomically(directory + "/" + base_name + ".pvd", pvd.str());
+      write_file_atomically(directory + "/" + base_name + ".pvd",
+                            pvd.str(),
+                            Replace::swap);
     }
 
 
@@ -626,7 +628,9 @@ namespace perideal
       for (const std::string &grid : xdmf_grids)
         out << grid;
       out << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-      write_file_atomically(directory + "/" + base_name + ".xdmf", out.str());
+      write_file_atomically(directory + "/" + base_name + ".xdmf",
+                            out.str(),
+                            Replace::swap);
     }
 
 

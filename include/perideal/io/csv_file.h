@@ -56,11 +56,26 @@ namespace perideal
       std::uint64_t written = 0;
     };
 
-    /** Write @p content to @p filename through a temporary file and a rename.
-     */
+    /** How write_file_atomically() puts the new file in place. */
+    enum class Replace
+    {
+      /** std::rename: ext4 flushes a file renamed over an existing one,
+       * so after a power loss it holds the old or the new content. */
+      rename,
+      /** Exchange the two names (Linux renameat2) and remove the old
+       * content: as atomic for a reader or a killed process, not flushed,
+       * and 0.1-1 ms cheaper per call on ext4 here. For the series files
+       * that every field frame rewrites; a rename where the exchange is
+       * not available (first write, other file systems). */
+      swap
+    };
+
+    /** Write @p content to @p filename through a temporary file, put in
+     * place as @p how says. */
     void
     write_file_atomically(const std::string &filename,
-                          const std::string &content);
+                          const std::string &content,
+                          const Replace      how = Replace::rename);
   } // namespace IO
 } // namespace perideal
 

@@ -1,5 +1,7 @@
 #include <perideal/fem/element_stiffness.h>
 
+#include <deal.II/base/exceptions.h>
+
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -135,18 +137,6 @@ namespace perideal
 
 
 
-    unsigned int
-    ElementStiffness::n_row_lanes()
-    {
-#if !defined(__AVX__)
-      if (__builtin_cpu_supports("avx2"))
-        return 4;
-#endif
-      return row_lanes;
-    }
-
-
-
     void
     ElementStiffness::reinit(const unsigned int               n_cells,
                              const unsigned int               n_base,
@@ -165,6 +155,9 @@ namespace perideal
         product = minus_product_24;
       else if (n_dofs == 81)
         product = minus_product_81;
+      AssertThrow(product != nullptr,
+                  dealii::ExcMessage("element stiffness matrices are built "
+                                     "for Q1 and Q2 only"));
 #if !defined(__AVX__)
       if (__builtin_cpu_supports("avx2"))
         {
@@ -254,20 +247,7 @@ namespace perideal
                                     const double      *x,
                                     double            *y) const
     {
-      if (product)
-        product(&matrices[static_cast<std::size_t>(m) * n_dofs * n_rows], x, y);
-      else
-        {
-          const double *Kd =
-            &matrices[static_cast<std::size_t>(m) * n_dofs * n_rows];
-          for (unsigned int i = 0; i < n_rows; ++i)
-            y[i] = 0;
-          for (unsigned int j = 0; j < n_dofs; ++j)
-            for (unsigned int i = 0; i < n_rows; ++i)
-              y[i] += Kd[j * n_rows + i] * x[j];
-          for (unsigned int i = 0; i < n_rows; ++i)
-            y[i] = -y[i];
-        }
+      product(&matrices[static_cast<std::size_t>(m) * n_dofs * n_rows], x, y);
     }
   } // namespace FEM
 } // namespace perideal

@@ -406,6 +406,8 @@ namespace perideal
       constexpr unsigned int nd          = 3 * n_base_fixed;
       constexpr unsigned int n_padded    = (nd + 7) / 8 * 8;
       const bool             with_energy = local_energy != nullptr;
+      // cf holds a whole padded column (8 rows: the widest register).
+      Assert(stiffness.n_padded_rows() <= n_padded, dealii::ExcInternalError());
       // The layout of f (the same ghosts), allocated on the first call.
       if (f_second.get_partitioner() != f.get_partitioner() &&
           (f_second.size() != f.size() ||

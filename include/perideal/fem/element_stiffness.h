@@ -33,10 +33,6 @@ namespace perideal
       /** Matrix index of a cell that has no shared matrix. */
       static constexpr unsigned int no_matrix = static_cast<unsigned int>(-1);
 
-      /** Rows per register of the product. */
-      static unsigned int
-      n_row_lanes();
-
       /**
        * Groups the @p n_cells cells by gradient table (@p gradient_set,
        * tables in @p gradient as [((t * n_q + q) * n_base + a) * 3 + d])

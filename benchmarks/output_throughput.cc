@@ -49,10 +49,10 @@ namespace
       : names(frame.names)
     {
       const unsigned int n = names.size();
-      patches.resize(frame.points.size());
+      patches.resize(frame.geometry->points.size());
       for (unsigned int i = 0; i < patches.size(); ++i)
         {
-          patches[i].vertices[0]          = frame.points[i];
+          patches[i].vertices[0]          = frame.geometry->points[i];
           patches[i].patch_index          = i;
           patches[i].points_are_available = false;
           patches[i].data.reinit(n, 1);
@@ -137,13 +137,14 @@ main(int argc, char **argv)
   const double setup_seconds = setup_clock.wall_time();
   const auto   n_nodes       = region.get_model().get_nodes().n_global;
 
-  IO::FieldWriter writer(directory, "pd_fields", true, true, comm);
-  double          build = 0, write = 0, best_write = 1e300;
+  IO::FieldWriter             writer(directory, "pd_fields", true, true, comm);
+  double                      build = 0, write = 0, best_write = 1e300;
+  TimeIntegration::FieldFrame frame;
   for (unsigned int f = 0; f < n_frames; ++f)
     {
       MPI_Barrier(comm);
-      Timer                             clock;
-      const TimeIntegration::FieldFrame frame = region.field_frame();
+      Timer clock;
+      region.field_frame(frame);
       MPI_Barrier(comm);
       build += clock.wall_time();
       clock.restart();
@@ -159,9 +160,8 @@ main(int argc, char **argv)
   const double bytes_h5  = root ? bytes_of(directory, "pd_fields-00000.h5") : 0;
 
   // deal.II's writers on the same cloud (no gather: each process its part).
-  const TimeIntegration::FieldFrame frame = region.field_frame();
-  Cloud                             cloud(frame);
-  DataOutBase::VtkFlags             flags;
+  Cloud                 cloud(frame);
+  DataOutBase::VtkFlags flags;
   flags.compression_level = DataOutBase::VtkFlags::best_speed;
   cloud.set_flags(flags);
   MPI_Barrier(comm);

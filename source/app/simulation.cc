@@ -441,7 +441,11 @@ namespace perideal
       last_row                    = row;
       if (fields)
         for (unsigned int r = 0; r < field_writers.size(); ++r)
-          field_writers[r]->write(regions[r]->field_frame(), time);
+          {
+            field_frames.resize(field_writers.size());
+            regions[r]->field_frame(field_frames[r]);
+            field_writers[r]->write(field_frames[r], time);
+          }
       if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
         return;
       for (unsigned int p = 0; p < samples.size(); ++p)

@@ -2,7 +2,7 @@
 #include <perideal/base/input_error.h>
 #include <perideal/base/parameter_tools.h>
 #include <perideal/fem/fe_region.h>
-#include <perideal/fem/field_data.h>
+#include <perideal/fem/field_frame.h>
 #include <perideal/fem/lumped_mass.h>
 #include <perideal/fem/matrix_free_force.h>
 #include <perideal/geometry/probe_points.h>
@@ -941,13 +941,18 @@ namespace perideal
 
 
 
-    TimeIntegration::FieldFrame
-    FiniteElementRegion::field_frame() const
+    void
+    FiniteElementRegion::field_frame(TimeIntegration::FieldFrame &frame) const
     {
-      TimeIntegration::FieldFrame frame;
-      frame.mesh = build_field_data(
-        mapping, dof_handler, *law, displacement, velocity, weight);
-      return frame;
+      // Built at the first frame: runs without fields do not pay for it.
+      if (!frame_builder)
+        frame_builder = std::make_unique<FieldFrameBuilder>(
+          dof_handler,
+          displacement,
+          support_points,
+          weight,
+          dealii::Utilities::MPI::this_mpi_process(comm));
+      frame_builder->build(*law, displacement, velocity, frame);
     }
 
 

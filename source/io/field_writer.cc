@@ -20,7 +20,7 @@ namespace perideal
     namespace
     {
       using CloudArray = internal::FieldArray;
-      using Geometry   = internal::FieldGeometry;
+      using Geometry   = TimeIntegration::FieldGeometry;
 
       std::vector<CloudArray>
       cloud_arrays(const std::vector<std::string> &names)
@@ -45,13 +45,14 @@ namespace perideal
       }
 
       /** @p n points' values (n_values per point, point by point) as
-       * Float32, array by array (each n x n_components, row major), in
-       * one pass. */
-      std::vector<float>
+       * Float32 into @p out, array by array (each n x n_components, row
+       * major), in one pass. */
+      void
       transpose_values(const std::size_t              n,
                        const unsigned int             n_values,
                        const double                  *values,
-                       const std::vector<CloudArray> &arrays)
+                       const std::vector<CloudArray> &arrays,
+                       std::vector<float>            &out)
       {
         std::vector<std::size_t>  base(n_values);
         std::vector<unsigned int> stride(n_values);
@@ -61,113 +62,12 @@ namespace perideal
               base[a.first_column + j]   = n * a.first_column + j;
               stride[a.first_column + j] = a.n_components;
             }
-        std::vector<float> out(n * n_values);
+        out.resize(n * n_values);
         for (std::size_t i = 0; i < n; ++i)
           {
             const double *v = &values[i * n_values];
             for (unsigned int c = 0; c < n_values; ++c)
               out[base[c] + i * stride[c]] = static_cast<float>(v[c]);
-          }
-        return out;
-      }
-
-      /** The arrays of a mesh: equal names in a row are a vector. */
-      std::vector<CloudArray>
-      mesh_arrays(const std::vector<std::string> &names)
-      {
-        std::vector<CloudArray> arrays;
-        for (unsigned int c = 0; c < names.size();)
-          {
-            unsigned int k = 1;
-            while (c + k < names.size() && names[c + k] == names[c] && k < 3)
-              ++k;
-            arrays.push_back({names[c], c, k});
-            c += k;
-          }
-        return arrays;
-      }
-
-      /** Gives access to DataOut's names of its data sets. */
-      struct DataSetNames : dealii::DataOut<3>
-      {
-        using dealii::DataOut<3>::get_dataset_names;
-      };
-
-      /**
-       * The patches of @p data as points (each patch's (s+1)^3 points in
-       * lexicographic order), hexahedra and point values (point by point).
-       */
-      void
-      mesh_geometry(const dealii::DataOut<3> &data,
-                    Geometry                 &geometry,
-                    std::vector<double>      &values,
-                    unsigned int             &n_values)
-      {
-        const auto &patches     = data.get_patches();
-        const auto  names       = (data.*(&DataSetNames::get_dataset_names))();
-        n_values                = names.size();
-        geometry.nodes_per_cell = 8;
-        std::size_t n_points = 0, n_cells = 0;
-        for (const auto &patch : patches)
-          {
-            const unsigned int s = patch.n_subdivisions;
-            n_points += (s + 1) * (s + 1) * (s + 1);
-            n_cells += s * s * s;
-          }
-        geometry.points.resize(n_points);
-        geometry.connectivity.resize(8 * n_cells);
-        values.resize(n_points * n_values);
-        std::size_t first = 0, cell = 0;
-        for (const auto &patch : patches)
-          {
-            const unsigned int s = patch.n_subdivisions, m = s + 1;
-            for (unsigned int k = 0; k < m; ++k)
-              for (unsigned int j = 0; j < m; ++j)
-                for (unsigned int i = 0; i < m; ++i)
-                  {
-                    const unsigned int q = i + m * (j + m * k);
-                    dealii::Point<3>  &x = geometry.points[first + q];
-                    if (patch.points_are_available)
-                      for (unsigned int d = 0; d < 3; ++d)
-                        x[d] = patch.data(n_values + d, q);
-                    else
-                      {
-                        const double xi[3] = {double(i) / s,
-                                              double(j) / s,
-                                              double(k) / s};
-                        x                  = dealii::Point<3>();
-                        for (unsigned int v = 0; v < 8; ++v)
-                          {
-                            double phi = 1;
-                            for (unsigned int d = 0; d < 3; ++d)
-                              phi *= (v >> d) & 1 ? xi[d] : 1 - xi[d];
-                            x += phi * patch.vertices[v];
-                          }
-                      }
-                    for (unsigned int c = 0; c < n_values; ++c)
-                      values[(first + q) * n_values + c] = patch.data(c, q);
-                  }
-            for (unsigned int k = 0; k < s; ++k)
-              for (unsigned int j = 0; j < s; ++j)
-                for (unsigned int i = 0; i < s; ++i, ++cell)
-                  {
-                    auto at = [&](const unsigned int a,
-                                  const unsigned int b,
-                                  const unsigned int c) {
-                      return static_cast<std::uint32_t>(first + a +
-                                                        m * (b + m * c));
-                    };
-                    std::uint32_t *h = &geometry.connectivity[8 * cell];
-                    h[0]             = at(i, j, k);
-                    h[1]             = at(i + 1, j, k);
-                    h[2]             = at(i + 1, j + 1, k);
-                    h[3]             = at(i, j + 1, k);
-                    h[4]             = at(i, j, k + 1);
-                    h[5]             = at(i + 1, j, k + 1);
-                    h[6]             = at(i + 1, j + 1, k + 1);
-                    h[7]             = at(i, j + 1, k + 1);
-                  }
-            first += m * m * m;
           }
       }
 
@@ -199,7 +99,8 @@ namespace perideal
       write_piece(const std::string             &filename,
                   const Geometry                &geometry,
                   const std::vector<CloudArray> &arrays,
-                  const std::vector<float>      &values)
+                  const std::vector<float>      &values,
+                  internal::WriteBuffers        &buffers)
       {
         const std::uint64_t n       = geometry.points.size();
         const std::uint64_t n_cells = geometry.n_cells();
@@ -248,29 +149,31 @@ namespace perideal
           out.write(static_cast<const char *>(data), bytes);
         };
         {
-          std::vector<float> points(3 * n);
+          std::vector<float> &points = buffers.points;
+          points.resize(3 * n);
           for (std::uint64_t i = 0; i < n; ++i)
             for (unsigned int d = 0; d < 3; ++d)
               points[3 * i + d] = static_cast<float>(geometry.points[i][d]);
           block(points.data(), 12 * n);
         }
         {
+          std::vector<std::int32_t> &offsets = buffers.offsets;
+          offsets.resize(n_cells);
           if (k == 1)
             {
-              std::vector<std::int32_t> index(n);
+              // Vertex i is point i: the connectivity is 0, 1, 2, ...
               for (std::uint64_t i = 0; i < n; ++i)
-                index[i] = static_cast<std::int32_t>(i);
-              block(index.data(), 4 * n);
+                offsets[i] = static_cast<std::int32_t>(i);
+              block(offsets.data(), 4 * n);
             }
           else
             block(geometry.connectivity.data(), 4 * n_cells * k);
-          std::vector<std::int32_t> offsets(n_cells);
           for (std::uint64_t c = 0; c < n_cells; ++c)
             offsets[c] = static_cast<std::int32_t>((c + 1) * k);
           block(offsets.data(), 4 * n_cells);
           // VTK_VERTEX or VTK_HEXAHEDRON
-          const std::vector<std::uint8_t> types(n_cells, k == 1 ? 1 : 12);
-          block(types.data(), n_cells);
+          buffers.types.assign(n_cells, k == 1 ? 1 : 12);
+          block(buffers.types.data(), n_cells);
         }
         for (const CloudArray &a : arrays)
           block(&values[n * a.first_column], 4 * n * a.n_components);
@@ -308,7 +211,8 @@ namespace perideal
                  const std::uint64_t            n_total,
                  const std::uint64_t            cell_offset,
                  const std::uint64_t            n_cells_total,
-                 const MPI_Comm                 comm)
+                 const MPI_Comm                 comm,
+                 std::vector<std::uint32_t>    &cells)
       {
         const hsize_t n    = geometry.points.size();
         const bool  serial = dealii::Utilities::MPI::n_mpi_processes(comm) == 1;
@@ -369,9 +273,9 @@ namespace perideal
                 n,
                 3,
                 geometry.points.data());
-        const unsigned int         k = geometry.nodes_per_cell;
-        const std::uint64_t        m = geometry.n_cells();
-        std::vector<std::uint32_t> cells(m * k);
+        const unsigned int  k = geometry.nodes_per_cell;
+        const std::uint64_t m = geometry.n_cells();
+        cells.resize(m * k);
         for (std::uint64_t c = 0; c < m * k; ++c)
           cells[c] = static_cast<std::uint32_t>(
             offset + (k == 1 ? c : geometry.connectivity[c]));
@@ -473,31 +377,13 @@ namespace perideal
         return;
       const std::string stem =
         base_name + "-" + dealii::Utilities::int_to_string(n_frames, 5);
-      Geometry                geometry;
-      std::vector<CloudArray> arrays;
-      std::vector<float>      values;
-      if (frame.mesh)
-        {
-          std::vector<double> point_values;
-          unsigned int        n_values = 0;
-          mesh_geometry(*frame.mesh, geometry, point_values, n_values);
-          arrays = mesh_arrays(
-            (frame.mesh.get()->*(&DataSetNames::get_dataset_names))());
-          values = transpose_values(geometry.points.size(),
-                                    n_values,
-                                    point_values.data(),
-                                    arrays);
-        }
-      else
-        {
-          geometry.points = frame.points;
-          arrays          = cloud_arrays(frame.names);
-          values          = transpose_values(frame.points.size(),
-                                    frame.names.size(),
-                                    frame.values.data(),
-                                    arrays);
-        }
-      write_parts(geometry, arrays, values, time, stem);
+      const std::vector<CloudArray> arrays = cloud_arrays(frame.names);
+      transpose_values(frame.geometry->points.size(),
+                       frame.names.size(),
+                       frame.values.data(),
+                       arrays,
+                       buffers.values);
+      write_parts(*frame.geometry, arrays, buffers.values, time, stem);
       ++n_frames;
     }
 
@@ -522,7 +408,7 @@ namespace perideal
                 const std::string piece =
                   directory + "/" + stem + "." +
                   dealii::Utilities::int_to_string(rank, 4) + ".vtu";
-                write_piece(piece + ".tmp", geometry, arrays, values);
+                write_piece(piece + ".tmp", geometry, arrays, values, buffers);
                 rename_file(piece + ".tmp", piece);
               }
             catch (const std::exception &)
@@ -552,7 +438,8 @@ namespace perideal
                      n_total,
                      offsets[1],
                      n_cells_total,
-                     comm);
+                     comm,
+                     buffers.cells);
           check_all(true, name, comm);
           if (rank == 0)
             {

@@ -716,11 +716,10 @@ namespace perideal
 
 
 
-    TimeIntegration::FieldFrame
-    PeridynamicRegion::field_frame() const
+    void
+    PeridynamicRegion::field_frame(TimeIntegration::FieldFrame &frame) const
     {
-      const NodeSet              &nodes = model->get_nodes();
-      TimeIntegration::FieldFrame frame;
+      const NodeSet &nodes = model->get_nodes();
       frame.names = {"displacement_x", "displacement_y", "displacement_z",
                      "velocity_x",     "velocity_y",     "velocity_z",
                      "stress_xx",      "stress_yy",      "stress_zz",
@@ -732,9 +731,19 @@ namespace perideal
       if (coupled)
         frame.names.push_back("alpha");
       const unsigned int n_values = frame.names.size();
-      frame.points.assign(nodes.reference_position.begin(),
-                          nodes.reference_position.begin() + nodes.n_owned);
-      frame.values.resize(nodes.n_owned * n_values);
+      // The nodes do not move in the reference configuration, but a
+      // fragment's detachment or a restart may change them: renewed each
+      // frame, in the storage of the last one when no other frame holds it.
+      std::shared_ptr<TimeIntegration::FieldGeometry> geometry;
+      if (frame.geometry && frame.geometry.use_count() == 1)
+        geometry = std::const_pointer_cast<TimeIntegration::FieldGeometry>(
+          frame.geometry);
+      else
+        geometry = std::make_shared<TimeIntegration::FieldGeometry>();
+      geometry->points.assign(nodes.reference_position.begin(),
+                              nodes.reference_position.begin() + nodes.n_owned);
+      frame.geometry = geometry;
+      frame.values.resize(nodes.n_owned * n_values); // every entry set below
       const unsigned int pairs[6][2] = {
         {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
@@ -759,7 +768,6 @@ namespace perideal
           if (coupled)
             v[c++] = model->weight[i];
         }
-      return frame;
     }
 
 

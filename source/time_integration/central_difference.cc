@@ -42,21 +42,45 @@ namespace perideal
 
 
 
+    namespace
+    {
+      /** The sum of kinetic_energy() with its options fixed, in four
+       * partial sums: one chain of additions would take the adder's
+       * latency per component. */
+      template <bool body, bool prescribed>
+      double
+      kinetic_sum(const StateView &s, const double dt)
+      {
+        double             e[4] = {0, 0, 0, 0};
+        const unsigned int n4   = s.n - s.n % 4;
+        auto               term = [&](const unsigned int i) {
+          const double v = s.velocity[i];
+          double       a = s.force[i] * s.inverse_mass[i];
+          if (body)
+            a += s.body_acceleration[i];
+          if (prescribed && s.prescribed[i])
+            a = 0; // the component is held: v^{n+1/2} = v^{n-1/2}
+          return 0.5 * s.mass[i] * v * (v + dt * a);
+        };
+        for (unsigned int i = 0; i < n4; i += 4)
+          for (unsigned int j = 0; j < 4; ++j)
+            e[j] += term(i + j);
+        for (unsigned int i = n4; i < s.n; ++i)
+          e[i - n4] += term(i);
+        return (e[0] + e[1]) + (e[2] + e[3]);
+      }
+    } // namespace
+
+
+
     double
     kinetic_energy(const StateView &s, const double dt)
     {
-      double e = 0;
-      for (unsigned int i = 0; i < s.n; ++i)
-        {
-          const double v = s.velocity[i];
-          double       next =
-            v + dt * (s.force[i] * s.inverse_mass[i] +
-                      (s.body_acceleration ? s.body_acceleration[i] : 0.));
-          if (s.prescribed && s.prescribed[i])
-            next = v;
-          e += 0.5 * s.mass[i] * v * next;
-        }
-      return e;
+      if (s.body_acceleration)
+        return s.prescribed ? kinetic_sum<true, true>(s, dt) :
+                              kinetic_sum<true, false>(s, dt);
+      return s.prescribed ? kinetic_sum<false, true>(s, dt) :
+                            kinetic_sum<false, false>(s, dt);
     }
 
 
@@ -107,10 +131,17 @@ namespace perideal
     double
     max_finite_speed(const StateView &s)
     {
-      double vmax = 0;
-      for (unsigned int k = 0; k < s.n_nodes; ++k)
-        vmax = std::max(vmax, speed_squared(s, k)); // NaN is passed over
-      return std::sqrt(vmax);
+      // Four running maxima, for the latency of the comparison; NaN is
+      // passed over (std::max keeps the first argument).
+      double             vmax[4] = {0, 0, 0, 0};
+      const unsigned int n4      = s.n_nodes - s.n_nodes % 4;
+      for (unsigned int k = 0; k < n4; k += 4)
+        for (unsigned int j = 0; j < 4; ++j)
+          vmax[j] = std::max(vmax[j], speed_squared(s, k + j));
+      for (unsigned int k = n4; k < s.n_nodes; ++k)
+        vmax[0] = std::max(vmax[0], speed_squared(s, k));
+      return std::sqrt(
+        std::max(std::max(vmax[0], vmax[1]), std::max(vmax[2], vmax[3])));
     }
   } // namespace TimeIntegration
 } // namespace perideal

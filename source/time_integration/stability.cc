@@ -1,6 +1,8 @@
 #include <perideal/time_integration/central_difference.h>
 #include <perideal/time_integration/stability.h>
 
+#include <boost/serialization/utility.hpp> // all_gather of a pair
+
 #include <algorithm>
 #include <limits>
 #include <sstream>

@@ -150,7 +150,9 @@ namespace perideal
       IO::ProbeTable                                probes;
       IO::StatisticsTable                           statistics;
       std::vector<std::unique_ptr<IO::FieldWriter>> field_writers;
-      IO::StatisticsRow                             last_row;
+      /** Per region, its latest field frame (the storage of the next). */
+      std::vector<TimeIntegration::FieldFrame> field_frames;
+      IO::StatisticsRow                        last_row;
       /** Every parameter of this run (ShortPRM), for the checkpoints. */
       std::string  parameters_text;
       std::string  checkpoint_root;

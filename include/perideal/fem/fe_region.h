@@ -2,6 +2,7 @@
 #define perideal_fem_fe_region_h
 
 #include <perideal/fem/fe_parameters.h>
+#include <perideal/fem/field_frame.h>
 #include <perideal/fem/internal_force.h>
 #include <perideal/fem/subdomain.h>
 #include <perideal/geometry/boundary_conditions.h>
@@ -129,8 +130,8 @@ namespace perideal
       {
         return material.warnings();
       }
-      TimeIntegration::FieldFrame
-      field_frame() const override;
+      void
+      field_frame(TimeIntegration::FieldFrame &frame) const override;
       /** @} */
 
       /** @name Coupling */
@@ -243,6 +244,8 @@ namespace perideal
         std::vector<dealii::Tensor<1, 3>>            shape_gradient;
       };
       std::vector<Probe> probes;
+      /** The field frames' points and cells (from the first frame on). */
+      mutable std::unique_ptr<FieldFrameBuilder> frame_builder;
 
       VectorType traction_force;
       bool       has_tractions = false;

@@ -27,21 +27,14 @@ namespace perideal
         unsigned int n_components = 1;
       };
 
-      /** Points with cells: a point cloud (vertex cells, no connectivity
-       * stored) or the hexahedra of mesh patches (8 local point indices
-       * per cell, in VTK order). */
-      struct FieldGeometry
+      /** A frame's staging storage, kept from frame to frame: fresh pages
+       * cost a fault each, a large part of writing a frame. */
+      struct WriteBuffers
       {
-        std::vector<dealii::Point<3>> points;
-        std::vector<std::uint32_t>    connectivity;
-        unsigned int                  nodes_per_cell = 1;
-
-        std::uint64_t
-        n_cells() const
-        {
-          return nodes_per_cell == 1 ? points.size() :
-                                       connectivity.size() / nodes_per_cell;
-        }
+        std::vector<float>         values, points;
+        std::vector<std::int32_t>  offsets;
+        std::vector<std::uint8_t>  types;
+        std::vector<std::uint32_t> cells;
       };
     } // namespace internal
 
@@ -52,9 +45,9 @@ namespace perideal
      * by all processes together (parallel HDF5, each its own rows) with an
      * XDMF series. No field data travels between processes.
      *
-     * Both a point cloud (peridynamic nodes, vertex cells) and the
-     * patches of a mesh (finite elements: each patch's points, not merged,
-     * and its hexahedra) are written in one pass, without compression:
+     * Both a point cloud (peridynamic nodes, vertex cells) and a mesh
+     * (finite elements: points and hexahedra) are written in one pass,
+     * without compression:
      * raw binary VTU pieces (Float32 points and values, Int32 cells) and
      * HDF5 datasets "nodes" (N x 3 doubles), "cells" (global point
      * indices, one or eight per cell) and one N x 1 or N x 3 Float32
@@ -88,9 +81,10 @@ namespace perideal
 
     private:
       /** This process's VTU piece and rows of the HDF5 file of frame
-       * @p stem, then the records (collective). */
+       * @p stem (the @p arrays of @p values on @p geometry), then the
+       * records (collective). */
       void
-      write_parts(const internal::FieldGeometry           &geometry,
+      write_parts(const TimeIntegration::FieldGeometry    &geometry,
                   const std::vector<internal::FieldArray> &arrays,
                   const std::vector<float>                &values,
                   const double                             time,
@@ -116,6 +110,7 @@ namespace perideal
       std::vector<std::pair<double, std::string>> vtu_series;
       /** The <Grid> element of every frame so far (rank 0). */
       std::vector<std::string> xdmf_grids;
+      internal::WriteBuffers   buffers;
     };
   } // namespace IO
 } // namespace perideal

@@ -115,8 +115,8 @@ namespace perideal
       damage_statistics() override;
       std::vector<TimeIntegration::ProbeSample>
       probe_samples() const override;
-      TimeIntegration::FieldFrame
-      field_frame() const override;
+      void
+      field_frame(TimeIntegration::FieldFrame &frame) const override;
       std::string
       describe_node(const unsigned int k) const override;
       std::vector<std::string>

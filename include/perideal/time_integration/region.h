@@ -9,8 +9,8 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
-#include <deal.II/numerics/data_out.h>
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -46,17 +46,36 @@ namespace perideal
     };
 
     /**
-     * The fields of a region at one output time, in one of two shapes: a
-     * cloud of this process's nodes with named values (peridynamics), or
-     * a DataOut whose patches are built (finite elements).
+     * Where the fields of a region live on this process: a cloud of nodes
+     * (peridynamics: one vertex cell per point) or hexahedra between the
+     * points (finite elements: 8 point indices per cell, in VTK order).
+     */
+    struct FieldGeometry
+    {
+      std::vector<dealii::Point<3>> points;
+      /** Empty for a cloud; else nodes_per_cell point indices per cell. */
+      std::vector<std::uint32_t> connectivity;
+      unsigned int               nodes_per_cell = 1;
+
+      std::uint64_t
+      n_cells() const
+      {
+        return nodes_per_cell == 1 ? points.size() :
+                                     connectivity.size() / nodes_per_cell;
+      }
+    };
+
+    /**
+     * The fields of a region at one output time on its geometry (shared:
+     * a mesh's points and cells are made once for all frames). Names
+     * ending in _x, _y, _z in a row are the components of one vector.
      */
     struct FieldFrame
     {
-      std::vector<dealii::Point<3>> points;
-      std::vector<std::string>      names;
+      std::shared_ptr<const FieldGeometry> geometry;
+      std::vector<std::string>             names;
       /** values[i * names.size() + c]: component c at point i. */
-      std::vector<double>                 values;
-      std::unique_ptr<dealii::DataOut<3>> mesh;
+      std::vector<double> values;
     };
 
     /**
@@ -204,9 +223,10 @@ namespace perideal
       virtual std::vector<ProbeSample>
       probe_samples() const = 0;
 
-      /** The fields of this process's part (collective). */
-      virtual FieldFrame
-      field_frame() const = 0;
+      /** The fields of this process's part into @p frame, whose storage
+       * is reused from frame to frame (collective). */
+      virtual void
+      field_frame(FieldFrame &frame) const = 0;
 
       /** What the scene asks of the method beyond its comfortable range
        * (each naming the parameter that sets it), found at set-up; the

@@ -1,0 +1,95 @@
+#ifndef perideal_fem_field_frame_h
+#define perideal_fem_field_frame_h
+
+#include <perideal/fem/internal_force.h>
+#include <perideal/time_integration/region.h>
+
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/dofs/dof_handler.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace perideal
+{
+  namespace FEM
+  {
+    /**
+     * The field frames of the finite element side, built from the dof
+     * values without a DataOut: the points are the support points of the
+     * dofs of this process's cells, each once, and every cell is split at
+     * them into p^3 hexahedra (FE_Q's support points are the Gauss-Lobatto
+     * lattice of the cell, so a dof value is the field's value there).
+     * Displacement and velocity are the dof values; the Cauchy stress and
+     * von Mises stress at a point come from grad u in each cell around it,
+     * averaged over those cells (grad u jumps between cells); the subdomain
+     * is this process's rank; alpha = 1 - w at the point in a coupling.
+     *
+     * The lattice, the points, the hexahedra and the inverse Jacobian of
+     * every parallelepiped cell are found once, at construction; a frame
+     * is one pass over the cells, in which grad u at the lattice points
+     * comes from the one-dimensional derivative matrix of the Lagrange
+     * basis applied along each direction of the cell, to u (and, in a cell
+     * that is not a parallelepiped, to the support points for the
+     * Jacobian: the isoparametric map, exact for the trilinear mapping).
+     */
+    class FieldFrameBuilder
+    {
+    public:
+      /**
+       * @p support_points: the reference position of every dof in the
+       * local layout of @p layout (owned dofs, then ghosts), whose
+       * partitioner also numbers the dofs of the cells. @p weight may be
+       * empty (no alpha).
+       */
+      FieldFrameBuilder(const dealii::DoFHandler<3>         &dof_handler,
+                        const VectorType                    &layout,
+                        const std::vector<dealii::Point<3>> &support_points,
+                        const WeightFunction                &weight,
+                        const unsigned int                   rank);
+
+      /** The frame of @p u and @p v (layout of the constructor, ghost
+       * values set, hanging-node constraints satisfied) with stresses
+       * from @p law into @p frame, reusing its storage. */
+      void
+      build(const ElasticLaw            &law,
+            const VectorType            &u,
+            const VectorType            &v,
+            TimeIntegration::FieldFrame &frame) const;
+
+    private:
+      /** d[(q * 3 + c) * 3 + e] = d(value_c)/d(xi_e) at lattice point q of
+       * the 3-component @p values given at the lattice points. */
+      void
+      reference_derivatives(const double *values, double *d) const;
+
+      /** Points per direction of a cell's lattice, p + 1. */
+      unsigned int n_1d = 0;
+      /** derivative[a * n_1d + m]: derivative of the m-th 1D Lagrange
+       * polynomial at the a-th support point. */
+      std::vector<double> derivative;
+      /** Per owned cell and lattice point (lexicographic), the local
+       * indices of the x, y, z dofs there. */
+      std::vector<std::uint32_t> cell_dofs;
+      /** Per owned cell and lattice point, its point in the frame. */
+      std::vector<std::uint32_t> cell_points;
+      /** Per frame point, the local indices of its x, y, z dofs (3 per
+       * point) and the number of cells around it. */
+      std::vector<std::uint32_t> point_dof;
+      std::vector<std::uint32_t> point_cells;
+      /** Per owned cell, (dx/dxi)^-1 if it is the same at every lattice
+       * point (a parallelepiped), else a zero tensor: the cell's
+       * Jacobians are recomputed in each frame. */
+      std::vector<dealii::Tensor<2, 3>> cell_inverse_jacobian;
+      /** The points (support points) and the hexahedra of all frames. */
+      std::shared_ptr<TimeIntegration::FieldGeometry> geometry;
+      /** Per frame point, alpha (empty without a weight). */
+      std::vector<double> alpha;
+      unsigned int        rank;
+    };
+  } // namespace FEM
+} // namespace perideal
+
+#endif

@@ -1,0 +1,261 @@
+#include <perideal/fem/field_frame.h>
+
+#include <deal.II/base/polynomial.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_tools.h>
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace perideal
+{
+  namespace FEM
+  {
+    namespace
+    {
+      /** The most lattice points a cell has: degree 4. */
+      constexpr unsigned int max_lattice = 125;
+
+      dealii::Tensor<2, 3>
+      jacobian_at(const double *d, const unsigned int q)
+      {
+        dealii::Tensor<2, 3> J;
+        for (unsigned int c = 0; c < 3; ++c)
+          for (unsigned int e = 0; e < 3; ++e)
+            J[c][e] = d[(q * 3 + c) * 3 + e];
+        return J;
+      }
+    } // namespace
+
+
+
+    FieldFrameBuilder::FieldFrameBuilder(
+      const dealii::DoFHandler<3>         &dof_handler,
+      const VectorType                    &layout,
+      const std::vector<dealii::Point<3>> &support_points,
+      const WeightFunction                &weight,
+      const unsigned int                   rank)
+      : geometry(std::make_shared<TimeIntegration::FieldGeometry>())
+      , rank(rank)
+    {
+      const dealii::FiniteElement<3> &fe     = dof_handler.get_fe();
+      const unsigned int              degree = fe.degree;
+      n_1d                                   = degree + 1;
+      const unsigned int n_lattice           = n_1d * n_1d * n_1d;
+      AssertThrow(fe.n_components() == 3 &&
+                    fe.base_element(0).n_dofs_per_cell() == n_lattice &&
+                    n_lattice <= max_lattice,
+                  dealii::ExcMessage("FieldFrameBuilder expects "
+                                     "FESystem(FE_Q(p), 3), p <= 4"));
+
+      // FE_Q's support points along an edge: the Gauss-Lobatto points.
+      const dealii::QGaussLobatto<1> lattice(n_1d);
+      const auto basis = dealii::Polynomials::generate_complete_Lagrange_basis(
+        lattice.get_points());
+      derivative.resize(n_1d * n_1d);
+      std::vector<double> value_and_derivative(2);
+      for (unsigned int a = 0; a < n_1d; ++a)
+        for (unsigned int m = 0; m < n_1d; ++m)
+          {
+            basis[m].value(lattice.point(a)[0], value_and_derivative);
+            derivative[a * n_1d + m] = value_and_derivative[1];
+          }
+
+      const std::vector<unsigned int> hierarchic =
+        dealii::FETools::lexicographic_to_hierarchic_numbering<3>(degree);
+      const auto                &partitioner = layout.get_partitioner();
+      std::vector<std::uint32_t> point_of_dof(
+        partitioner->locally_owned_size() + partitioner->n_ghost_indices(),
+        std::numeric_limits<std::uint32_t>::max());
+      std::vector<dealii::types::global_dof_index> dofs(fe.n_dofs_per_cell());
+      std::vector<dealii::Point<3>>               &points = geometry->points;
+      std::vector<std::uint32_t> &connectivity = geometry->connectivity;
+      geometry->nodes_per_cell                 = 8;
+      std::array<double, 3 * max_lattice> x_cell;
+      std::array<double, 9 * max_lattice> dx;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            cell->get_dof_indices(dofs);
+            const std::size_t first_point = cell_points.size();
+            for (unsigned int q = 0; q < n_lattice; ++q)
+              {
+                std::array<std::uint32_t, 3> local;
+                for (unsigned int c = 0; c < 3; ++c)
+                  local[c] = partitioner->global_to_local(
+                    dofs[fe.component_to_system_index(c, hierarchic[q])]);
+                std::uint32_t &point = point_of_dof[local[0]];
+                if (point == std::numeric_limits<std::uint32_t>::max())
+                  {
+                    point = points.size();
+                    points.push_back(support_points[local[0]]);
+                    point_dof.insert(point_dof.end(),
+                                     local.begin(),
+                                     local.end());
+                    point_cells.push_back(0);
+                  }
+                ++point_cells[point];
+                cell_points.push_back(point);
+                cell_dofs.insert(cell_dofs.end(), local.begin(), local.end());
+                for (unsigned int c = 0; c < 3; ++c)
+                  x_cell[3 * q + c] = points[point][c];
+              }
+
+            // A parallelepiped: the same Jacobian at every lattice point.
+            reference_derivatives(x_cell.data(), dx.data());
+            const dealii::Tensor<2, 3> J0       = jacobian_at(dx.data(), 0);
+            bool                       constant = true;
+            for (unsigned int q = 1; q < n_lattice && constant; ++q)
+              constant =
+                (jacobian_at(dx.data(), q) - J0).norm() <= 1e-12 * J0.norm();
+            cell_inverse_jacobian.push_back(constant ? dealii::invert(J0) :
+                                                       dealii::Tensor<2, 3>());
+
+            // The degree^3 hexahedra between the lattice points, VTK order.
+            const std::uint32_t *p  = &cell_points[first_point];
+            auto                 at = [&](const unsigned int i,
+                          const unsigned int j,
+                          const unsigned int k) {
+              return p[i + n_1d * (j + n_1d * k)];
+            };
+            for (unsigned int k = 0; k < degree; ++k)
+              for (unsigned int j = 0; j < degree; ++j)
+                for (unsigned int i = 0; i < degree; ++i)
+                  connectivity.insert(connectivity.end(),
+                                      {at(i, j, k),
+                                       at(i + 1, j, k),
+                                       at(i + 1, j + 1, k),
+                                       at(i, j + 1, k),
+                                       at(i, j, k + 1),
+                                       at(i + 1, j, k + 1),
+                                       at(i + 1, j + 1, k + 1),
+                                       at(i, j + 1, k + 1)});
+          }
+      if (weight)
+        {
+          alpha.resize(points.size());
+          for (std::size_t i = 0; i < points.size(); ++i)
+            alpha[i] = 1. - weight(points[i]);
+        }
+    }
+
+
+
+    void
+    FieldFrameBuilder::reference_derivatives(const double *values,
+                                             double       *d) const
+    {
+      const unsigned int n_lattice  = n_1d * n_1d * n_1d;
+      const unsigned int strides[3] = {1, n_1d, n_1d * n_1d};
+      for (unsigned int q = 0; q < n_lattice; ++q)
+        {
+          const unsigned int index[3] = {q % n_1d,
+                                         (q / n_1d) % n_1d,
+                                         q / (n_1d * n_1d)};
+          for (unsigned int e = 0; e < 3; ++e)
+            {
+              // The lattice line through q along direction e.
+              const unsigned int start = q - index[e] * strides[e];
+              const double      *D     = &derivative[index[e] * n_1d];
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  double sum = 0;
+                  for (unsigned int m = 0; m < n_1d; ++m)
+                    sum += D[m] * values[3 * (start + m * strides[e]) + c];
+                  d[(q * 3 + c) * 3 + e] = sum;
+                }
+            }
+        }
+    }
+
+
+
+    void
+    FieldFrameBuilder::build(const ElasticLaw            &law,
+                             const VectorType            &u,
+                             const VectorType            &v,
+                             TimeIntegration::FieldFrame &frame) const
+    {
+      frame.geometry = geometry;
+      frame.names    = {"displacement_x",
+                        "displacement_y",
+                        "displacement_z",
+                        "velocity_x",
+                        "velocity_y",
+                        "velocity_z",
+                        "stress_xx",
+                        "stress_yy",
+                        "stress_zz",
+                        "stress_xy",
+                        "stress_xz",
+                        "stress_yz",
+                        "von_mises",
+                        "subdomain"};
+      if (!alpha.empty())
+        frame.names.push_back("alpha");
+      const unsigned int n_values = frame.names.size();
+      const std::size_t  n        = geometry->points.size();
+      frame.values.assign(n * n_values, 0.);
+
+      // The stress sums, per cell around each point, into columns 6-11.
+      const unsigned int n_lattice   = n_1d * n_1d * n_1d;
+      const std::size_t  n_cells     = cell_inverse_jacobian.size();
+      const unsigned int pairs[6][2] = {
+        {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+      std::array<double, 3 * max_lattice> x_cell, u_cell;
+      std::array<double, 9 * max_lattice> dx, du;
+      for (std::size_t cell = 0; cell < n_cells; ++cell)
+        {
+          const std::uint32_t *p = &cell_points[cell * n_lattice];
+          const std::uint32_t *l = &cell_dofs[cell * n_lattice * 3];
+          for (unsigned int i = 0; i < 3 * n_lattice; ++i)
+            u_cell[i] = u.local_element(l[i]);
+          reference_derivatives(u_cell.data(), du.data());
+          const dealii::Tensor<2, 3> &J_inverse = cell_inverse_jacobian[cell];
+          const bool                  affine    = J_inverse.norm() > 0;
+          if (!affine)
+            {
+              for (unsigned int q = 0; q < n_lattice; ++q)
+                for (unsigned int c = 0; c < 3; ++c)
+                  x_cell[3 * q + c] = geometry->points[p[q]][c];
+              reference_derivatives(x_cell.data(), dx.data());
+            }
+          for (unsigned int q = 0; q < n_lattice; ++q)
+            {
+              // grad u = (du/dxi) (dx/dxi)^-1
+              const dealii::Tensor<2, 3> H =
+                jacobian_at(du.data(), q) *
+                (affine ? J_inverse :
+                          dealii::invert(jacobian_at(dx.data(), q)));
+              const dealii::SymmetricTensor<2, 3> s = law.cauchy_stress(H);
+              double *out = &frame.values[p[q] * n_values];
+              for (unsigned int k = 0; k < 6; ++k)
+                out[6 + k] += s[pairs[k][0]][pairs[k][1]];
+            }
+        }
+
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          double *out = &frame.values[i * n_values];
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              const std::uint32_t l = point_dof[3 * i + c];
+              out[c]                = u.local_element(l);
+              out[3 + c]            = v.local_element(l);
+            }
+          dealii::SymmetricTensor<2, 3> s;
+          for (unsigned int k = 0; k < 6; ++k)
+            {
+              out[6 + k] /= point_cells[i];
+              s[pairs[k][0]][pairs[k][1]] = out[6 + k];
+            }
+          const dealii::SymmetricTensor<2, 3> dev = dealii::deviator(s);
+          out[12] = std::sqrt(1.5 * (dev * dev));
+          out[13] = rank;
+          if (!alpha.empty())
+            out[14] = alpha[i];
+        }
+    }
+  } // namespace FEM
+} // namespace perideal

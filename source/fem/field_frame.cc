@@ -1,5 +1,6 @@
 #include <perideal/fem/field_frame.h>
 
+#include <deal.II/base/parallel.h>
 #include <deal.II/base/polynomial.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_tools.h>
@@ -93,9 +94,7 @@ namespace perideal
                     point_dof.insert(point_dof.end(),
                                      local.begin(),
                                      local.end());
-                    point_cells.push_back(0);
                   }
-                ++point_cells[point];
                 cell_points.push_back(point);
                 cell_dofs.insert(cell_dofs.end(), local.begin(), local.end());
                 for (unsigned int c = 0; c < 3; ++c)
@@ -132,6 +131,20 @@ namespace perideal
                                        at(i + 1, j + 1, k + 1),
                                        at(i, j + 1, k + 1)});
           }
+      // Per point, its (cell, lattice point) entries in the order of the
+      // cells.
+      point_offset.assign(points.size() + 1, 0);
+      for (const std::uint32_t point : cell_points)
+        ++point_offset[point + 1];
+      for (std::size_t i = 0; i < points.size(); ++i)
+        point_offset[i + 1] += point_offset[i];
+      point_entries.resize(cell_points.size());
+      {
+        std::vector<std::uint32_t> next(point_offset.begin(),
+                                        point_offset.end() - 1);
+        for (std::size_t e = 0; e < cell_points.size(); ++e)
+          point_entries[next[cell_points[e]]++] = e;
+      }
       if (weight)
         {
           alpha.resize(points.size());
@@ -196,66 +209,90 @@ namespace perideal
         frame.names.push_back("alpha");
       const unsigned int n_values = frame.names.size();
       const std::size_t  n        = geometry->points.size();
-      frame.values.assign(n * n_values, 0.);
+      frame.values.resize(n * n_values); // every entry set below
 
-      // The stress sums, per cell around each point, into columns 6-11.
+      // 1. The stress at every lattice point of every cell, cell by cell.
       const unsigned int n_lattice   = n_1d * n_1d * n_1d;
-      const std::size_t  n_cells     = cell_inverse_jacobian.size();
+      const unsigned int n_cells     = cell_inverse_jacobian.size();
       const unsigned int pairs[6][2] = {
         {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
-      std::array<double, 3 * max_lattice> x_cell, u_cell;
-      std::array<double, 9 * max_lattice> dx, du;
-      for (std::size_t cell = 0; cell < n_cells; ++cell)
-        {
-          const std::uint32_t *p = &cell_points[cell * n_lattice];
-          const std::uint32_t *l = &cell_dofs[cell * n_lattice * 3];
-          for (unsigned int i = 0; i < 3 * n_lattice; ++i)
-            u_cell[i] = u.local_element(l[i]);
-          reference_derivatives(u_cell.data(), du.data());
-          const dealii::Tensor<2, 3> &J_inverse = cell_inverse_jacobian[cell];
-          const bool                  affine    = J_inverse.norm() > 0;
-          if (!affine)
+      cell_stress.resize(static_cast<std::size_t>(n_cells) * n_lattice * 6);
+      dealii::parallel::apply_to_subranges(
+        0u,
+        n_cells,
+        [&](const unsigned int begin, const unsigned int end) {
+          std::array<double, 3 * max_lattice> x_cell, u_cell;
+          std::array<double, 9 * max_lattice> dx, du;
+          for (unsigned int cell = begin; cell < end; ++cell)
             {
+              const std::size_t    first = std::size_t(cell) * n_lattice;
+              const std::uint32_t *p     = &cell_points[first];
+              const std::uint32_t *l     = &cell_dofs[first * 3];
+              for (unsigned int i = 0; i < 3 * n_lattice; ++i)
+                u_cell[i] = u.local_element(l[i]);
+              reference_derivatives(u_cell.data(), du.data());
+              const dealii::Tensor<2, 3> &J_inverse =
+                cell_inverse_jacobian[cell];
+              const bool affine = J_inverse.norm() > 0;
+              if (!affine)
+                {
+                  for (unsigned int q = 0; q < n_lattice; ++q)
+                    for (unsigned int c = 0; c < 3; ++c)
+                      x_cell[3 * q + c] = geometry->points[p[q]][c];
+                  reference_derivatives(x_cell.data(), dx.data());
+                }
               for (unsigned int q = 0; q < n_lattice; ++q)
-                for (unsigned int c = 0; c < 3; ++c)
-                  x_cell[3 * q + c] = geometry->points[p[q]][c];
-              reference_derivatives(x_cell.data(), dx.data());
+                {
+                  // grad u = (du/dxi) (dx/dxi)^-1
+                  const dealii::Tensor<2, 3> H =
+                    jacobian_at(du.data(), q) *
+                    (affine ? J_inverse :
+                              dealii::invert(jacobian_at(dx.data(), q)));
+                  const dealii::SymmetricTensor<2, 3> s = law.cauchy_stress(H);
+                  double *out = &cell_stress[(first + q) * 6];
+                  for (unsigned int k = 0; k < 6; ++k)
+                    out[k] = s[pairs[k][0]][pairs[k][1]];
+                }
             }
-          for (unsigned int q = 0; q < n_lattice; ++q)
-            {
-              // grad u = (du/dxi) (dx/dxi)^-1
-              const dealii::Tensor<2, 3> H =
-                jacobian_at(du.data(), q) *
-                (affine ? J_inverse :
-                          dealii::invert(jacobian_at(dx.data(), q)));
-              const dealii::SymmetricTensor<2, 3> s = law.cauchy_stress(H);
-              double *out = &frame.values[p[q] * n_values];
-              for (unsigned int k = 0; k < 6; ++k)
-                out[6 + k] += s[pairs[k][0]][pairs[k][1]];
-            }
-        }
+        },
+        64);
 
-      for (std::size_t i = 0; i < n; ++i)
-        {
-          double *out = &frame.values[i * n_values];
-          for (unsigned int c = 0; c < 3; ++c)
+      // 2. Point by point: the values, and the stress averaged over the
+      // cells around the point (in the order of the cells: the same sums
+      // on any number of threads).
+      dealii::parallel::apply_to_subranges(
+        std::size_t(0),
+        n,
+        [&](const std::size_t begin, const std::size_t end) {
+          for (std::size_t i = begin; i < end; ++i)
             {
-              const std::uint32_t l = point_dof[3 * i + c];
-              out[c]                = u.local_element(l);
-              out[3 + c]            = v.local_element(l);
+              double *out = &frame.values[i * n_values];
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  const std::uint32_t l = point_dof[3 * i + c];
+                  out[c]                = u.local_element(l);
+                  out[3 + c]            = v.local_element(l);
+                }
+              dealii::SymmetricTensor<2, 3> s;
+              double                        sum[6] = {0, 0, 0, 0, 0, 0};
+              for (std::uint32_t j = point_offset[i]; j < point_offset[i + 1];
+                   ++j)
+                for (unsigned int k = 0; k < 6; ++k)
+                  sum[k] += cell_stress[std::size_t(point_entries[j]) * 6 + k];
+              const double n_around = point_offset[i + 1] - point_offset[i];
+              for (unsigned int k = 0; k < 6; ++k)
+                {
+                  out[6 + k]                  = sum[k] / n_around;
+                  s[pairs[k][0]][pairs[k][1]] = out[6 + k];
+                }
+              const dealii::SymmetricTensor<2, 3> dev = dealii::deviator(s);
+              out[12] = std::sqrt(1.5 * (dev * dev));
+              out[13] = rank;
+              if (!alpha.empty())
+                out[14] = alpha[i];
             }
-          dealii::SymmetricTensor<2, 3> s;
-          for (unsigned int k = 0; k < 6; ++k)
-            {
-              out[6 + k] /= point_cells[i];
-              s[pairs[k][0]][pairs[k][1]] = out[6 + k];
-            }
-          const dealii::SymmetricTensor<2, 3> dev = dealii::deviator(s);
-          out[12] = std::sqrt(1.5 * (dev * dev));
-          out[13] = rank;
-          if (!alpha.empty())
-            out[14] = alpha[i];
-        }
+        },
+        1024);
     }
   } // namespace FEM
 } // namespace perideal

@@ -417,10 +417,9 @@ namespace perideal
                       const unsigned int end,
                       VectorType        &dst,
                       double            &energy) {
-        double                                       cu[nd];
-        alignas(64) double                           cf[n_padded];
-        dealii::Vector<double>                       cf_vector(nd);
-        std::vector<dealii::types::global_dof_index> dofs(nd);
+        double                          cu[nd];
+        alignas(64) double              cf[n_padded];
+        dealii::types::global_dof_index dofs[nd];
         energy = 0;
         for (unsigned int c = begin; c < end; ++c)
           {
@@ -451,11 +450,8 @@ namespace perideal
             else
               {
                 for (unsigned int i = 0; i < nd; ++i)
-                  {
-                    cf_vector[i] = cf[i];
-                    dofs[i]      = global_dof[first + i];
-                  }
-                constraints.distribute_local_to_global(cf_vector, dofs, dst);
+                  dofs[i] = global_dof[first + i];
+                constraints.distribute_local_to_global(cf, cf + nd, dofs, dst);
               }
           }
       };

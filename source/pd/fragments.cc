@@ -69,7 +69,7 @@ namespace perideal
           if (bonds.intact[b] && (permanent[i] || permanent[bonds.neighbor[b]]))
             sets.join(i, bonds.neighbor[b]);
       PermanentComponents base;
-      base.permanent = permanent;
+      base.permanent = &permanent;
       base.root.resize(n_local);
       for (unsigned int l = 0; l < n_local; ++l)
         base.root[l] = sets.find(l);
@@ -96,7 +96,7 @@ namespace perideal
       DisjointSets sets(n_local);
       if (base)
         sets.parent = base->root;
-      const std::uint8_t *permanent = base ? base->permanent.data() : nullptr;
+      const std::uint8_t *permanent = base ? base->permanent->data() : nullptr;
       for (unsigned int i = 0; i < n_owned; ++i)
         {
           if (permanent && permanent[i])

@@ -1,6 +1,8 @@
 #include <perideal/time_integration/central_difference.h>
 #include <perideal/time_integration/integrator.h>
 
+#include <algorithm>
+
 namespace perideal
 {
   namespace TimeIntegration
@@ -48,6 +50,7 @@ namespace perideal
       for (Link *link : links)
         link->transfer_forces();
       previous_dt = dt;
+      kinetic_dt  = -1; // the state changed
     }
 
 
@@ -57,6 +60,7 @@ namespace perideal
     {
       update_configuration();
       previous_dt = dt;
+      kinetic_dt  = -1; // the state changed
     }
 
 
@@ -85,6 +89,7 @@ namespace perideal
       for (Link *link : links)
         link->transfer_forces();
       previous_dt = dt;
+      kinetic_dt  = -1; // the state changed
       return report;
     }
 
@@ -93,8 +98,14 @@ namespace perideal
     double
     Integrator::kinetic_energy(Region &region, const double dt) const
     {
-      return dealii::Utilities::MPI::sum(
-        TimeIntegration::kinetic_energy(region.state(), dt), comm);
+      double     local = 0;
+      const auto r =
+        std::find(regions.begin(), regions.end(), &region) - regions.begin();
+      if (dt == kinetic_dt && r < static_cast<long>(local_kinetic.size()))
+        local = local_kinetic[r];
+      else
+        local = TimeIntegration::kinetic_energy(region.state(), dt);
+      return dealii::Utilities::MPI::sum(local, comm);
     }
 
 
@@ -103,12 +114,15 @@ namespace perideal
     Integrator::energy_balance(const double dt) const
     {
       EnergyBalance balance;
-      for (Region *region : regions)
+      local_kinetic.resize(regions.size());
+      for (unsigned int r = 0; r < regions.size(); ++r)
         {
-          balance.kinetic +=
-            TimeIntegration::kinetic_energy(region->state(), dt);
-          balance.external_work += region->local_external_work;
+          local_kinetic[r] =
+            TimeIntegration::kinetic_energy(regions[r]->state(), dt);
+          balance.kinetic += local_kinetic[r];
+          balance.external_work += regions[r]->local_external_work;
         }
+      kinetic_dt = dt;
       // One reduction for the local parts; strain_energy() sums itself.
       const double local[2] = {balance.kinetic, balance.external_work};
       double       global[2];

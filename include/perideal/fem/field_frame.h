@@ -29,11 +29,12 @@ namespace perideal
      *
      * The lattice, the points, the hexahedra and the inverse Jacobian of
      * every parallelepiped cell are found once, at construction; a frame
-     * is one pass over the cells, in which grad u at the lattice points
+     * is a pass over the cells, in which grad u at the lattice points
      * comes from the one-dimensional derivative matrix of the Lagrange
      * basis applied along each direction of the cell, to u (and, in a cell
      * that is not a parallelepiped, to the support points for the
-     * Jacobian: the isoparametric map, exact for the trilinear mapping).
+     * Jacobian: the isoparametric map, exact for the trilinear mapping),
+     * then a pass over the points; both on the threads.
      */
     class FieldFrameBuilder
     {
@@ -76,9 +77,14 @@ namespace perideal
       /** Per owned cell and lattice point, its point in the frame. */
       std::vector<std::uint32_t> cell_points;
       /** Per frame point, the local indices of its x, y, z dofs (3 per
-       * point) and the number of cells around it. */
+       * point). */
       std::vector<std::uint32_t> point_dof;
-      std::vector<std::uint32_t> point_cells;
+      /** Per frame point i, its entries (cell * lattice points + lattice
+       * point) point_entries[point_offset[i]] to point_entries[point_offset[i
+       * + 1]] - 1, in the order of the cells. */
+      std::vector<std::uint32_t> point_offset, point_entries;
+      /** The six stress components at every entry (reused by the frames). */
+      mutable std::vector<double> cell_stress;
       /** Per owned cell, (dx/dxi)^-1 if it is the same at every lattice
        * point (a parallelepiped), else a zero tensor: the cell's
        * Jacobians are recomputed in each frame. */

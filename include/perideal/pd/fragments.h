@@ -48,14 +48,15 @@ namespace perideal
      */
     struct PermanentComponents
     {
-      /** Per local node: 1 if all its bonds are permanent. */
-      std::vector<std::uint8_t> permanent;
+      /** Per local node: 1 if all its bonds are permanent (the mask the
+       * components were made from, not a copy: it must outlive them). */
+      const std::vector<std::uint8_t> *permanent = nullptr;
       /** Per local node: its root in the permanent bonds' components. */
       std::vector<unsigned int> root;
     };
 
     /** The components of the intact bonds of the owned nodes with an end
-     * in @p permanent (one entry per local node). */
+     * in @p permanent (one entry per local node; kept by reference). */
     PermanentComponents
     permanent_components(const NodeSet                   &nodes,
                          const BondFamilies              &bonds,

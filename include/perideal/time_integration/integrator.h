@@ -51,7 +51,8 @@ namespace perideal
       advance(const double time, const double dt);
 
       /** Kinetic energy of @p region at the current step for a next step
-       * of @p dt (collective). */
+       * of @p dt (collective): the sum energy_balance() made at this step
+       * if it was asked for the same @p dt, else a pass of its own. */
       double
       kinetic_energy(Region &region, const double dt) const;
 
@@ -112,6 +113,11 @@ namespace perideal
       std::vector<Link *>   links;
       MPI_Comm              comm;
       double                previous_dt = 0;
+      /** Per region, this process's kinetic energy as energy_balance()
+       * found it for a next step of kinetic_dt; invalid (kinetic_dt < 0)
+       * once the state changes. */
+      mutable std::vector<double> local_kinetic;
+      mutable double              kinetic_dt = -1;
     };
   } // namespace TimeIntegration
 } // namespace perideal

@@ -29,12 +29,17 @@ namespace perideal
             a = parent[a] = parent[parent[a]];
           return a;
         }
-        void
-        join(const unsigned int a, const unsigned int b)
+        /** Join the set of @p b to the set whose root is @p root; the
+         * root of the union. A node's bonds are joined through its root,
+         * kept from bond to bond: one find per bond instead of two. */
+        unsigned int
+        join_to_root(const unsigned int root, const unsigned int b)
         {
-          const unsigned int x = find(a), y = find(b);
-          if (x != y)
-            parent[std::max(x, y)] = std::min(x, y);
+          const unsigned int y = find(b);
+          if (y == root)
+            return root;
+          parent[std::max(root, y)] = std::min(root, y);
+          return std::min(root, y);
         }
         std::vector<unsigned int> parent;
       };
@@ -47,9 +52,12 @@ namespace perideal
     {
       DisjointSets sets(n_owned);
       for (unsigned int i = 0; i < n_owned; ++i)
-        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-          if (bonds.intact[b] && bonds.neighbor[b] < n_owned)
-            sets.join(i, bonds.neighbor[b]);
+        {
+          unsigned int root = sets.find(i);
+          for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+            if (bonds.intact[b] && bonds.neighbor[b] < n_owned)
+              root = sets.join_to_root(root, bonds.neighbor[b]);
+        }
       for (unsigned int i = 0; i < n_owned; ++i)
         sets.parent[i] = sets.find(i);
       return sets.parent;
@@ -65,9 +73,13 @@ namespace perideal
       const unsigned int n_local = nodes.n_local(), n_owned = nodes.n_owned;
       DisjointSets       sets(n_local);
       for (unsigned int i = 0; i < n_owned; ++i)
-        for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-          if (bonds.intact[b] && (permanent[i] || permanent[bonds.neighbor[b]]))
-            sets.join(i, bonds.neighbor[b]);
+        {
+          unsigned int root = sets.find(i);
+          for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+            if (bonds.intact[b] &&
+                (permanent[i] || permanent[bonds.neighbor[b]]))
+              root = sets.join_to_root(root, bonds.neighbor[b]);
+        }
       PermanentComponents base;
       base.permanent = &permanent;
       base.root.resize(n_local);
@@ -101,9 +113,10 @@ namespace perideal
         {
           if (permanent && permanent[i])
             continue;
+          unsigned int root = sets.find(i);
           for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
             if (bonds.intact[b] && !(permanent && permanent[bonds.neighbor[b]]))
-              sets.join(i, bonds.neighbor[b]);
+              root = sets.join_to_root(root, bonds.neighbor[b]);
         }
       std::vector<unsigned int> root(n_local);
       for (unsigned int l = 0; l < n_local; ++l)
@@ -135,22 +148,42 @@ namespace perideal
           ghosts->update(label);
         }
 
-      // Sizes: owned nodes per label, summed on the label's home process,
-      // which reports the components large enough to count to rank 0.
-      std::map<std::uint64_t, unsigned long> local_size;
+      // Sizes: owned nodes per label, counted through the roots (a root
+      // carries its component's label; no search per node), summed on the
+      // label's home process, which reports the components large enough
+      // to count to rank 0. On one process every label is at home.
+      using LabelSize = std::pair<std::uint64_t, unsigned long>;
+      std::vector<unsigned int> count(n_local, 0);
       for (unsigned int i = 0; i < n_owned; ++i)
-        ++local_size[label[i]];
-      std::map<unsigned int,
-               std::vector<std::pair<std::uint64_t, unsigned long>>>
-        to_home;
-      for (const auto &[l, n] : local_size)
-        to_home[l % n_ranks].emplace_back(l, n);
-      std::map<std::uint64_t, unsigned long> home_size;
-      for (const auto &[rank, list] :
-           dealii::Utilities::MPI::some_to_some(comm, to_home))
-        for (const auto &[l, n] : list)
-          home_size[l] += n;
-      std::vector<std::pair<std::uint64_t, unsigned long>> large;
+        ++count[root[i]];
+      std::vector<LabelSize> home_size;
+      if (n_ranks == 1)
+        {
+          for (unsigned int l = 0; l < n_local; ++l)
+            if (count[l] > 0)
+              home_size.emplace_back(label[l], count[l]);
+        }
+      else
+        {
+          std::map<unsigned int, std::vector<LabelSize>> to_home;
+          for (unsigned int l = 0; l < n_local; ++l)
+            if (count[l] > 0)
+              to_home[label[l] % n_ranks].emplace_back(label[l], count[l]);
+          for (const auto &[rank, list] :
+               dealii::Utilities::MPI::some_to_some(comm, to_home))
+            home_size.insert(home_size.end(), list.begin(), list.end());
+          // The parts of a label from all processes, summed.
+          std::sort(home_size.begin(), home_size.end());
+          std::size_t n_labels = 0;
+          for (std::size_t k = 0; k < home_size.size(); ++k)
+            if (n_labels > 0 &&
+                home_size[n_labels - 1].first == home_size[k].first)
+              home_size[n_labels - 1].second += home_size[k].second;
+            else
+              home_size[n_labels++] = home_size[k];
+          home_size.resize(n_labels);
+        }
+      std::vector<LabelSize> large;
       for (const auto &[l, n] : home_size)
         if (n > minimum_size)
           large.emplace_back(l, n);

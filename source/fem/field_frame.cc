@@ -91,9 +91,6 @@ namespace perideal
                   {
                     point = points.size();
                     points.push_back(support_points[local[0]]);
-                    point_dof.insert(point_dof.end(),
-                                     local.begin(),
-                                     local.end());
                   }
                 cell_points.push_back(point);
                 cell_dofs.insert(cell_dofs.end(), local.begin(), local.end());
@@ -267,11 +264,13 @@ namespace perideal
           for (std::size_t i = begin; i < end; ++i)
             {
               double *out = &frame.values[i * n_values];
+              // The point's dofs, as its first cell lists them.
+              const std::uint32_t *l =
+                &cell_dofs[std::size_t(point_entries[point_offset[i]]) * 3];
               for (unsigned int c = 0; c < 3; ++c)
                 {
-                  const std::uint32_t l = point_dof[3 * i + c];
-                  out[c]                = u.local_element(l);
-                  out[3 + c]            = v.local_element(l);
+                  out[c]     = u.local_element(l[c]);
+                  out[3 + c] = v.local_element(l[c]);
                 }
               dealii::SymmetricTensor<2, 3> s;
               double                        sum[6] = {0, 0, 0, 0, 0, 0};

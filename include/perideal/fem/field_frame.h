@@ -76,9 +76,6 @@ namespace perideal
       std::vector<std::uint32_t> cell_dofs;
       /** Per owned cell and lattice point, its point in the frame. */
       std::vector<std::uint32_t> cell_points;
-      /** Per frame point, the local indices of its x, y, z dofs (3 per
-       * point). */
-      std::vector<std::uint32_t> point_dof;
       /** Per frame point i, its entries (cell * lattice points + lattice
        * point) point_entries[point_offset[i]] to point_entries[point_offset[i
        * + 1]] - 1, in the order of the cells. */

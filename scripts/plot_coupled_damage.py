@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_damage import arguments, frames  # noqa: E402
+from plot_damage import arguments, frames, read_frame  # noqa: E402
 
 
 def draw_mesh(ax, name, z_mid):
@@ -45,11 +45,9 @@ def main():
     fig, axes = plt.subplots(len(times), 1, figsize=(11, 1.7 * len(times) + 0.6),
                              squeeze=False)
     for ax, t in zip(axes[:, 0], times):
-        time, name = min(available, key=lambda f: abs(f[0] - t))
-        with h5py.File(name, "r") as h5:
-            x = np.asarray(h5["nodes"])
-            damage = np.asarray(h5["damage"])[:, 0]
-            alpha = np.asarray(h5["alpha"])[:, 0]
+        frame = min(available, key=lambda f: abs(f[0] - t))
+        time = frame[0]
+        x, damage, alpha = read_frame(frame, "damage", "alpha")
         z_mid = 0.5 * (x[:, 2].min() + x[:, 2].max())
         layer = np.abs(x[:, 2] - z_mid)
         plane = layer <= layer.min() + 1e-9

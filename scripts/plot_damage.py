@@ -21,9 +21,24 @@ import numpy as np  # noqa: E402
 
 
 def frames(directory, series="pd_fields"):
+    """(time, geometry file, fields file) of every frame of the XDMF series:
+    the nodes and cells stay in the file of the frame that first had them."""
     text = open(directory + "/" + series + ".xdmf").read()
-    grids = re.findall(r'<Time Value="([^"]+)"/>.*?([\w.-]+\.h5):/nodes', text, re.S)
-    return [(float(t), directory + "/" + f) for t, f in grids]
+    result = []
+    for grid in text.split('<Grid Name="mesh"')[1:]:
+        time = float(re.search(r'<Time Value="([^"]+)"/>', grid).group(1))
+        geometry = re.search(r'([\w.-]+\.h5):/nodes', grid).group(1)
+        fields = re.search(r'([\w.-]+\.h5):/(?!nodes|cells)\w+', grid).group(1)
+        result.append((time, directory + "/" + geometry, directory + "/" + fields))
+    return result
+
+
+def read_frame(frame, *quantities):
+    """The nodes (N x 3) and the first column of each quantity of a frame."""
+    with h5py.File(frame[1], "r") as h5:
+        x = np.asarray(h5["nodes"])
+    with h5py.File(frame[2], "r") as h5:
+        return (x,) + tuple(np.asarray(h5[q])[:, 0] for q in quantities)
 
 
 def arguments(usage, default_out):
@@ -53,10 +68,9 @@ def main():
     fig, axes = plt.subplots(len(times), 1, figsize=(10, 1.6 * len(times) + 0.6),
                              squeeze=False)
     for ax, t in zip(axes[:, 0], times):
-        time, name = min(available, key=lambda f: abs(f[0] - t))
-        with h5py.File(name, "r") as h5:
-            x = np.asarray(h5["nodes"])
-            damage = np.asarray(h5["damage"])[:, 0]
+        frame = min(available, key=lambda f: abs(f[0] - t))
+        time = frame[0]
+        x, damage = read_frame(frame, "damage")
         z_mid = 0.5 * (x[:, 2].min() + x[:, 2].max())
         layer = np.abs(x[:, 2] - z_mid)
         plane = layer <= layer.min() + 1e-9

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -69,6 +70,40 @@ namespace perideal
             for (unsigned int c = 0; c < n_values; ++c)
               out[base[c] + i * stride[c]] = static_cast<float>(v[c]);
           }
+      }
+
+      /**
+       * A 64-bit digest of every process's @p geometry, in the order of
+       * the processes (collective): the same on every process, and the
+       * same for two runs only if their geometries are (up to a collision
+       * of 2^-64).
+       */
+      std::uint64_t
+      geometry_digest(const Geometry &geometry, const MPI_Comm comm)
+      {
+        std::uint64_t h    = 0x243f6a8885a308d3ULL;
+        auto          take = [&h](const std::uint64_t word) {
+          h = (h ^ word) * 0xbf58476d1ce4e5b9ULL;
+          h ^= h >> 31;
+        };
+        take(geometry.nodes_per_cell);
+        take(geometry.points.size());
+        take(geometry.connectivity.size());
+        for (const dealii::Point<3> &x : geometry.points)
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              std::uint64_t word;
+              std::memcpy(&word, &x[d], sizeof(word));
+              take(word);
+            }
+        for (const std::uint32_t c : geometry.connectivity)
+          take(c);
+        const std::vector<std::uint64_t> all =
+          dealii::Utilities::MPI::all_gather(comm, h);
+        h = 0x13198a2e03707344ULL;
+        for (const std::uint64_t part : all)
+          take(part);
+        return h;
       }
 
       /** Throw on every process if @p ok is false on one (collective). */
@@ -197,14 +232,16 @@ namespace perideal
 
       /**
        * The part of every process into one HDF5 file through MPI-IO
-       * (collective): each process writes its rows of "nodes", "cells"
-       * (global point indices) and the arrays from @p offset (points) and
+       * (collective): each process writes its rows of the arrays from
+       * @p offset (points) on, and if @p with_geometry its rows of "nodes"
+       * and "cells" (global point indices) from @p offset and
        * @p cell_offset on. One process writes through HDF5's POSIX driver:
        * the same file, without the 5 ms of an MPI-IO open and close.
        */
       void
       write_hdf5(const std::string             &filename,
                  const Geometry                &geometry,
+                 const bool                     with_geometry,
                  const std::vector<CloudArray> &arrays,
                  const std::vector<float>      &values,
                  const std::uint64_t            offset,
@@ -266,26 +303,29 @@ namespace perideal
           H5Dclose(set);
           H5Sclose(file_space);
         };
-        dataset("nodes",
-                H5T_NATIVE_DOUBLE,
-                n_total,
-                offset,
-                n,
-                3,
-                geometry.points.data());
-        const unsigned int  k = geometry.nodes_per_cell;
-        const std::uint64_t m = geometry.n_cells();
-        cells.resize(m * k);
-        for (std::uint64_t c = 0; c < m * k; ++c)
-          cells[c] = static_cast<std::uint32_t>(
-            offset + (k == 1 ? c : geometry.connectivity[c]));
-        dataset("cells",
-                H5T_NATIVE_UINT32,
-                n_cells_total,
-                cell_offset,
-                m,
-                k,
-                cells.data());
+        if (with_geometry)
+          {
+            dataset("nodes",
+                    H5T_NATIVE_DOUBLE,
+                    n_total,
+                    offset,
+                    n,
+                    3,
+                    geometry.points.data());
+            const unsigned int  k = geometry.nodes_per_cell;
+            const std::uint64_t m = geometry.n_cells();
+            cells.resize(m * k);
+            for (std::uint64_t c = 0; c < m * k; ++c)
+              cells[c] = static_cast<std::uint32_t>(
+                offset + (k == 1 ? c : geometry.connectivity[c]));
+            dataset("cells",
+                    H5T_NATIVE_UINT32,
+                    n_cells_total,
+                    cell_offset,
+                    m,
+                    k,
+                    cells.data());
+          }
         for (const CloudArray &a : arrays)
           dataset(a.name,
                   H5T_NATIVE_FLOAT,
@@ -298,9 +338,11 @@ namespace perideal
         h5_check(H5Fclose(file), "H5Fclose");
       }
 
-      /** The <Grid> of a frame in the XDMF series. */
+      /** The <Grid> of a frame in the XDMF series: the arrays in
+       * @p h5_name, the nodes and cells in @p geometry_name. */
       std::string
       xdmf_grid(const std::string             &h5_name,
+                const std::string             &geometry_name,
                 const double                   time,
                 const std::uint64_t            n,
                 const std::uint64_t            n_cells,
@@ -310,25 +352,28 @@ namespace perideal
         std::ostringstream out;
         out << std::setprecision(16);
         const std::string indent = "      ";
-        auto              item   = [&](const std::string  &path,
+        auto              item   = [&](const std::string  &file,
+                        const std::string  &path,
                         const std::uint64_t n_rows,
                         const unsigned int  n_columns,
                         const std::string  &type) {
           out << indent << "    <DataItem Dimensions=\"" << n_rows << " "
               << n_columns << "\" " << type << " Format=\"HDF\">\n"
-              << indent << "      " << h5_name << ":/" << path << "\n"
+              << indent << "      " << file << ":/" << path << "\n"
               << indent << "    </DataItem>\n";
         };
         out << indent << "<Grid Name=\"mesh\" GridType=\"Uniform\">\n"
             << indent << "  <Time Value=\"" << time << "\"/>\n"
             << indent << "  <Geometry GeometryType=\"XYZ\">\n";
-        item("nodes", n, 3, "NumberType=\"Float\" Precision=\"8\"");
+        item(
+          geometry_name, "nodes", n, 3, "NumberType=\"Float\" Precision=\"8\"");
         out << indent << "  </Geometry>\n"
             << indent << "  <Topology TopologyType=\""
             << (nodes_per_cell == 1 ? "Polyvertex" : "Hexahedron")
             << "\" NumberOfElements=\"" << n_cells << "\" NodesPerElement=\""
             << nodes_per_cell << "\">\n";
-        item("cells",
+        item(geometry_name,
+             "cells",
              n_cells,
              nodes_per_cell,
              "NumberType=\"UInt\" Precision=\"4\"");
@@ -339,7 +384,8 @@ namespace perideal
                 << "\" AttributeType=\""
                 << (a.n_components == 3 ? "Vector" : "Scalar")
                 << "\" Center=\"Node\">\n";
-            item(a.name,
+            item(h5_name,
+                 a.name,
                  n,
                  a.n_components,
                  "NumberType=\"Float\" Precision=\"4\"");
@@ -383,21 +429,43 @@ namespace perideal
                        frame.values.data(),
                        arrays,
                        buffers.values);
-      write_parts(*frame.geometry, arrays, buffers.values, time, stem);
+      write_parts(frame.geometry, arrays, buffers.values, time, stem);
       ++n_frames;
     }
 
 
 
-    void
-    FieldWriter::write_parts(const Geometry                &geometry,
-                             const std::vector<CloudArray> &arrays,
-                             const std::vector<float>      &values,
-                             const double                   time,
-                             const std::string             &stem)
+    bool
+    FieldWriter::hdf5_has_geometry(
+      const std::shared_ptr<const Geometry> &geometry)
     {
-      const std::uint64_t n       = geometry.points.size();
-      const std::uint64_t n_cells = geometry.n_cells();
+      // A region does not change a geometry once it is in a frame: the
+      // same object is the same geometry.
+      const bool same_object = hdf5_geometry.lock() == geometry;
+      hdf5_geometry          = geometry;
+      if (dealii::Utilities::MPI::min(same_object ? 1u : 0u, comm) == 1)
+        return true;
+      // A new object (or a restart): compare the contents.
+      const std::uint64_t digest = geometry_digest(*geometry, comm);
+      const bool          same =
+        !hdf5_geometry_file.empty() && digest == hdf5_geometry_digest;
+      hdf5_geometry_digest = digest;
+      return same;
+    }
+
+
+
+    void
+    FieldWriter::write_parts(
+      const std::shared_ptr<const Geometry> &geometry_pointer,
+      const std::vector<CloudArray>         &arrays,
+      const std::vector<float>              &values,
+      const double                           time,
+      const std::string                     &stem)
+    {
+      const Geometry     &geometry = *geometry_pointer;
+      const std::uint64_t n        = geometry.points.size();
+      const std::uint64_t n_cells  = geometry.n_cells();
       const unsigned int  rank = dealii::Utilities::MPI::this_mpi_process(comm);
       if (vtu)
         {
@@ -429,9 +497,13 @@ namespace perideal
           const std::uint64_t n_total = dealii::Utilities::MPI::sum(n, comm);
           const std::uint64_t n_cells_total =
             dealii::Utilities::MPI::sum(n_cells, comm);
-          const std::string name = stem + ".h5";
+          const std::string name   = stem + ".h5";
+          const bool with_geometry = !hdf5_has_geometry(geometry_pointer);
+          if (with_geometry)
+            hdf5_geometry_file = name;
           write_hdf5(directory + "/" + name + ".tmp",
                      geometry,
+                     with_geometry,
                      arrays,
                      values,
                      offsets[0],
@@ -446,6 +518,7 @@ namespace perideal
               rename_file(directory + "/" + name + ".tmp",
                           directory + "/" + name);
               xdmf_grids.push_back(xdmf_grid(name,
+                                             hdf5_geometry_file,
                                              time,
                                              n_total,
                                              n_cells_total,
@@ -536,6 +609,8 @@ namespace perideal
       out.write<std::uint64_t>(xdmf_grids.size());
       for (const std::string &grid : xdmf_grids)
         out.write(grid);
+      out.write(hdf5_geometry_file);
+      out.write(hdf5_geometry_digest);
     }
 
 
@@ -554,6 +629,9 @@ namespace perideal
       xdmf_grids.resize(in.get<std::uint64_t>());
       for (std::string &grid : xdmf_grids)
         in.read(grid);
+      in.read(hdf5_geometry_file);
+      in.read(hdf5_geometry_digest);
+      hdf5_geometry.reset();
       if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
         return;
       if (vtu && !vtu_series.empty())

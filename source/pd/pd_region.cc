@@ -732,17 +732,20 @@ namespace perideal
         frame.names.push_back("alpha");
       const unsigned int n_values = frame.names.size();
       // The nodes do not move in the reference configuration, but a
-      // fragment's detachment or a restart may change them: renewed each
-      // frame, in the storage of the last one when no other frame holds it.
-      std::shared_ptr<TimeIntegration::FieldGeometry> geometry;
-      if (frame.geometry && frame.geometry.use_count() == 1)
-        geometry = std::const_pointer_cast<TimeIntegration::FieldGeometry>(
-          frame.geometry);
-      else
-        geometry = std::make_shared<TimeIntegration::FieldGeometry>();
-      geometry->points.assign(nodes.reference_position.begin(),
-                              nodes.reference_position.begin() + nodes.n_owned);
-      frame.geometry = geometry;
+      // fragment's detachment or a restart may change them. A geometry is
+      // not changed once it is in a frame (the writers keep it as written):
+      // a new one when the owned nodes differ from the last frame's.
+      const auto owned_begin = nodes.reference_position.begin();
+      const auto owned_end   = owned_begin + nodes.n_owned;
+      if (!frame.geometry || !std::equal(owned_begin,
+                                         owned_end,
+                                         frame.geometry->points.begin(),
+                                         frame.geometry->points.end()))
+        {
+          auto geometry = std::make_shared<TimeIntegration::FieldGeometry>();
+          geometry->points.assign(owned_begin, owned_end);
+          frame.geometry = geometry;
+        }
       frame.values.resize(nodes.n_owned * n_values); // every entry set below
       const unsigned int pairs[6][2] = {
         {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};

@@ -24,12 +24,20 @@ HORIZON = 3.015 * 2.566e-3
 
 
 def field(directory, time, quantity="damage"):
+    # A frame's XDMF grid names the file of its nodes (that of the first
+    # frame with this geometry) and the file of its fields.
     text = open(directory + "/pd_fields.xdmf").read()
-    grids = re.findall(r'<Time Value="([^"]+)"/>.*?([\w.-]+\.h5):/nodes', text, re.S)
-    t, name = min(grids, key=lambda g: abs(float(g[0]) - time))
+    grids = []
+    for grid in text.split('<Grid Name="mesh"')[1:]:
+        t = re.search(r'<Time Value="([^"]+)"/>', grid).group(1)
+        nodes = re.search(r'([\w.-]+\.h5):/nodes', grid).group(1)
+        fields = re.search(r'([\w.-]+\.h5):/' + quantity + r'\b', grid).group(1)
+        grids.append((t, nodes, fields))
+    t, nodes, fields = min(grids, key=lambda g: abs(float(g[0]) - time))
     assert abs(float(t) - time) < 1e-9, "no field frame at t = %g" % time
-    with h5py.File(directory + "/" + name, "r") as h5:
+    with h5py.File(directory + "/" + nodes, "r") as h5:
         x = np.asarray(h5["nodes"])
+    with h5py.File(directory + "/" + fields, "r") as h5:
         return x, np.asarray(h5[quantity])[:, 0]
 
 

@@ -94,27 +94,35 @@ def compare_cloud(one, two, label, tolerance):
 
 
 def xdmf_references(directory, name):
-    """Check every HDF5 reference of an XDMF series; return its files."""
+    """Check every HDF5 reference of an XDMF series; return, per frame, the
+    files it reads (the geometry's file first, then the fields')."""
     text = open(os.path.join(directory, name + ".xdmf")).read()
-    files = []
-    for dims, ref in re.findall(r'<DataItem Dimensions="([\d ]+)"[^>]*Format="HDF">\s*([^<\s]+)\s*</DataItem>',
-                                text):
-        h5_name, path = ref.split(":")
-        full = os.path.join(directory, h5_name)
-        if not check(os.path.exists(full), f"{name}.xdmf names a missing file {h5_name}"):
-            continue
-        with h5py.File(full, "r") as h5:
-            if check(path.lstrip("/") in h5, f"{name}.xdmf: {ref} is not in the file"):
-                shape = tuple(int(d) for d in dims.split())
-                check(h5[path].shape == shape, f"{ref}: shape {h5[path].shape}, XDMF says {shape}")
-        if h5_name not in files:
-            files.append(h5_name)
-    return files
+    frames = []
+    for grid in text.split('<Grid Name="mesh"')[1:]:
+        files = []
+        for dims, ref in re.findall(r'<DataItem Dimensions="([\d ]+)"[^>]*Format="HDF">\s*([^<\s]+)\s*</DataItem>',
+                                    grid):
+            h5_name, path = ref.split(":")
+            full = os.path.join(directory, h5_name)
+            if not check(os.path.exists(full), f"{name}.xdmf names a missing file {h5_name}"):
+                continue
+            with h5py.File(full, "r") as h5:
+                if check(path.lstrip("/") in h5, f"{name}.xdmf: {ref} is not in the file"):
+                    shape = tuple(int(d) for d in dims.split())
+                    check(h5[path].shape == shape, f"{ref}: shape {h5[path].shape}, XDMF says {shape}")
+            if h5_name not in files:
+                files.append(h5_name)
+        frames.append(files)
+    return frames
 
 
-def read_h5(filename):
-    with h5py.File(filename, "r") as h5:
-        return {k: np.asarray(h5[k]) for k in h5}
+def read_h5(directory, files):
+    """The datasets of a frame's files (nodes and cells from the first)."""
+    data = {}
+    for f in files:
+        with h5py.File(os.path.join(directory, f), "r") as h5:
+            data.update({k: np.asarray(h5[k]) for k in h5 if k not in data})
+    return data
 
 
 def main():
@@ -138,10 +146,14 @@ def main():
                         n += sum(int(c) for c in re.findall(r'NumberOfCells="(\d+)"', head))
                     cells.append(n)
                 check(cells[0] == cells[1] and cells[0] > 0, f"{r2}: cells {cells[1]}, one process {cells[0]}")
-        files1, files2 = xdmf_references(one, name), xdmf_references(two, name)
-        check(len(files1) == 3 and files1 == files2, f"{name}.xdmf: files {files1} and {files2}")
-        for f1, f2 in zip(files1, files2):
-            h1, h2 = read_h5(os.path.join(one, f1)), read_h5(os.path.join(two, f2))
+        frames1, frames2 = xdmf_references(one, name), xdmf_references(two, name)
+        check(len(frames1) == 3 and frames1 == frames2, f"{name}.xdmf: files {frames1} and {frames2}")
+        # The geometry is written once, with the first frame.
+        check(all(f[0] == frames1[0][-1] for f in frames1),
+              f"{name}.xdmf: the frames do not read their nodes from the first frame's file: {frames1}")
+        for files1, files2 in zip(frames1, frames2):
+            f2 = files2[-1]
+            h1, h2 = read_h5(one, files1), read_h5(two, files2)
             if region == "pd":
                 h1["Points"], h2["Points"] = h1.pop("nodes"), h2.pop("nodes")
                 h1.pop("cells"), h2.pop("cells")

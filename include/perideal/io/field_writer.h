@@ -8,6 +8,7 @@
 #include <deal.II/base/point.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -53,6 +54,12 @@ namespace perideal
      * indices, one or eight per cell) and one N x 1 or N x 3 Float32
      * dataset per field, rows in the order of the processes.
      *
+     * As with deal.II's mesh and solution files, the HDF5 nodes and cells
+     * are written only when the geometry changes: a frame's XDMF grid
+     * names the file that holds them (the first frame's, for a geometry
+     * that never changes), and its own file holds the fields. VTU pieces
+     * stay self-contained.
+     *
      * Every file is written under a temporary name and renamed once
      * complete; a frame's records (.pvtu, the .pvd and .xdmf series) are
      * written by rank 0 only after every process has finished its part.
@@ -84,11 +91,18 @@ namespace perideal
        * @p stem (the @p arrays of @p values on @p geometry), then the
        * records (collective). */
       void
-      write_parts(const TimeIntegration::FieldGeometry    &geometry,
-                  const std::vector<internal::FieldArray> &arrays,
-                  const std::vector<float>                &values,
-                  const double                             time,
-                  const std::string                       &stem);
+      write_parts(
+        const std::shared_ptr<const TimeIntegration::FieldGeometry> &geometry,
+        const std::vector<internal::FieldArray>                     &arrays,
+        const std::vector<float>                                    &values,
+        const double                                                 time,
+        const std::string                                           &stem);
+
+      /** Whether the HDF5 file named by hdf5_geometry_file holds
+       * @p geometry on every process (collective). */
+      bool
+      hdf5_has_geometry(
+        const std::shared_ptr<const TimeIntegration::FieldGeometry> &geometry);
 
       /** After every process wrote its piece of frame @p stem (or none if
        * @p has_piece is false): the .pvtu record listing @p arrays and the
@@ -110,7 +124,13 @@ namespace perideal
       std::vector<std::pair<double, std::string>> vtu_series;
       /** The <Grid> element of every frame so far (rank 0). */
       std::vector<std::string> xdmf_grids;
-      internal::WriteBuffers   buffers;
+      /** The HDF5 file with the nodes and cells of the latest frames, the
+       * digest of that geometry (see geometry_digest()) and the latest
+       * geometry written. */
+      std::string   hdf5_geometry_file;
+      std::uint64_t hdf5_geometry_digest = 0;
+      std::weak_ptr<const TimeIntegration::FieldGeometry> hdf5_geometry;
+      internal::WriteBuffers                              buffers;
     };
   } // namespace IO
 } // namespace perideal

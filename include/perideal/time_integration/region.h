@@ -67,7 +67,9 @@ namespace perideal
 
     /**
      * The fields of a region at one output time on its geometry (shared:
-     * a mesh's points and cells are made once for all frames). Names
+     * a mesh's points and cells are made once for all frames; a geometry
+     * is not changed once it is in a frame, so that writers may tell an
+     * unchanged one by its address). Names
      * ending in _x, _y, _z in a row are the components of one vector.
      */
     struct FieldFrame

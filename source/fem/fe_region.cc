@@ -6,6 +6,7 @@
 #include <perideal/fem/lumped_mass.h>
 #include <perideal/fem/matrix_free_force.h>
 #include <perideal/geometry/probe_points.h>
+#include <perideal/materials/stress_measures.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -850,21 +851,19 @@ namespace perideal
             const SymmetricTensor<2, 3> sigma = law->cauchy_stress(H[0]);
             const SymmetricTensor<2, 3> E =
               dealii::symmetrize(H[0] + 0.5 * dealii::transpose(H[0]) * H[0]);
-            const SymmetricTensor<2, 3> dev = dealii::deviator(sigma);
-            double                     *out = &local[p * n_values];
+            double *out = &local[p * n_values];
             for (unsigned int d = 0; d < 3; ++d)
               {
                 out[d]     = u[0][d];
                 out[3 + d] = v[0][d];
               }
-            const unsigned int pairs[6][2] = {
-              {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
             for (unsigned int k = 0; k < 6; ++k)
               {
-                out[6 + k]  = sigma[pairs[k][0]][pairs[k][1]];
-                out[12 + k] = E[pairs[k][0]][pairs[k][1]];
+                const auto [i, j] = Materials::symmetric_entries[k];
+                out[6 + k]        = sigma[i][j];
+                out[12 + k]       = E[i][j];
               }
-            out[18] = std::sqrt(1.5 * (dev * dev));
+            out[18] = Materials::von_mises_stress(sigma);
           }
       std::vector<double> global(local.size());
       dealii::Utilities::MPI::sum(dealii::ArrayView<const double>(local),
@@ -873,10 +872,8 @@ namespace perideal
       std::vector<TimeIntegration::ProbeSample> samples(probes.size());
       for (unsigned int p = 0; p < probes.size(); ++p)
         {
-          const double *in               = &global[p * n_values];
-          samples[p].position            = probes[p].point;
-          const unsigned int pairs[6][2] = {
-            {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+          const double *in    = &global[p * n_values];
+          samples[p].position = probes[p].point;
           for (unsigned int d = 0; d < 3; ++d)
             {
               samples[p].displacement[d] = in[d];
@@ -884,8 +881,11 @@ namespace perideal
             }
           for (unsigned int k = 0; k < 6; ++k)
             {
-              samples[p].stress[pairs[k][0]][pairs[k][1]] = in[6 + k];
-              samples[p].strain[pairs[k][0]][pairs[k][1]] = in[12 + k];
+              {
+                const auto [i, j]       = Materials::symmetric_entries[k];
+                samples[p].stress[i][j] = in[6 + k];
+                samples[p].strain[i][j] = in[12 + k];
+              }
             }
           samples[p].von_mises = in[18];
         }

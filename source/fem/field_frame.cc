@@ -1,4 +1,5 @@
 #include <perideal/fem/field_frame.h>
+#include <perideal/materials/stress_measures.h>
 
 #include <deal.II/base/parallel.h>
 #include <deal.II/base/polynomial.h>
@@ -209,10 +210,8 @@ namespace perideal
       frame.values.resize(n * n_values); // every entry set below
 
       // 1. The stress at every lattice point of every cell, cell by cell.
-      const unsigned int n_lattice   = n_1d * n_1d * n_1d;
-      const unsigned int n_cells     = cell_inverse_jacobian.size();
-      const unsigned int pairs[6][2] = {
-        {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+      const unsigned int n_lattice = n_1d * n_1d * n_1d;
+      const unsigned int n_cells   = cell_inverse_jacobian.size();
       cell_stress.resize(static_cast<std::size_t>(n_cells) * n_lattice * 6);
       dealii::parallel::apply_to_subranges(
         0u,
@@ -248,7 +247,8 @@ namespace perideal
                   const dealii::SymmetricTensor<2, 3> s = law.cauchy_stress(H);
                   double *out = &cell_stress[(first + q) * 6];
                   for (unsigned int k = 0; k < 6; ++k)
-                    out[k] = s[pairs[k][0]][pairs[k][1]];
+                    out[k] = s[Materials::symmetric_entries[k][0]]
+                              [Materials::symmetric_entries[k][1]];
                 }
             }
         },
@@ -281,11 +281,11 @@ namespace perideal
               const double n_around = point_offset[i + 1] - point_offset[i];
               for (unsigned int k = 0; k < 6; ++k)
                 {
-                  out[6 + k]                  = sum[k] / n_around;
-                  s[pairs[k][0]][pairs[k][1]] = out[6 + k];
+                  out[6 + k] = sum[k] / n_around;
+                  s[Materials::symmetric_entries[k][0]]
+                   [Materials::symmetric_entries[k][1]] = out[6 + k];
                 }
-              const dealii::SymmetricTensor<2, 3> dev = dealii::deviator(s);
-              out[12] = std::sqrt(1.5 * (dev * dev));
+              out[12] = Materials::von_mises_stress(s);
               out[13] = rank;
               if (!alpha.empty())
                 out[14] = alpha[i];

@@ -1,5 +1,6 @@
 #include <perideal/base/thread_limit.h>
 #include <perideal/fem/internal_force.h>
+#include <perideal/materials/stress_measures.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parallel.h>
@@ -592,9 +593,9 @@ namespace perideal
                 for (unsigned int i = 0; i < n_dofs; ++i)
                   for (unsigned int d = 0; d < 3; ++d)
                     H[component[i]][d] += cu[i] * g[3 * base[i] + d];
-                const SymmetricTensor<2, 3> s =
-                  dealii::deviator(law.cauchy_stress(H));
-                largest = std::max(largest, std::sqrt(1.5 * (s * s)));
+                largest =
+                  std::max(largest,
+                           Materials::von_mises_stress(law.cauchy_stress(H)));
               }
             cell_values[c] = largest;
           }

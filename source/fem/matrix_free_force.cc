@@ -1,4 +1,5 @@
 #include <perideal/fem/matrix_free_force.h>
+#include <perideal/materials/stress_measures.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
@@ -32,12 +33,11 @@ namespace perideal
       DEAL_II_ALWAYS_INLINE inline void
       strain(const Tensor<2, 3, Number> &H, Number (&E)[6])
       {
-        const unsigned int ij[6][2] = {
-          {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
         for (unsigned int k = 0; k < 6; ++k)
           {
-            const unsigned int i = ij[k][0], j = ij[k][1];
-            Number             e = H[i][j] + H[j][i];
+            const unsigned int i = Materials::symmetric_entries[k][0],
+                               j = Materials::symmetric_entries[k][1];
+            Number e             = H[i][j] + H[j][i];
             if (svk)
               e += H[0][i] * H[0][j] + H[1][i] * H[1][j] + H[2][i] * H[2][j];
             E[k] = 0.5 * e;
@@ -398,9 +398,8 @@ namespace perideal
                   for (unsigned int i = 0; i < 3; ++i)
                     for (unsigned int j = 0; j < 3; ++j)
                       H_l[i][j] = H[i][j][l];
-                  const dealii::SymmetricTensor<2, 3> s =
-                    dealii::deviator(law.cauchy_stress(H_l));
-                  const double value = std::sqrt(1.5 * (s * s));
+                  const double value =
+                    Materials::von_mises_stress(law.cauchy_stress(H_l));
                   // Ties go to the first cell of the DoFHandler's order,
                   // as in InternalForce.
                   const auto         cell = matrix_free.get_cell_iterator(b, l);

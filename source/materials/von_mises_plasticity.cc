@@ -1,3 +1,4 @@
+#include <perideal/materials/stress_measures.h>
 #include <perideal/materials/von_mises_plasticity.h>
 
 #include <cmath>
@@ -29,8 +30,8 @@ namespace perideal
         dt * (lambda * dealii::trace(d) * dealii::unit_symmetric_tensor<3>() +
               2. * mu * d);
       const dealii::SymmetricTensor<2, 3> s = dealii::deviator(trial);
-      const double q = std::sqrt(1.5 * (s * s)); // von Mises stress
-      const double current_yield =
+      const double                        q = von_mises_of_deviator(s);
+      const double                        current_yield =
         yield_strength + hardening_modulus * state.equivalent_plastic_strain;
       const double f = q - current_yield;
       if (f <= 0)

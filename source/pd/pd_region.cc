@@ -2,6 +2,7 @@
 #include <perideal/base/input_error.h>
 #include <perideal/base/parameter_tools.h>
 #include <perideal/geometry/probe_points.h>
+#include <perideal/materials/stress_measures.h>
 #include <perideal/pd/lattice_nodes.h>
 #include <perideal/pd/pd_region.h>
 
@@ -27,14 +28,7 @@ namespace perideal
                   "the state view reads node vectors as three doubles");
 
     namespace
-    {
-      double
-      von_mises(const SymmetricTensor<2, 3> &sigma)
-      {
-        const SymmetricTensor<2, 3> s = dealii::deviator(sigma);
-        return std::sqrt(1.5 * (s * s));
-      }
-    } // namespace
+    {} // namespace
 
 
 
@@ -645,7 +639,7 @@ namespace perideal
       s.velocity     = model->velocity[i];
       s.stress       = model->cauchy_stress[i];
       s.strain       = model->lagrangian_strain(i);
-      s.von_mises    = von_mises(s.stress);
+      s.von_mises    = Materials::von_mises_stress(s.stress);
       s.damage       = model->damage(i);
       return s;
     }
@@ -747,8 +741,6 @@ namespace perideal
           frame.geometry = geometry;
         }
       frame.values.resize(nodes.n_owned * n_values); // every entry set below
-      const unsigned int pairs[6][2] = {
-        {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
           const TimeIntegration::ProbeSample s = sample(i);
@@ -758,10 +750,10 @@ namespace perideal
             v[c++] = s.displacement[d];
           for (unsigned int d = 0; d < 3; ++d)
             v[c++] = s.velocity[d];
-          for (const auto &p : pairs)
+          for (const auto &p : Materials::symmetric_entries)
             v[c++] = s.stress[p[0]][p[1]];
           v[c++] = s.von_mises;
-          for (const auto &p : pairs)
+          for (const auto &p : Materials::symmetric_entries)
             v[c++] = s.strain[p[0]][p[1]];
           v[c++] = model->material_state[i].equivalent_plastic_strain;
           v[c++] = s.damage;

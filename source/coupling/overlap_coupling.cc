@@ -76,10 +76,10 @@ namespace perideal
     OverlapCoupling::pd_subdomain(const FEM::FiniteElementRegion &fe_region)
     {
       // The cells of the whole body's mesh, which the nodes are made of.
-      const std::vector<dealii::Point<3>> centre =
-        PD::scene_cells(scene).centre;
-      const unsigned int n_cells = centre.size();
-      const double       width   = weight->get_width();
+      pd_part.cells                                = PD::scene_cells(scene);
+      const std::vector<dealii::Point<3>> &centre  = pd_part.cells.centre;
+      const unsigned int                   n_cells = centre.size();
+      const double                         width   = weight->get_width();
       pd_part.contains.assign(n_cells, 0);
       pd_part.weight.assign(n_cells, 0.);
       pd_part.slaved.assign(n_cells, 0);

@@ -384,8 +384,9 @@ namespace perideal
       const unsigned int n_ranks) const
     {
       // Every process builds the same node list from the cells of the
-      // whole body and keeps its block of it.
-      const CellGeometry cells = scene_cells(scene);
+      // whole body and keeps its block of it (a coupling found the cells).
+      const CellGeometry  whole = coupled ? CellGeometry() : scene_cells(scene);
+      const CellGeometry &cells = coupled ? subdomain->cells : whole;
       NodeSet all = coupled ? create_nodes(cells, false, subdomain->contains) :
                               create_nodes(cells);
       std::vector<int> imposed_owner;

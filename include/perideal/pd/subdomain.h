@@ -1,6 +1,8 @@
 #ifndef perideal_pd_subdomain_h
 #define perideal_pd_subdomain_h
 
+#include <perideal/pd/node_set.h>
+
 #include <deal.II/base/point.h>
 
 #include <cstdint>
@@ -22,6 +24,9 @@ namespace perideal
      */
     struct Subdomain
     {
+      /** The cells of the whole body's lattice, which the nodes are made
+       * of (scene_cells()). */
+      CellGeometry              cells;
       std::vector<std::uint8_t> contains;
       std::vector<double>       weight;
       std::vector<std::uint8_t> slaved;

@@ -31,6 +31,7 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 
+#include "fem_test_mesh.h"
 #include "tests.h"
 
 #include <functional>
@@ -42,51 +43,34 @@ using namespace perideal;
 
 namespace
 {
-  const double E = 69e9, nu = 0.33;
-  const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
-  const double mu     = E / (2 * (1 + nu));
+  using perideal_tests::lambda;
+  using perideal_tests::mu;
 
-  struct Setup
+  struct Setup : perideal_tests::FeTestMesh
   {
-    parallel::distributed::Triangulation<3> tria;
-    std::unique_ptr<FESystem<3>>            fe;
-    DoFHandler<3>                           dof_handler;
-    MappingQ<3>                             mapping;
-    AffineConstraints<double>               constraints;
-    IndexSet                                owned, relevant;
-    FEM::VectorType                         layout;
-    std::vector<Point<3>>                   support_points;
+    FEM::VectorType       layout;
+    std::vector<Point<3>> support_points;
 
     Setup(const unsigned int p, const bool warped)
-      : tria(MPI_COMM_WORLD)
-      , dof_handler(tria)
-      , mapping(1)
+      : FeTestMesh(p, [&](parallel::distributed::Triangulation<3> &tria) {
+        GridGenerator::subdivided_hyper_rectangle(tria,
+                                                  {3, 2, 2},
+                                                  Point<3>(0, 0, 0),
+                                                  Point<3>(0.3, 0.2, 0.2));
+        if (warped)
+          GridTools::transform(
+            [](const Point<3> &X) {
+              return Point<3>(X[0] + 0.02 * std::sin(20. * X[1] + 7. * X[2]),
+                              X[1] + 0.015 * std::cos(15. * X[0] - 9. * X[2]),
+                              X[2] + 0.01 * std::sin(25. * X[0] * X[1] + 3.));
+            },
+            tria);
+        perideal_tests::refine_where(tria, [](const Point<3> &c) {
+          return c[0] < 0.1 && c[1] < 0.1 && c[2] < 0.1;
+        });
+      })
     {
-      GridGenerator::subdivided_hyper_rectangle(tria,
-                                                {3, 2, 2},
-                                                Point<3>(0, 0, 0),
-                                                Point<3>(0.3, 0.2, 0.2));
-      if (warped)
-        GridTools::transform(
-          [](const Point<3> &X) {
-            return Point<3>(X[0] + 0.02 * std::sin(20. * X[1] + 7. * X[2]),
-                            X[1] + 0.015 * std::cos(15. * X[0] - 9. * X[2]),
-                            X[2] + 0.01 * std::sin(25. * X[0] * X[1] + 3.));
-          },
-          tria);
-      for (const auto &cell : tria.active_cell_iterators())
-        if (cell->is_locally_owned() && cell->center()[0] < 0.1 &&
-            cell->center()[1] < 0.1 && cell->center()[2] < 0.1)
-          cell->set_refine_flag();
-      tria.execute_coarsening_and_refinement();
-      fe = std::make_unique<FESystem<3>>(FE_Q<3>(QGaussLobatto<1>(p + 1)), 3);
-      dof_handler.distribute_dofs(*fe);
-      owned = dof_handler.locally_owned_dofs();
-      DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
-      constraints.reinit(relevant);
-      DoFTools::make_hanging_node_constraints(dof_handler, constraints);
-      constraints.close();
-      layout.reinit(owned, relevant, MPI_COMM_WORLD);
+      reinit(layout);
       support_points.resize(layout.locally_owned_size() +
                             layout.get_partitioner()->n_ghost_indices());
       std::vector<types::global_dof_index> dofs(fe->n_dofs_per_cell());
@@ -107,22 +91,8 @@ namespace
     FEM::VectorType
     interpolate(const std::function<Tensor<1, 3>(const Point<3> &)> &f) const
     {
-      FEM::VectorType                      u(layout);
-      std::vector<types::global_dof_index> dofs(fe->n_dofs_per_cell());
-      for (const auto &cell : dof_handler.active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            cell->get_dof_indices(dofs);
-            for (unsigned int i = 0; i < dofs.size(); ++i)
-              if (owned.is_element(dofs[i]))
-                {
-                  const Point<3> X = mapping.transform_unit_to_real_cell(
-                    cell, fe->unit_support_point(i));
-                  u(dofs[i]) = f(X)[fe->system_to_component_index(i).first];
-                }
-          }
-      constraints.distribute(u);
-      u.update_ghost_values();
+      FEM::VectorType u(layout);
+      FeTestMesh::interpolate(f, u);
       return u;
     }
   };

@@ -32,6 +32,7 @@
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/grid/grid_generator.h>
 
+#include "fem_test_mesh.h"
 #include "tests.h"
 
 #include <iostream>
@@ -41,71 +42,44 @@ using namespace perideal;
 
 namespace
 {
-  const double rho = 2710, E = 69e9, nu = 0.33;
-  const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
-  const double mu     = E / (2 * (1 + nu));
+  using perideal_tests::lambda;
+  using perideal_tests::mu;
+  using perideal_tests::rho;
 
-  struct Setup
+  struct Setup : perideal_tests::FeTestMesh
   {
-    parallel::distributed::Triangulation<3> tria;
-    std::unique_ptr<FESystem<3>>            fe;
-    DoFHandler<3>                           dof_handler;
-    MappingQ<3>                             mapping;
-    AffineConstraints<double>               constraints;
-    IndexSet                                owned, relevant;
-
     explicit Setup(const unsigned int p)
-      : tria(MPI_COMM_WORLD)
-      , dof_handler(tria)
-      , mapping(1)
-    {
-      GridGenerator::subdivided_hyper_rectangle(tria,
-                                                {4, 3, 2},
-                                                Point<3>(0, 0, 0),
-                                                Point<3>(0.4, 0.3, 0.2));
-      // Two levels of local refinement: hanging nodes on faces and edges
-      // between levels 0-1 and 1-2.
-      for (const double radius : {0.17, 0.09})
-        {
-          for (const auto &cell : tria.active_cell_iterators())
-            if (cell->is_locally_owned() &&
-                cell->center().distance(Point<3>(0.12, 0.1, 0.08)) < radius)
-              cell->set_refine_flag();
-          tria.execute_coarsening_and_refinement();
-        }
-      fe = std::make_unique<FESystem<3>>(FE_Q<3>(QGaussLobatto<1>(p + 1)), 3);
-      dof_handler.distribute_dofs(*fe);
-      owned = dof_handler.locally_owned_dofs();
-      DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
-      constraints.reinit(relevant);
-      DoFTools::make_hanging_node_constraints(dof_handler, constraints);
-      constraints.close();
-    }
+      : FeTestMesh(p, [](parallel::distributed::Triangulation<3> &tria) {
+        GridGenerator::subdivided_hyper_rectangle(tria,
+                                                  {4, 3, 2},
+                                                  Point<3>(0, 0, 0),
+                                                  Point<3>(0.4, 0.3, 0.2));
+        // Two levels of local refinement: hanging nodes on faces and edges
+        // between levels 0-1 and 1-2.
+        for (const double radius : {0.17, 0.09})
+          perideal_tests::refine_where(tria, [&](const Point<3> &c) {
+            return c.distance(Point<3>(0.12, 0.1, 0.08)) < radius;
+          });
+      })
+    {}
 
     /** A smooth field a sin(k.X + phase_c) + b X_c^2 at the support
      * points, made to satisfy the constraints, with ghost values. */
     void
     interpolate(const double a, const double phase, FEM::VectorType &u) const
     {
-      u.reinit(owned, relevant, MPI_COMM_WORLD);
-      std::vector<types::global_dof_index> dofs(fe->n_dofs_per_cell());
-      for (const auto &cell : dof_handler.active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            cell->get_dof_indices(dofs);
-            for (unsigned int i = 0; i < dofs.size(); ++i)
-              if (owned.is_element(dofs[i]))
-                {
-                  const Point<3> X = mapping.transform_unit_to_real_cell(
-                    cell, fe->unit_support_point(i));
-                  const unsigned int c = fe->system_to_component_index(i).first;
-                  u(dofs[i])           = a * (std::sin(11. * X[0] - 7. * X[1] +
-                                             5. * X[2] + phase + 1.3 * c) +
-                                    3. * X[c] * X[(c + 1) % 3]);
-                }
-          }
-      constraints.distribute(u);
-      u.update_ghost_values();
+      reinit(u);
+      FeTestMesh::interpolate(
+        [&](const Point<3> &X) {
+          Tensor<1, 3> value;
+          for (unsigned int c = 0; c < 3; ++c)
+            value[c] =
+              a *
+              (std::sin(11. * X[0] - 7. * X[1] + 5. * X[2] + phase + 1.3 * c) +
+               3. * X[c] * X[(c + 1) % 3]);
+          return value;
+        },
+        u);
     }
   };
 

@@ -24,6 +24,7 @@
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/grid/grid_generator.h>
 
+#include "fem_test_mesh.h"
 #include "tests.h"
 
 #include <iostream>
@@ -33,67 +34,30 @@ using namespace perideal;
 
 namespace
 {
-  const double rho = 2710, E = 69e9, nu = 0.33;
-  const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
-  const double mu     = E / (2 * (1 + nu));
+  using perideal_tests::E;
+  using perideal_tests::lambda;
+  using perideal_tests::mu;
+  using perideal_tests::rho;
 
-  struct Setup
+  struct Setup : perideal_tests::FeTestMesh
   {
-    parallel::distributed::Triangulation<3> tria;
-    std::unique_ptr<FESystem<3>>            fe;
-    DoFHandler<3>                           dof_handler;
-    MappingQ<3>                             mapping;
-    AffineConstraints<double>               constraints;
-    IndexSet                                owned, relevant;
-
     explicit Setup(const unsigned int p)
-      : tria(MPI_COMM_WORLD)
-      , dof_handler(tria)
-      , mapping(1)
-    {
-      GridGenerator::subdivided_hyper_rectangle(tria,
-                                                {3, 2, 2},
-                                                Point<3>(0, 0, 0),
-                                                Point<3>(0.3, 0.1, 0.15));
-      for (const auto &cell : tria.active_cell_iterators())
-        if (cell->is_locally_owned() && cell->center()[0] < 0.1 &&
-            cell->center()[1] < 0.05 && cell->center()[2] < 0.075)
-          cell->set_refine_flag();
-      tria.execute_coarsening_and_refinement();
-      fe = std::make_unique<FESystem<3>>(FE_Q<3>(QGaussLobatto<1>(p + 1)), 3);
-      dof_handler.distribute_dofs(*fe);
-      owned = dof_handler.locally_owned_dofs();
-      DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
-      constraints.reinit(relevant);
-      DoFTools::make_hanging_node_constraints(dof_handler, constraints);
-      constraints.close();
-    }
-
-    void
-    reinit(FEM::VectorType &v) const
-    {
-      v.reinit(owned, relevant, MPI_COMM_WORLD);
-    }
+      : FeTestMesh(p, [](parallel::distributed::Triangulation<3> &tria) {
+        GridGenerator::subdivided_hyper_rectangle(tria,
+                                                  {3, 2, 2},
+                                                  Point<3>(0, 0, 0),
+                                                  Point<3>(0.3, 0.1, 0.15));
+        perideal_tests::refine_where(tria, [](const Point<3> &c) {
+          return c[0] < 0.1 && c[1] < 0.05 && c[2] < 0.075;
+        });
+      })
+    {}
 
     /** Nodal interpolation of u(X) = A X. */
     void
     interpolate(const Tensor<2, 3> &A, FEM::VectorType &u) const
     {
-      std::vector<types::global_dof_index> dofs(fe->n_dofs_per_cell());
-      for (const auto &cell : dof_handler.active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            cell->get_dof_indices(dofs);
-            for (unsigned int i = 0; i < dofs.size(); ++i)
-              if (owned.is_element(dofs[i]))
-                {
-                  const Point<3> X = mapping.transform_unit_to_real_cell(
-                    cell, fe->unit_support_point(i));
-                  u(dofs[i]) = (A * X)[fe->system_to_component_index(i).first];
-                }
-          }
-      constraints.distribute(u);
-      u.update_ghost_values();
+      FeTestMesh::interpolate([&](const Point<3> &X) { return A * X; }, u);
     }
 
     /** Consistent nodal traction int phi_i (P N)_c dA over the boundary. */

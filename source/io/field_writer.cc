@@ -1,6 +1,7 @@
 #include <perideal/io/csv_file.h>
 #include <perideal/io/field_writer.h>
 
+#include <deal.II/base/parallel.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/grid/reference_cell.h>
 
@@ -47,7 +48,7 @@ namespace perideal
 
       /** @p n points' values (n_values per point, point by point) as
        * Float32 into @p out, array by array (each n x n_components, row
-       * major), in one pass. */
+       * major), in one pass on the threads. */
       void
       transpose_values(const std::size_t              n,
                        const unsigned int             n_values,
@@ -64,12 +65,18 @@ namespace perideal
               stride[a.first_column + j] = a.n_components;
             }
         out.resize(n * n_values);
-        for (std::size_t i = 0; i < n; ++i)
-          {
-            const double *v = &values[i * n_values];
-            for (unsigned int c = 0; c < n_values; ++c)
-              out[base[c] + i * stride[c]] = static_cast<float>(v[c]);
-          }
+        dealii::parallel::apply_to_subranges(
+          std::size_t(0),
+          n,
+          [&](const std::size_t begin, const std::size_t end) {
+            for (std::size_t i = begin; i < end; ++i)
+              {
+                const double *v = &values[i * n_values];
+                for (unsigned int c = 0; c < n_values; ++c)
+                  out[base[c] + i * stride[c]] = static_cast<float>(v[c]);
+              }
+          },
+          4096);
       }
 
       /**

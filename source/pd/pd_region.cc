@@ -596,9 +596,19 @@ namespace perideal
       const NodeSet &nodes = model->get_nodes();
       if (!damage_known || breaking.n_broken_bonds() != broken_at_damage)
         {
-          unsigned long damaged = 0;
-          for (unsigned int i = 0; i < nodes.n_owned; ++i)
-            damaged += (model->damage(i) > 0);
+          // A pass over every family: on the threads (an integer sum, the
+          // same on any number of them).
+          const unsigned long damaged =
+            dealii::parallel::accumulate_from_subranges<unsigned long>(
+              [&](const unsigned int begin, const unsigned int end) {
+                unsigned long count = 0;
+                for (unsigned int i = begin; i < end; ++i)
+                  count += (model->damage(i) > 0);
+                return count;
+              },
+              0u,
+              nodes.n_owned,
+              512);
           damaged_nodes = dealii::Utilities::MPI::sum(damaged, comm);
           if (coupled && permanent_bonds_valid)
             {
@@ -742,28 +752,36 @@ namespace perideal
           frame.geometry = geometry;
         }
       frame.values.resize(nodes.n_owned * n_values); // every entry set below
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        {
-          const TimeIntegration::ProbeSample s = sample(i);
-          double                            *v = &frame.values[i * n_values];
-          unsigned int                       c = 0;
-          for (unsigned int d = 0; d < 3; ++d)
-            v[c++] = s.displacement[d];
-          for (unsigned int d = 0; d < 3; ++d)
-            v[c++] = s.velocity[d];
-          for (const auto &p : Materials::symmetric_entries)
-            v[c++] = s.stress[p[0]][p[1]];
-          v[c++] = s.von_mises;
-          for (const auto &p : Materials::symmetric_entries)
-            v[c++] = s.strain[p[0]][p[1]];
-          v[c++] = model->material_state[i].equivalent_plastic_strain;
-          v[c++] = s.damage;
-          v[c++] = i < fragments.fragment_of_node.size() ?
-                     fragments.fragment_of_node[i] :
-                     0;
-          if (coupled)
-            v[c++] = model->weight[i];
-        }
+      // Node by node on the threads (the damage is a pass over each
+      // family).
+      dealii::parallel::apply_to_subranges(
+        0u,
+        nodes.n_owned,
+        [&](const unsigned int begin, const unsigned int end) {
+          for (unsigned int i = begin; i < end; ++i)
+            {
+              const TimeIntegration::ProbeSample s = sample(i);
+              double      *v = &frame.values[i * n_values];
+              unsigned int c = 0;
+              for (unsigned int d = 0; d < 3; ++d)
+                v[c++] = s.displacement[d];
+              for (unsigned int d = 0; d < 3; ++d)
+                v[c++] = s.velocity[d];
+              for (const auto &p : Materials::symmetric_entries)
+                v[c++] = s.stress[p[0]][p[1]];
+              v[c++] = s.von_mises;
+              for (const auto &p : Materials::symmetric_entries)
+                v[c++] = s.strain[p[0]][p[1]];
+              v[c++] = model->material_state[i].equivalent_plastic_strain;
+              v[c++] = s.damage;
+              v[c++] = i < fragments.fragment_of_node.size() ?
+                         fragments.fragment_of_node[i] :
+                         0;
+              if (coupled)
+                v[c++] = model->weight[i];
+            }
+        },
+        512);
     }
 
 

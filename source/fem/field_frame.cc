@@ -106,6 +106,7 @@ namespace perideal
             for (unsigned int q = 1; q < n_lattice && constant; ++q)
               constant =
                 (jacobian_at(dx.data(), q) - J0).norm() <= 1e-12 * J0.norm();
+            cell_is_affine.push_back(constant);
             cell_inverse_jacobian.push_back(constant ? dealii::invert(J0) :
                                                        dealii::Tensor<2, 3>());
 
@@ -229,7 +230,7 @@ namespace perideal
               reference_derivatives(u_cell.data(), du.data());
               const dealii::Tensor<2, 3> &J_inverse =
                 cell_inverse_jacobian[cell];
-              const bool affine = J_inverse.norm() > 0;
+              const bool affine = cell_is_affine[cell];
               if (!affine)
                 {
                   for (unsigned int q = 0; q < n_lattice; ++q)

@@ -82,9 +82,10 @@ namespace perideal
       std::vector<std::uint32_t> point_offset, point_entries;
       /** The six stress components at every entry (reused by the frames). */
       mutable std::vector<double> cell_stress;
-      /** Per owned cell, (dx/dxi)^-1 if it is the same at every lattice
-       * point (a parallelepiped), else a zero tensor: the cell's
-       * Jacobians are recomputed in each frame. */
+      /** Per owned cell, whether its Jacobian dx/dxi is the same at every
+       * lattice point (a parallelepiped), and then its inverse; the other
+       * cells' Jacobians are recomputed in each frame. */
+      std::vector<std::uint8_t>         cell_is_affine;
       std::vector<dealii::Tensor<2, 3>> cell_inverse_jacobian;
       /** The points (support points) and the hexahedra of all frames. */
       std::shared_ptr<TimeIntegration::FieldGeometry> geometry;

@@ -54,24 +54,24 @@ namespace perideal
        * 18 ns per bond, mostly mispredicted branches; this has none.
        */
       void
-      sort_by_position(std::vector<std::uint64_t> &keys,
+      sort_by_position(std::uint64_t *const        keys,
+                       const std::size_t           n,
                        std::vector<std::uint64_t> &buffer)
       {
-        const std::size_t n = keys.size();
         if (n < 32)
           {
-            std::sort(keys.begin(), keys.end());
+            std::sort(keys, keys + n);
             return;
           }
         std::uint32_t any = 0, all = ~0u;
-        for (const std::uint64_t k : keys)
+        for (std::size_t k = 0; k < n; ++k)
           {
-            any |= static_cast<std::uint32_t>(k >> 32);
-            all &= static_cast<std::uint32_t>(k >> 32);
+            any |= static_cast<std::uint32_t>(keys[k] >> 32);
+            all &= static_cast<std::uint32_t>(keys[k] >> 32);
           }
         const std::uint32_t differ = any ^ all;
         buffer.resize(n);
-        std::uint64_t *from = keys.data(), *to = buffer.data();
+        std::uint64_t *from = keys, *to = buffer.data();
         for (unsigned int shift = 32; shift < 64; shift += 8)
           {
             if (((differ >> (shift - 32)) & 0xffu) == 0)
@@ -85,8 +85,8 @@ namespace perideal
               to[start[(from[k] >> shift) & 0xffu]++] = from[k];
             std::swap(from, to);
           }
-        if (from != keys.data())
-          std::copy(from, from + n, keys.data());
+        if (from != keys)
+          std::copy(from, from + n, keys);
       }
     } // namespace
 
@@ -181,54 +181,88 @@ namespace perideal
               if (d2 <= 1.01 * limit2)
                 near_voids.push_back(&v);
             }
-          family.clear();
           const long bx = bin_of(X[i], 0), by = bin_of(X[i], 1),
                      bz = bin_of(X[i], 2);
-          for (long z = std::max(0L, bz - 2);
-               z <= std::min(n_bins[2] - 1, bz + 2);
-               ++z)
-            for (long y = std::max(0L, by - 2);
-                 y <= std::min(n_bins[1] - 1, by + 2);
-                 ++y)
+          const long x0 = std::max(0L, bx - 2),
+                     x1 = std::min(n_bins[0] - 1, bx + 2);
+          const long y0 = std::max(0L, by - 2),
+                     y1 = std::min(n_bins[1] - 1, by + 2);
+          const long z0 = std::max(0L, bz - 2),
+                     z1 = std::min(n_bins[2] - 1, bz + 2);
+          // Room for every candidate first: with no reallocation in the
+          // loops below, their counters and sums stay in registers.
+          std::size_t n_candidates = 0;
+          for (long z = z0; z <= z1; ++z)
+            for (long y = y0; y <= y1; ++y)
               {
-                const std::size_t row   = n_bins[0] * (y + n_bins[1] * z);
-                const std::size_t first = bin_start[row + std::max(0L, bx - 2)];
-                const std::size_t last =
-                  bin_start[row + std::min(n_bins[0] - 1, bx + 2) + 1];
+                const std::size_t row = n_bins[0] * (y + n_bins[1] * z);
+                n_candidates += bin_start[row + x1 + 1] - bin_start[row + x0];
+              }
+          if (family.size() < n_candidates)
+            family.resize(n_candidates);
+          std::uint64_t *const found   = family.data();
+          std::size_t          n_found = 0;
+          const double         x = X[i][0], y = X[i][1], z = X[i][2];
+          for (long bin_z = z0; bin_z <= z1; ++bin_z)
+            for (long bin_y = y0; bin_y <= y1; ++bin_y)
+              {
+                const std::size_t row = n_bins[0] * (bin_y + n_bins[1] * bin_z);
+                const std::size_t first = bin_start[row + x0];
+                const std::size_t last  = bin_start[row + x1 + 1];
+                // No call in this loop: its counters stay in registers. The
+                // sum is that of Point::distance_square().
                 for (std::size_t k = first; k < last; ++k)
                   {
-                    const unsigned int j = bin_nodes[k];
-                    if (j != i && X[i].distance_square(X[j]) <= limit2 &&
-                        std::none_of(near_voids.begin(),
-                                     near_voids.end(),
-                                     [&](const dealii::BoundingBox<3> *v) {
-                                       return segment_crosses_box(X[i],
-                                                                  X[j],
-                                                                  *v);
-                                     }))
-                      family.push_back(
-                        (std::uint64_t(nodes.position(j)) << 32) | j);
+                    const unsigned int j  = bin_nodes[k];
+                    const double       d0 = x - X[j][0], d1 = y - X[j][1],
+                                 d2 = z - X[j][2];
+                    if (j != i && d0 * d0 + d1 * d1 + d2 * d2 <= limit2)
+                      found[n_found++] = j;
                   }
               }
+          // The bonds that a void cuts are not bonds.
+          if (!near_voids.empty())
+            n_found =
+              std::remove_if(found,
+                             found + n_found,
+                             [&](const std::uint64_t j) {
+                               return std::any_of(
+                                 near_voids.begin(),
+                                 near_voids.end(),
+                                 [&](const dealii::BoundingBox<3> *v) {
+                                   return segment_crosses_box(X[i], X[j], *v);
+                                 });
+                             }) -
+              found;
+          // (position << 32 | neighbour): the sort needs only the
+          // positions, which are unique.
+          for (std::size_t b = 0; b < n_found; ++b)
+            found[b] |= std::uint64_t(nodes.position(found[b])) << 32;
           // Families in Morton order of the neighbours, independent of the
           // partition: sums over a family add in the same order on any
           // number of processes.
-          sort_by_position(family, sort_buffer);
-          double sum = 0;
-          for (const std::uint64_t key : family)
-            {
-              const unsigned int j = key & 0xffffffffu;
-              bonds.neighbor.push_back(j);
-              if (bonds.per_bond_weights)
-                {
-                  const double wv =
-                    influence(X[i].distance(X[j])) * nodes.volume[j];
-                  bonds.weight.push_back(wv);
-                  sum += wv;
-                }
-              else
+          sort_by_position(found, n_found, sort_buffer);
+          const std::size_t first_bond = bonds.neighbor.size();
+          bonds.neighbor.resize(first_bond + n_found);
+          unsigned int *const neighbor = bonds.neighbor.data() + first_bond;
+          double              sum      = 0;
+          if (bonds.per_bond_weights)
+            for (std::size_t b = 0; b < n_found; ++b)
+              {
+                const unsigned int j = found[b] & 0xffffffffu;
+                neighbor[b]          = j;
+                const double wv =
+                  influence(X[i].distance(X[j])) * nodes.volume[j];
+                bonds.weight.push_back(wv);
+                sum += wv;
+              }
+          else
+            for (std::size_t b = 0; b < n_found; ++b)
+              {
+                const unsigned int j = found[b] & 0xffffffffu;
+                neighbor[b]          = j;
                 sum += nodes.volume[j];
-            }
+              }
           bonds.family_volume[i] = sum;
           bonds.offset[i + 1]    = bonds.neighbor.size();
         }

@@ -158,6 +158,10 @@ main(int argc, char **argv)
                                     bytes_of(directory, "pd_fields-00000.h5") :
                                   0;
   const double bytes_h5  = root ? bytes_of(directory, "pd_fields-00000.h5") : 0;
+  // Later frames' HDF5 files hold the fields only (the geometry is the
+  // first frame's).
+  const double bytes_h5_later =
+    root && n_frames > 1 ? bytes_of(directory, "pd_fields-00001.h5") : 0;
 
   // deal.II's writers on the same cloud (no gather: each process its part).
   Cloud                 cloud(frame);
@@ -202,9 +206,13 @@ main(int argc, char **argv)
                 << " s\n"
                 << "  write a frame (VTU + HDF5)     " << write / n_frames
                 << " s mean, " << best_write << " s best\n"
-                << "  written per frame              "
+                << "  written in the first frame     "
                 << (bytes_vtu + bytes_h5) / 1e6 << " MB (VTU pieces + pvtu "
-                << bytes_vtu / 1e6 << " MB, HDF5 " << bytes_h5 / 1e6 << " MB)\n"
+                << bytes_vtu / 1e6 << " MB, HDF5 with the geometry "
+                << bytes_h5 / 1e6 << " MB)\n"
+                << "  written in a later frame       "
+                << (bytes_vtu + bytes_h5_later) / 1e6 << " MB (HDF5 "
+                << bytes_h5_later / 1e6 << " MB)\n"
                 << "  deal.II write_vtu_in_parallel  " << single_vtu << " s, "
                 << bytes_single / 1e6 << " MB (one file, zlib best_speed)\n"
                 << "  deal.II write_vtu per process  " << pieces_vtu << " s, "

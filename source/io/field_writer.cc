@@ -1,3 +1,4 @@
+#include <perideal/base/binary_archive.h>
 #include <perideal/io/csv_file.h>
 #include <perideal/io/field_writer.h>
 
@@ -9,7 +10,6 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -80,37 +80,27 @@ namespace perideal
       }
 
       /**
-       * A 64-bit digest of every process's @p geometry, in the order of
-       * the processes (collective): the same on every process, and the
-       * same for two runs only if their geometries are (up to a collision
-       * of 2^-64).
+       * A digest (Base::fnv1a) of every process's @p geometry, in the
+       * order of the processes (collective): the same on every process,
+       * and the same for two runs only if their geometries are (up to a
+       * collision of 2^-64).
        */
       std::uint64_t
       geometry_digest(const Geometry &geometry, const MPI_Comm comm)
       {
-        std::uint64_t h    = 0x243f6a8885a308d3ULL;
-        auto          take = [&h](const std::uint64_t word) {
-          h = (h ^ word) * 0xbf58476d1ce4e5b9ULL;
-          h ^= h >> 31;
-        };
-        take(geometry.nodes_per_cell);
-        take(geometry.points.size());
-        take(geometry.connectivity.size());
-        for (const dealii::Point<3> &x : geometry.points)
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              std::uint64_t word;
-              std::memcpy(&word, &x[d], sizeof(word));
-              take(word);
-            }
-        for (const std::uint32_t c : geometry.connectivity)
-          take(c);
+        const std::uint64_t sizes[3] = {geometry.nodes_per_cell,
+                                        geometry.points.size(),
+                                        geometry.connectivity.size()};
+        std::uint64_t       h        = Base::fnv1a(sizes, sizeof(sizes));
+        h                            = Base::fnv1a(geometry.points.data(),
+                        geometry.points.size() * sizeof(dealii::Point<3>),
+                        h);
+        h                            = Base::fnv1a(geometry.connectivity.data(),
+                        geometry.connectivity.size() * sizeof(std::uint32_t),
+                        h);
         const std::vector<std::uint64_t> all =
           dealii::Utilities::MPI::all_gather(comm, h);
-        h = 0x13198a2e03707344ULL;
-        for (const std::uint64_t part : all)
-          take(part);
-        return h;
+        return Base::fnv1a(all.data(), all.size() * sizeof(std::uint64_t));
       }
 
       /** Throw on every process if @p ok is false on one (collective). */

@@ -27,11 +27,6 @@ namespace perideal
     static_assert(sizeof(Tensor<1, 3>) == 3 * sizeof(double),
                   "the state view reads node vectors as three doubles");
 
-    namespace
-    {} // namespace
-
-
-
     void
     PeridynamicRegion::declare_parameters(dealii::ParameterHandler &prm)
     {

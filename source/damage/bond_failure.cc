@@ -62,36 +62,159 @@ namespace perideal
 
     namespace
     {
+      /** Two doubles in one SSE2 register (GCC/Clang vector extension):
+       * the failure loop tests two bonds at once, each lane doing the
+       * scalar operations. */
+      using Pair = double __attribute__((vector_size(16)));
+
       /**
-       * E_eq(E_b)^2 with the bond stretch on raw data: E_i and E_j as the
-       * six unrolled entries of a SymmetricTensor (00, 11, 22, 01, 02, 12),
-       * xi and Y as components. With Ebar = (E_i + E_j)/2, D = s -
-       * n.Ebar.n and dev(n (x) n) of norm^2 2/3: |dev E_b|^2 = |dev
-       * Ebar|^2 + 2 D (n.Ebar.n - tr/3) + 2/3 D^2, E_eq^2 = 2/3 |dev
-       * E_b|^2. Symmetric in (i, xi, Y) <-> (j, -xi, -Y) in floating point.
+       * 18 E_eq(E_b)^2 |xi|^4 with the bond stretch, without a division.
+       * With A = E_i + E_j = 2 Ebar (six entries 00, 11, 22, 01, 02, 12),
+       * D = s - n.Ebar.n and dev(n (x) n) of norm^2 2/3,
+       *   E_eq(E_b)^2 = 2/3 (|dev Ebar|^2 + 2 D (n.Ebar.n - tr Ebar/3)
+       *                      + 2/3 D^2);
+       * times 18 |xi|^4, with q = xi.A.xi and G = 2 D |xi|^2 = |Y|^2 -
+       * |xi|^2 - q:
+       *   (3 |A|^2 - (tr A)^2) |xi|^4 + 2 G (3 q - tr A |xi|^2) + 2 G^2.
+       * Symmetric in (i, xi, Y) <-> (j, -xi, -Y) in floating point, so
+       * both directions of a bond decide alike. T is double or Pair: the
+       * failure loop's lanes and the scalar paths give the same bits.
        */
-      inline double
-      equivalent_strain_squared_with_stretch(const double *Ei,
-                                             const double *Ej,
-                                             const double  x0,
-                                             const double  x1,
-                                             const double  x2,
-                                             const double  inv_xi2,
-                                             const double  s)
+      template <typename T>
+      inline T
+      scaled_equivalent_strain_squared(const T (&Ei)[6],
+                                       const T (&Ej)[6],
+                                       const T x0,
+                                       const T x1,
+                                       const T x2,
+                                       const T Y2s,
+                                       T      &xi2)
       {
-        const double e00 = 0.5 * (Ei[0] + Ej[0]), e11 = 0.5 * (Ei[1] + Ej[1]),
-                     e22 = 0.5 * (Ei[2] + Ej[2]), e01 = 0.5 * (Ei[3] + Ej[3]),
-                     e02 = 0.5 * (Ei[4] + Ej[4]), e12 = 0.5 * (Ei[5] + Ej[5]);
-        const double xiExi =
-          e00 * x0 * x0 + e11 * x1 * x1 + e22 * x2 * x2 +
-          2. * (e01 * x0 * x1 + e02 * x0 * x2 + e12 * x1 * x2);
-        const double EE = e00 * e00 + e11 * e11 + e22 * e22 +
-                          2. * (e01 * e01 + e02 * e02 + e12 * e12);
-        const double tr  = e00 + e11 + e22;
-        const double nEn = xiExi * inv_xi2;
-        const double D   = s - nEn;
-        return 2. / 3. *
-               (EE - tr * tr / 3. + 2. * D * (nEn - tr / 3.) + 2. / 3. * D * D);
+        const T two = T{} + 2., three = T{} + 3.;
+        T       A[6];
+        for (unsigned int k = 0; k < 6; ++k)
+          A[k] = Ei[k] + Ej[k];
+        const T p0 = x0 * x0, p1 = x1 * x1, p2 = x2 * x2;
+        xi2 = p0 + p1 + p2;
+        const T q =
+          A[0] * p0 + A[1] * p1 + A[2] * p2 +
+          two * (A[3] * (x0 * x1) + A[4] * (x0 * x2) + A[5] * (x1 * x2));
+        const T AA = A[0] * A[0] + A[1] * A[1] + A[2] * A[2] +
+                     two * (A[3] * A[3] + A[4] * A[4] + A[5] * A[5]);
+        const T trA = A[0] + A[1] + A[2];
+        const T G   = (Y2s - xi2) - q;
+        return (three * AA - trA * trA) * (xi2 * xi2) +
+               two * G * (three * q - trA * xi2) + two * G * G;
+      }
+
+      /** E_eq(E_b)^2 > c^2 for one bond, on raw arrays (the scalar path). */
+      inline bool
+      exceeds_equivalent_with_stretch(const double *Ei,
+                                      const double *Ej,
+                                      const double  x0,
+                                      const double  x1,
+                                      const double  x2,
+                                      const double  Y2s,
+                                      const double  c)
+      {
+        double ei[6], ej[6], xi2;
+        for (unsigned int k = 0; k < 6; ++k)
+          {
+            ei[k] = Ei[k];
+            ej[k] = Ej[k];
+          }
+        const double value =
+          scaled_equivalent_strain_squared(ei, ej, x0, x1, x2, Y2s, xi2);
+        return value > 18. * (c * c) * (xi2 * xi2);
+      }
+
+      /**
+       * The equivalent-strain criterion with the bond stretch alone: every
+       * intact bond of an attached owned node, two bonds at a time and
+       * without a branch per bond. In the loaded bulk no cheap bound passes
+       * over most bonds, and a data-dependent branch per bond mispredicts;
+       * the exact test costs less. The last bond of an odd family fills
+       * both lanes. Marks broken bonds and sets lost_bond[i] as
+       * BondFailure::find_broken_bonds() does; @p E holds the six raw
+       * strain entries of each local node, @p crit the critical value per
+       * directed bond (nullptr: @p crit_all for all).
+       */
+      void
+      break_bonds_with_stretch_in_pairs(const BondView            &bonds,
+                                        const double              *E,
+                                        const double              *crit,
+                                        const double               crit_all,
+                                        std::vector<std::uint8_t> &lost_bond)
+      {
+        auto splat = [](const double a) { return Pair{a, a}; };
+        // Local copies: the byte stores to intact would otherwise make the
+        // compiler reload every pointer after each of them.
+        const double *const       X        = &bonds.reference_position[0][0];
+        const double *const       y        = &bonds.current_position[0][0];
+        const unsigned int *const offset   = bonds.offset;
+        const unsigned int *const neighbor = bonds.neighbor;
+        const std::uint8_t *const detached = bonds.detached;
+        const std::uint8_t *const passed   = bonds.passed_over;
+        std::uint8_t *const       intact   = bonds.intact;
+        std::uint8_t *const       lost_at  = lost_bond.data();
+        dealii::parallel::apply_to_subranges(
+          0u,
+          bonds.n_owned,
+          [=](const unsigned int begin, const unsigned int end) {
+            for (unsigned int i = begin; i < end; ++i)
+              {
+                if (detached[i] || (passed && passed[i]))
+                  continue;
+                const double *const Xi_p  = X + 3 * std::size_t(i);
+                const double *const yi_p  = y + 3 * std::size_t(i);
+                const double *const Ei_p  = E + 6 * std::size_t(i);
+                const Pair          Xi[3] = {splat(Xi_p[0]),
+                                             splat(Xi_p[1]),
+                                             splat(Xi_p[2])};
+                const Pair          yi[3] = {splat(yi_p[0]),
+                                             splat(yi_p[1]),
+                                             splat(yi_p[2])};
+                Pair                Ei[6];
+                for (unsigned int k = 0; k < 6; ++k)
+                  Ei[k] = splat(Ei_p[k]);
+                const unsigned int first = offset[i], last = offset[i + 1];
+                std::uint8_t       lost = 0;
+                for (unsigned int b = first; b < last; b += 2)
+                  {
+                    const unsigned int  b1 = b + 1 < last ? b + 1 : b;
+                    const std::size_t   j0 = neighbor[b], j1 = neighbor[b1];
+                    const double *const X0 = X + 3 * j0, *const X1 = X + 3 * j1;
+                    const double *const y0 = y + 3 * j0, *const y1 = y + 3 * j1;
+                    const double *const E0 = E + 6 * j0, *const E1 = E + 6 * j1;
+                    Pair x[3], Y[3], Ej[6];
+                    for (unsigned int a = 0; a < 3; ++a)
+                      {
+                        x[a] = Pair{X0[a], X1[a]} - Xi[a];
+                        Y[a] = Pair{y0[a], y1[a]} - yi[a];
+                      }
+                    for (unsigned int k = 0; k < 6; ++k)
+                      Ej[k] = Pair{E0[k], E1[k]};
+                    const Pair Y2s = Y[0] * Y[0] + Y[1] * Y[1] + Y[2] * Y[2];
+                    const Pair c18 = crit ? 18. * (Pair{crit[b], crit[b1]} *
+                                                   Pair{crit[b], crit[b1]}) :
+                                            splat(18. * (crit_all * crit_all));
+                    Pair       xi2;
+                    const auto exceeds =
+                      scaled_equivalent_strain_squared(
+                        Ei, Ej, x[0], x[1], x[2], Y2s, xi2) > c18 * (xi2 * xi2);
+                    // Without a branch: bonds already broken keep exceeding
+                    // the criterion, and a branch on it mispredicts along
+                    // the crack.
+                    const std::uint8_t k0 = exceeds[0] & 1, k1 = exceeds[1] & 1;
+                    lost |= (intact[b] & k0) | (intact[b1] & k1);
+                    intact[b] &= std::uint8_t(~k0);
+                    intact[b1] &= std::uint8_t(~k1);
+                  }
+                if (lost)
+                  lost_at[i] = 1;
+              }
+          },
+          256);
       }
     } // namespace
 
@@ -103,15 +226,15 @@ namespace perideal
                                            const dealii::Tensor<1, 3>  &xi,
                                            const dealii::Tensor<1, 3>  &Y)
     {
-      double ei[6], ej[6];
+      double ei[6], ej[6], xi2;
       for (unsigned int k = 0; k < 6; ++k)
         {
           ei[k] = E_i.access_raw_entry(k);
           ej[k] = E_j.access_raw_entry(k);
         }
-      const double xi2 = xi.norm_square(), inv = 1. / xi2;
-      return equivalent_strain_squared_with_stretch(
-        ei, ej, xi[0], xi[1], xi[2], inv, 0.5 * (Y.norm_square() - xi2) * inv);
+      return scaled_equivalent_strain_squared(
+               ei, ej, xi[0], xi[1], xi[2], Y.norm_square(), xi2) /
+             (18. * xi2 * xi2);
     }
 
 
@@ -308,8 +431,28 @@ namespace perideal
         return;
       const unsigned int n_owned = bonds.n_owned;
       const unsigned int n_local = strain.size();
-      node_bound.resize(n_local);
       lost_bond.assign(n_owned, 0);
+      static_assert(sizeof(SymmetricTensor<2, 3>) == 6 * sizeof(double),
+                    "raw access to the six strain entries");
+      const double *E =
+        strain.empty() ? nullptr : &strain[0].access_raw_entry(0);
+      // Per-bond critical values, or one for all (constant distribution).
+      const double *crit =
+        equivalent_crit.empty() ? nullptr : equivalent_crit.data();
+      const double crit_all = equivalent.mean;
+
+      // One criterion alone (the common case) gets a loop of its own; with
+      // the bond stretch it needs no bound.
+      const bool equivalent_alone =
+        use_equivalent && !use_volumetric && !use_stretch;
+      if (equivalent_alone && with_bond_stretch)
+        {
+          break_bonds_with_stretch_in_pairs(
+            bonds, E, crit, crit_all, lost_bond);
+          return;
+        }
+
+      node_bound.resize(n_local);
 
       dealii::parallel::apply_to_subranges(
         0u,
@@ -370,17 +513,7 @@ namespace perideal
       for (unsigned int i = 0; i < n_local; ++i)
         b_max = std::max(b_max, node_bound[i]);
 
-      // The equivalent strain with the bond stretch on raw arrays (twice as
-      // fast as through the tensor classes).
-      static_assert(sizeof(SymmetricTensor<2, 3>) == 6 * sizeof(double),
-                    "raw access to the six strain entries");
-      const double *E =
-        strain.empty() ? nullptr : &strain[0].access_raw_entry(0);
-      const double *bnd = node_bound.data();
-      // Per-bond critical values, or one for all (constant distribution).
-      const double *crit =
-        equivalent_crit.empty() ? nullptr : equivalent_crit.data();
-      const double            crit_all = equivalent.mean;
+      const double           *bnd      = node_bound.data();
       const dealii::Point<3> *Xp       = X;
       const dealii::Point<3> *yp       = y;
       auto equivalent_with_stretch_for = [=](const unsigned int i) {
@@ -401,11 +534,8 @@ namespace perideal
                 1. / 3. * std::abs(Y2s - xi2) <=
               0)
             return false;
-          const double inv = 1. / xi2;
-          const double s   = 0.5 * (Y2s - xi2) * inv;
-          const double c   = crit ? crit[b] : crit_all;
-          return equivalent_strain_squared_with_stretch(
-                   Ei, E + 6 * j, x0, x1, x2, inv, s) > c * c;
+          return exceeds_equivalent_with_stretch(
+            Ei, E + 6 * j, x0, x1, x2, Y2s, crit ? crit[b] : crit_all);
         };
       };
       auto equivalent_for = [&](const unsigned int i) {
@@ -416,17 +546,10 @@ namespace perideal
         };
       };
 
-      // One criterion alone (the common case) gets a loop of its own.
-      if (use_equivalent && !use_volumetric && !use_stretch)
-        {
-          if (with_bond_stretch)
-            break_bonds_where(equivalent_with_stretch_for,
-                              [](const unsigned int) { return false; });
-          else
-            break_bonds_where(equivalent_for, [&](const unsigned int i) {
-              return 0.5 * (node_bound[i] + b_max) <= eq_floor;
-            });
-        }
+      if (equivalent_alone)
+        break_bonds_where(equivalent_for, [&](const unsigned int i) {
+          return 0.5 * (node_bound[i] + b_max) <= eq_floor;
+        });
       else
         break_bonds_where(
           [&](const unsigned int i) {

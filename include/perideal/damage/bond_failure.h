@@ -164,7 +164,8 @@ namespace perideal
       std::vector<double> equivalent_crit, volumetric_crit, stretch_crit;
 
       /** Per local node, the pass-over bound of the failure loop:
-       * E_eq(E_i), plus 2/3 |E_i| with the bond stretch (a work array). */
+       * E_eq(E_i), plus 2/3 |E_i| with the bond stretch among other
+       * criteria (a work array). */
       std::vector<double> node_bound;
     };
   } // namespace Damage

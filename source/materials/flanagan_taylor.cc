@@ -47,21 +47,28 @@ namespace perideal
     {
       // Axial vector of W: W a = w x a.
       const Tensor<1, 3> w({W[2][1], W[0][2], W[1][0]});
-      // z_i = e_ijk (V D)_jk
-      Tensor<2, 3> VD;
-      for (unsigned int j = 0; j < 3; ++j)
-        for (unsigned int k = 0; k < 3; ++k)
-          {
-            double sum = 0;
-            for (unsigned int m = 0; m < 3; ++m)
-              sum += V[j][m] * D[m][k];
-            VD[j][k] = sum;
-          }
+      // z_i = e_ijk (V D)_jk: only the off-diagonal entries of V D.
+      auto VD = [&](const unsigned int j, const unsigned int k) {
+        return V[j][0] * D[0][k] + V[j][1] * D[1][k] + V[j][2] * D[2][k];
+      };
       const Tensor<1, 3> z(
-        {VD[1][2] - VD[2][1], VD[2][0] - VD[0][2], VD[0][1] - VD[1][0]});
-      const Tensor<2, 3> A =
-        dealii::trace(V) * dealii::unit_symmetric_tensor<3>() - V;
-      const Tensor<1, 3> omega = w + dealii::invert(A) * z;
+        {VD(1, 2) - VD(2, 1), VD(2, 0) - VD(0, 2), VD(0, 1) - VD(1, 0)});
+      // omega = w + A^-1 z with A = tr(V) I - V, A^-1 = cof(A)^T / det A.
+      Tensor<2, 3> A   = -V;
+      const double trV = dealii::trace(V);
+      for (unsigned int d = 0; d < 3; ++d)
+        A[d][d] += trV;
+      Tensor<2, 3> C;
+      for (unsigned int r = 0; r < 3; ++r)
+        {
+          const unsigned int p = (r + 1) % 3, q = (r + 2) % 3;
+          C[r][0] = A[p][1] * A[q][2] - A[p][2] * A[q][1];
+          C[r][1] = A[p][2] * A[q][0] - A[p][0] * A[q][2];
+          C[r][2] = A[p][0] * A[q][1] - A[p][1] * A[q][0];
+        }
+      const double det_A =
+        A[0][0] * C[0][0] + A[0][1] * C[0][1] + A[0][2] * C[0][2];
+      const Tensor<1, 3> omega = w + (1. / det_A) * (z * C);
       Tensor<2, 3>       Omega;
       Omega[0][1] = -omega[2];
       Omega[1][0] = omega[2];
@@ -77,8 +84,18 @@ namespace perideal
     Tensor<2, 3>
     cayley_rotation(const Tensor<2, 3> &Omega, const double h)
     {
-      const Tensor<2, 3> I = dealii::unit_symmetric_tensor<3>();
-      return dealii::invert(I - h * Omega) * (I + h * Omega);
+      // For a skew Omega with axial vector w, Omega^2 = w w^T - |w|^2 I and
+      // Omega^3 = -|w|^2 Omega, so that the Cayley transform is
+      // I + 2 h (Omega + h Omega^2) / (1 + h^2 |w|^2): no inverse.
+      const double w[3] = {Omega[2][1], Omega[0][2], Omega[1][0]};
+      const double w2   = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+      const double c    = 2. * h / (1. + h * h * w2);
+      Tensor<2, 3> Q;
+      for (unsigned int a = 0; a < 3; ++a)
+        for (unsigned int b = 0; b < 3; ++b)
+          Q[a][b] = (a == b ? 1. : 0.) +
+                    c * (Omega[a][b] + h * (w[a] * w[b] - (a == b ? w2 : 0.)));
+      return Q;
     }
 
 

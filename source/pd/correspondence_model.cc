@@ -46,6 +46,22 @@ namespace perideal
         return Pair{a, a};
       }
 
+      /** cof F = det(F) F^-T: row a is the cross product of rows a + 1 and
+       * a + 2 of F (no division, unlike deal.II's det(F) invert(F)). */
+      inline Tensor<2, 3>
+      cofactor(const Tensor<2, 3> &F)
+      {
+        Tensor<2, 3> C;
+        for (unsigned int a = 0; a < 3; ++a)
+          {
+            const unsigned int b = (a + 1) % 3, c = (a + 2) % 3;
+            C[a][0] = F[b][1] * F[c][2] - F[b][2] * F[c][1];
+            C[a][1] = F[b][2] * F[c][0] - F[b][0] * F[c][2];
+            C[a][2] = F[b][0] * F[c][1] - F[b][1] * F[c][0];
+          }
+        return C;
+      }
+
 
       /**
        * sum_j w |Y - F xi|^2 of a family from @p yy = sum_j w |Y|^2,
@@ -345,10 +361,8 @@ namespace perideal
           return;
         }
       const Tensor<2, 3> &F = deformation_gradient[i];
-      // Eq. 32: first Piola-Kirchhoff stress P = J sigma F^-T.
-      const Tensor<2, 3> P = dealii::determinant(F) *
-                             Tensor<2, 3>(cauchy_stress[i]) *
-                             dealii::transpose(dealii::invert(F));
+      // Eq. 32: first Piola-Kirchhoff stress P = J sigma F^-T = sigma cof F.
+      const Tensor<2, 3> P = Tensor<2, 3>(cauchy_stress[i]) * cofactor(F);
       // Stored transposed: the force loop reads B's columns as pairs.
       force_operator[i] = dealii::transpose(P * shape_tensor_inverse[i] -
                                             stabilization_modulus * F);

@@ -44,7 +44,8 @@ namespace perideal
                            dealii::Tensor<2, 3>       &R,
                            dealii::Tensor<2, 3>       &V);
 
-    /** Cayley rotation (I - h Omega)^-1 (I + h Omega). */
+    /** Cayley rotation (I - h Omega)^-1 (I + h Omega) of a skew @p Omega,
+     * in closed form. */
     dealii::Tensor<2, 3>
     cayley_rotation(const dealii::Tensor<2, 3> &Omega, const double h);
   } // namespace Materials

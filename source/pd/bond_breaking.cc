@@ -3,6 +3,9 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parallel.h>
 
+#include <cstdint>
+#include <cstring>
+
 namespace perideal
 {
   namespace PD
@@ -118,10 +121,29 @@ namespace perideal
     void
     BondBreaking::recount(const CorrespondenceModel &model, const MPI_Comm comm)
     {
-      const BondFamilies &bonds             = model.get_bonds();
-      unsigned long       n_broken_directed = 0;
-      for (unsigned int b = 0; b < bonds.n_bonds(); ++b)
-        n_broken_directed += (bonds.intact[b] == 0);
+      const BondFamilies &bonds = model.get_bonds();
+      const std::uint8_t *mu    = bonds.intact.data();
+      // The status bytes are 0 or 1: eight of them summed by one multiply
+      // (the sum, at most 8, lands in the top byte), on the threads.
+      const unsigned long n_intact =
+        dealii::parallel::accumulate_from_subranges<unsigned long>(
+          [mu](const std::size_t begin, const std::size_t end) {
+            unsigned long count = 0;
+            std::size_t   b     = begin;
+            for (; b + 8 <= end; b += 8)
+              {
+                std::uint64_t word;
+                std::memcpy(&word, mu + b, sizeof(word));
+                count += (word * 0x0101010101010101ull) >> 56;
+              }
+            for (; b < end; ++b)
+              count += mu[b];
+            return count;
+          },
+          std::size_t(0),
+          std::size_t(bonds.n_bonds()),
+          1 << 16);
+      const unsigned long n_broken_directed = bonds.n_bonds() - n_intact;
       n_broken = dealii::Utilities::MPI::sum(n_broken_directed, comm) / 2;
     }
 

@@ -210,54 +210,11 @@ namespace perideal
       const std::size_t  n        = geometry->points.size();
       frame.values.resize(n * n_values); // every entry set below
 
-      // 1. The stress at every lattice point of every cell, cell by cell.
+      // Point by point: the values, and the stress averaged over the cells
+      // around the point (in the order of the cells: the same sums on any
+      // number of threads). The stress at a (cell, lattice point) entry
+      // needs grad u there only, from the lattice lines through it.
       const unsigned int n_lattice = n_1d * n_1d * n_1d;
-      const unsigned int n_cells   = cell_inverse_jacobian.size();
-      cell_stress.resize(static_cast<std::size_t>(n_cells) * n_lattice * 6);
-      dealii::parallel::apply_to_subranges(
-        0u,
-        n_cells,
-        [&](const unsigned int begin, const unsigned int end) {
-          std::array<double, 3 * max_lattice> x_cell, u_cell;
-          std::array<double, 9 * max_lattice> dx, du;
-          for (unsigned int cell = begin; cell < end; ++cell)
-            {
-              const std::size_t    first = std::size_t(cell) * n_lattice;
-              const std::uint32_t *p     = &cell_points[first];
-              const std::uint32_t *l     = &cell_dofs[first * 3];
-              for (unsigned int i = 0; i < 3 * n_lattice; ++i)
-                u_cell[i] = u.local_element(l[i]);
-              reference_derivatives(u_cell.data(), du.data());
-              const dealii::Tensor<2, 3> &J_inverse =
-                cell_inverse_jacobian[cell];
-              const bool affine = cell_is_affine[cell];
-              if (!affine)
-                {
-                  for (unsigned int q = 0; q < n_lattice; ++q)
-                    for (unsigned int c = 0; c < 3; ++c)
-                      x_cell[3 * q + c] = geometry->points[p[q]][c];
-                  reference_derivatives(x_cell.data(), dx.data());
-                }
-              for (unsigned int q = 0; q < n_lattice; ++q)
-                {
-                  // grad u = (du/dxi) (dx/dxi)^-1
-                  const dealii::Tensor<2, 3> H =
-                    jacobian_at(du.data(), q) *
-                    (affine ? J_inverse :
-                              dealii::invert(jacobian_at(dx.data(), q)));
-                  const dealii::SymmetricTensor<2, 3> s = law.cauchy_stress(H);
-                  double *out = &cell_stress[(first + q) * 6];
-                  for (unsigned int k = 0; k < 6; ++k)
-                    out[k] = s[Materials::symmetric_entries[k][0]]
-                              [Materials::symmetric_entries[k][1]];
-                }
-            }
-        },
-        64);
-
-      // 2. Point by point: the values, and the stress averaged over the
-      // cells around the point (in the order of the cells: the same sums
-      // on any number of threads).
       dealii::parallel::apply_to_subranges(
         std::size_t(0),
         n,
@@ -277,8 +234,33 @@ namespace perideal
               double                        sum[6] = {0, 0, 0, 0, 0, 0};
               for (std::uint32_t j = point_offset[i]; j < point_offset[i + 1];
                    ++j)
-                for (unsigned int k = 0; k < 6; ++k)
-                  sum[k] += cell_stress[std::size_t(point_entries[j]) * 6 + k];
+                {
+                  const std::uint32_t entry = point_entries[j];
+                  const unsigned int  cell  = entry / n_lattice;
+                  const unsigned int  q     = entry % n_lattice;
+                  const std::size_t   first = std::size_t(cell) * n_lattice;
+                  // grad u = (du/dxi) (dx/dxi)^-1
+                  const dealii::Tensor<2, 3> du = reference_derivative_at(
+                    q, [&](const unsigned int point, const unsigned int c) {
+                      return u.local_element(
+                        cell_dofs[(first + point) * 3 + c]);
+                    });
+                  const dealii::Tensor<2, 3> H =
+                    du *
+                    (cell_is_affine[cell] ?
+                       cell_inverse_jacobian[cell] :
+                       dealii::invert(reference_derivative_at(
+                         q,
+                         [&](const unsigned int point, const unsigned int c) {
+                           return geometry
+                             ->points[cell_points[first + point]][c];
+                         })));
+                  const dealii::SymmetricTensor<2, 3> stress =
+                    law.cauchy_stress(H);
+                  for (unsigned int k = 0; k < 6; ++k)
+                    sum[k] += stress[Materials::symmetric_entries[k][0]]
+                                    [Materials::symmetric_entries[k][1]];
+                }
               const double n_around = point_offset[i + 1] - point_offset[i];
               for (unsigned int k = 0; k < 6; ++k)
                 {
@@ -292,7 +274,7 @@ namespace perideal
                 out[14] = alpha[i];
             }
         },
-        1024);
+        256);
     }
   } // namespace FEM
 } // namespace perideal

@@ -28,13 +28,13 @@ namespace perideal
      * is this process's rank; alpha = 1 - w at the point in a coupling.
      *
      * The lattice, the points, the hexahedra and the inverse Jacobian of
-     * every parallelepiped cell are found once, at construction; a frame
-     * is a pass over the cells, in which grad u at the lattice points
-     * comes from the one-dimensional derivative matrix of the Lagrange
-     * basis applied along each direction of the cell, to u (and, in a cell
-     * that is not a parallelepiped, to the support points for the
-     * Jacobian: the isoparametric map, exact for the trilinear mapping),
-     * then a pass over the points; both on the threads.
+     * every parallelepiped cell are found once, at construction. A frame
+     * is one pass over the points, on the threads: at each (cell, lattice
+     * point) around a point, grad u comes from the one-dimensional
+     * derivative matrix of the Lagrange basis applied along the cell's
+     * lattice lines through it, to u (and, in a cell that is not a
+     * parallelepiped, to the support points for the Jacobian: the
+     * isoparametric map, exact for the trilinear mapping).
      */
     class FieldFrameBuilder
     {
@@ -66,6 +66,34 @@ namespace perideal
       void
       reference_derivatives(const double *values, double *d) const;
 
+      /** d(value_c)/d(xi_e) at lattice point @p q alone, as [c][e], of the
+       * 3-component field whose component c at lattice point p is
+       * value(p, c); the sums of reference_derivatives(), term for term. */
+      template <typename Value>
+      dealii::Tensor<2, 3>
+      reference_derivative_at(const unsigned int q, const Value &value) const
+      {
+        const unsigned int   strides[3] = {1, n_1d, n_1d * n_1d};
+        const unsigned int   index[3]   = {q % n_1d,
+                                           (q / n_1d) % n_1d,
+                                           q / (n_1d * n_1d)};
+        dealii::Tensor<2, 3> d;
+        for (unsigned int e = 0; e < 3; ++e)
+          {
+            // The lattice line through q along direction e.
+            const unsigned int start = q - index[e] * strides[e];
+            const double      *D     = &derivative[index[e] * n_1d];
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                double sum = 0;
+                for (unsigned int m = 0; m < n_1d; ++m)
+                  sum += D[m] * value(start + m * strides[e], c);
+                d[c][e] = sum;
+              }
+          }
+        return d;
+      }
+
       /** Points per direction of a cell's lattice, p + 1. */
       unsigned int n_1d = 0;
       /** derivative[a * n_1d + m]: derivative of the m-th 1D Lagrange
@@ -80,8 +108,6 @@ namespace perideal
        * point) point_entries[point_offset[i]] to point_entries[point_offset[i
        * + 1]] - 1, in the order of the cells. */
       std::vector<std::uint32_t> point_offset, point_entries;
-      /** The six stress components at every entry (reused by the frames). */
-      mutable std::vector<double> cell_stress;
       /** Per owned cell, whether its Jacobian dx/dxi is the same at every
        * lattice point (a parallelepiped), and then its inverse; the other
        * cells' Jacobians are recomputed in each frame. */

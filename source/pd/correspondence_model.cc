@@ -548,6 +548,37 @@ namespace perideal
     {
       unsigned int n_detached = 0;
       const bool   any        = !queue.empty();
+      // The new K^-1, B and stable step of every queued node first, on
+      // the threads (each node's own data only). The nodes whose family
+      // has become too poor stay queued and detach below, one by one,
+      // which queues the neighbours that lose a bond to them again.
+      {
+        std::vector<std::uint8_t> poor(queue.size(), 0);
+        dealii::parallel::apply_to_subranges(
+          std::size_t(0),
+          queue.size(),
+          [&](const std::size_t begin, const std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k)
+              {
+                const unsigned int i = queue[k];
+                if (detached[i])
+                  continue;
+                if (compute_shape_tensor(i))
+                  {
+                    compute_force_operator(i);
+                    node_time_steps[i] = node_time_step(i);
+                  }
+                else
+                  poor[k] = 1;
+              }
+          },
+          16);
+        std::size_t n_poor = 0;
+        for (std::size_t k = 0; k < queue.size(); ++k)
+          if (poor[k])
+            queue[n_poor++] = queue[k];
+        queue.resize(n_poor);
+      }
       while (!queue.empty())
         {
           const unsigned int i = queue.back();

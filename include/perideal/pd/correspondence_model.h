@@ -110,10 +110,10 @@ namespace perideal
       compute_force_densities(std::vector<double> &family_sums);
 
       /**
-       * After bonds broke: recompute K of the listed nodes and detach the
-       * nodes whose families no longer span 3D (their remaining bonds
-       * break, which may detach more nodes). Returns the number of newly
-       * detached nodes.
+       * After bonds broke: recompute K of the listed nodes (each listed
+       * once; on the threads) and detach the nodes whose families no
+       * longer span 3D (their remaining bonds break, which may detach more
+       * nodes). Returns the number of newly detached nodes.
        */
       unsigned int
       update_after_bond_breaking(std::vector<unsigned int> nodes_with_breaks);

@@ -158,26 +158,16 @@ namespace perideal
     FieldFrameBuilder::reference_derivatives(const double *values,
                                              double       *d) const
     {
-      const unsigned int n_lattice  = n_1d * n_1d * n_1d;
-      const unsigned int strides[3] = {1, n_1d, n_1d * n_1d};
+      const unsigned int n_lattice = n_1d * n_1d * n_1d;
       for (unsigned int q = 0; q < n_lattice; ++q)
         {
-          const unsigned int index[3] = {q % n_1d,
-                                         (q / n_1d) % n_1d,
-                                         q / (n_1d * n_1d)};
-          for (unsigned int e = 0; e < 3; ++e)
-            {
-              // The lattice line through q along direction e.
-              const unsigned int start = q - index[e] * strides[e];
-              const double      *D     = &derivative[index[e] * n_1d];
-              for (unsigned int c = 0; c < 3; ++c)
-                {
-                  double sum = 0;
-                  for (unsigned int m = 0; m < n_1d; ++m)
-                    sum += D[m] * values[3 * (start + m * strides[e]) + c];
-                  d[(q * 3 + c) * 3 + e] = sum;
-                }
-            }
+          const dealii::Tensor<2, 3> dq = reference_derivative_at(
+            q, [values](const unsigned int point, const unsigned int c) {
+              return values[3 * point + c];
+            });
+          for (unsigned int c = 0; c < 3; ++c)
+            for (unsigned int e = 0; e < 3; ++e)
+              d[(q * 3 + c) * 3 + e] = dq[c][e];
         }
     }
 

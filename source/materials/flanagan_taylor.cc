@@ -1,4 +1,5 @@
 #include <perideal/materials/flanagan_taylor.h>
+#include <perideal/materials/stress_measures.h>
 
 #include <Eigen/Dense>
 
@@ -58,15 +59,8 @@ namespace perideal
       const double trV = dealii::trace(V);
       for (unsigned int d = 0; d < 3; ++d)
         A[d][d] += trV;
-      Tensor<2, 3> C;
-      for (unsigned int r = 0; r < 3; ++r)
-        {
-          const unsigned int p = (r + 1) % 3, q = (r + 2) % 3;
-          C[r][0] = A[p][1] * A[q][2] - A[p][2] * A[q][1];
-          C[r][1] = A[p][2] * A[q][0] - A[p][0] * A[q][2];
-          C[r][2] = A[p][0] * A[q][1] - A[p][1] * A[q][0];
-        }
-      const double det_A =
+      const Tensor<2, 3> C = cofactor(A);
+      const double       det_A =
         A[0][0] * C[0][0] + A[0][1] * C[0][1] + A[0][2] * C[0][2];
       const Tensor<1, 3> omega = w + (1. / det_A) * (z * C);
       Tensor<2, 3>       Omega;

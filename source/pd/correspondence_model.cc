@@ -1,6 +1,7 @@
 #include <perideal/base/huge_pages.h>
 #include <perideal/base/input_error.h>
 #include <perideal/materials/flanagan_taylor.h>
+#include <perideal/materials/stress_measures.h>
 #include <perideal/pd/correspondence_model.h>
 
 #include <deal.II/base/memory_consumption.h>
@@ -44,22 +45,6 @@ namespace perideal
       splat(const double a)
       {
         return Pair{a, a};
-      }
-
-      /** cof F = det(F) F^-T: row a is the cross product of rows a + 1 and
-       * a + 2 of F (no division, unlike deal.II's det(F) invert(F)). */
-      inline Tensor<2, 3>
-      cofactor(const Tensor<2, 3> &F)
-      {
-        Tensor<2, 3> C;
-        for (unsigned int a = 0; a < 3; ++a)
-          {
-            const unsigned int b = (a + 1) % 3, c = (a + 2) % 3;
-            C[a][0] = F[b][1] * F[c][2] - F[b][2] * F[c][1];
-            C[a][1] = F[b][2] * F[c][0] - F[b][0] * F[c][2];
-            C[a][2] = F[b][0] * F[c][1] - F[b][1] * F[c][0];
-          }
-        return C;
       }
 
 
@@ -362,7 +347,8 @@ namespace perideal
         }
       const Tensor<2, 3> &F = deformation_gradient[i];
       // Eq. 32: first Piola-Kirchhoff stress P = J sigma F^-T = sigma cof F.
-      const Tensor<2, 3> P = Tensor<2, 3>(cauchy_stress[i]) * cofactor(F);
+      const Tensor<2, 3> P =
+        Tensor<2, 3>(cauchy_stress[i]) * Materials::cofactor(F);
       // Stored transposed: the force loop reads B's columns as pairs.
       force_operator[i] = dealii::transpose(P * shape_tensor_inverse[i] -
                                             stabilization_modulus * F);

@@ -68,7 +68,7 @@ namespace perideal
 
       /** d(value_c)/d(xi_e) at lattice point @p q alone, as [c][e], of the
        * 3-component field whose component c at lattice point p is
-       * value(p, c); the sums of reference_derivatives(), term for term. */
+       * value(p, c), from the lattice lines through q. */
       template <typename Value>
       dealii::Tensor<2, 3>
       reference_derivative_at(const unsigned int q, const Value &value) const

@@ -157,6 +157,7 @@ namespace perideal
         const std::uint8_t *const passed   = bonds.passed_over;
         std::uint8_t *const       intact   = bonds.intact;
         std::uint8_t *const       lost_at  = lost_bond.data();
+        const Pair                c_all    = splat(crit_all);
         dealii::parallel::apply_to_subranges(
           0u,
           bonds.n_owned,
@@ -195,9 +196,8 @@ namespace perideal
                     for (unsigned int k = 0; k < 6; ++k)
                       Ej[k] = Pair{E0[k], E1[k]};
                     const Pair Y2s = Y[0] * Y[0] + Y[1] * Y[1] + Y[2] * Y[2];
-                    const Pair c18 = crit ? 18. * (Pair{crit[b], crit[b1]} *
-                                                   Pair{crit[b], crit[b1]}) :
-                                            splat(18. * (crit_all * crit_all));
+                    const Pair c   = crit ? Pair{crit[b], crit[b1]} : c_all;
+                    const Pair c18 = 18. * (c * c);
                     Pair       xi2;
                     const auto exceeds =
                       scaled_equivalent_strain_squared(

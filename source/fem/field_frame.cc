@@ -18,16 +18,6 @@ namespace perideal
     {
       /** The most lattice points a cell has: degree 4. */
       constexpr unsigned int max_lattice = 125;
-
-      dealii::Tensor<2, 3>
-      jacobian_at(const double *d, const unsigned int q)
-      {
-        dealii::Tensor<2, 3> J;
-        for (unsigned int c = 0; c < 3; ++c)
-          for (unsigned int e = 0; e < 3; ++e)
-            J[c][e] = d[(q * 3 + c) * 3 + e];
-        return J;
-      }
     } // namespace
 
 
@@ -74,8 +64,6 @@ namespace perideal
       std::vector<dealii::Point<3>>               &points = geometry->points;
       std::vector<std::uint32_t> &connectivity = geometry->connectivity;
       geometry->nodes_per_cell                 = 8;
-      std::array<double, 3 * max_lattice> x_cell;
-      std::array<double, 9 * max_lattice> dx;
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -95,17 +83,14 @@ namespace perideal
                   }
                 cell_points.push_back(point);
                 cell_dofs.insert(cell_dofs.end(), local.begin(), local.end());
-                for (unsigned int c = 0; c < 3; ++c)
-                  x_cell[3 * q + c] = points[point][c];
               }
 
             // A parallelepiped: the same Jacobian at every lattice point.
-            reference_derivatives(x_cell.data(), dx.data());
-            const dealii::Tensor<2, 3> J0       = jacobian_at(dx.data(), 0);
+            const dealii::Tensor<2, 3> J0       = jacobian_at(first_point, 0);
             bool                       constant = true;
             for (unsigned int q = 1; q < n_lattice && constant; ++q)
               constant =
-                (jacobian_at(dx.data(), q) - J0).norm() <= 1e-12 * J0.norm();
+                (jacobian_at(first_point, q) - J0).norm() <= 1e-12 * J0.norm();
             cell_is_affine.push_back(constant);
             cell_inverse_jacobian.push_back(constant ? dealii::invert(J0) :
                                                        dealii::Tensor<2, 3>());
@@ -149,25 +134,6 @@ namespace perideal
           alpha.resize(points.size());
           for (std::size_t i = 0; i < points.size(); ++i)
             alpha[i] = 1. - weight(points[i]);
-        }
-    }
-
-
-
-    void
-    FieldFrameBuilder::reference_derivatives(const double *values,
-                                             double       *d) const
-    {
-      const unsigned int n_lattice = n_1d * n_1d * n_1d;
-      for (unsigned int q = 0; q < n_lattice; ++q)
-        {
-          const dealii::Tensor<2, 3> dq = reference_derivative_at(
-            q, [values](const unsigned int point, const unsigned int c) {
-              return values[3 * point + c];
-            });
-          for (unsigned int c = 0; c < 3; ++c)
-            for (unsigned int e = 0; e < 3; ++e)
-              d[(q * 3 + c) * 3 + e] = dq[c][e];
         }
     }
 
@@ -236,15 +202,9 @@ namespace perideal
                         cell_dofs[(first + point) * 3 + c]);
                     });
                   const dealii::Tensor<2, 3> H =
-                    du *
-                    (cell_is_affine[cell] ?
-                       cell_inverse_jacobian[cell] :
-                       dealii::invert(reference_derivative_at(
-                         q,
-                         [&](const unsigned int point, const unsigned int c) {
-                           return geometry
-                             ->points[cell_points[first + point]][c];
-                         })));
+                    du * (cell_is_affine[cell] ?
+                            cell_inverse_jacobian[cell] :
+                            dealii::invert(jacobian_at(first, q)));
                   const dealii::SymmetricTensor<2, 3> stress =
                     law.cauchy_stress(H);
                   for (unsigned int k = 0; k < 6; ++k)

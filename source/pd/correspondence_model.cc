@@ -534,6 +534,15 @@ namespace perideal
     {
       unsigned int n_detached = 0;
       const bool   any        = !queue.empty();
+      // K^-1 of node i's present family, then the force operator and the
+      // stable step, which use it; false if the family is too poor.
+      auto refresh = [this](const unsigned int i) {
+        if (!compute_shape_tensor(i))
+          return false;
+        compute_force_operator(i);
+        node_time_steps[i] = node_time_step(i);
+        return true;
+      };
       // The new K^-1, B and stable step of every queued node first, on
       // the threads (each node's own data only). The nodes whose family
       // has become too poor stay queued and detach below, one by one,
@@ -547,15 +556,7 @@ namespace perideal
             for (std::size_t k = begin; k < end; ++k)
               {
                 const unsigned int i = queue[k];
-                if (detached[i])
-                  continue;
-                if (compute_shape_tensor(i))
-                  {
-                    compute_force_operator(i);
-                    node_time_steps[i] = node_time_step(i);
-                  }
-                else
-                  poor[k] = 1;
+                poor[k]              = !detached[i] && !refresh(i);
               }
           },
           16);
@@ -571,14 +572,8 @@ namespace perideal
           queue.pop_back();
           if (detached[i])
             continue;
-          if (compute_shape_tensor(i))
-            {
-              // The force state uses the new family's K^-1, and so does
-              // the node's stable step.
-              compute_force_operator(i);
-              node_time_steps[i] = node_time_step(i);
-              continue;
-            }
+          if (refresh(i))
+            continue;
           // The family no longer spans 3D: the node flies free.
           detached[i] = 1;
           ++n_detached;

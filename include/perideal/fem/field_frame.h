@@ -61,11 +61,6 @@ namespace perideal
             TimeIntegration::FieldFrame &frame) const;
 
     private:
-      /** d[(q * 3 + c) * 3 + e] = d(value_c)/d(xi_e) at lattice point q of
-       * the 3-component @p values given at the lattice points. */
-      void
-      reference_derivatives(const double *values, double *d) const;
-
       /** d(value_c)/d(xi_e) at lattice point @p q alone, as [c][e], of the
        * 3-component field whose component c at lattice point p is
        * value(p, c), from the lattice lines through q. */
@@ -92,6 +87,18 @@ namespace perideal
               }
           }
         return d;
+      }
+
+      /** The Jacobian dx/dxi at lattice point @p q of the cell whose
+       * lattice points start at cell_points[@p first] (the isoparametric
+       * map through the support points). */
+      dealii::Tensor<2, 3>
+      jacobian_at(const std::size_t first, const unsigned int q) const
+      {
+        return reference_derivative_at(
+          q, [&](const unsigned int point, const unsigned int c) {
+            return geometry->points[cell_points[first + point]][c];
+          });
       }
 
       /** Points per direction of a cell's lattice, p + 1. */

@@ -128,23 +128,34 @@ namespace perideal
         return value > 18. * (c * c) * (xi2 * xi2);
       }
 
+      /** Set a flag byte that other threads may set too. */
+      inline void
+      set_flag(std::uint8_t &flag)
+      {
+        __atomic_store_n(&flag, std::uint8_t(1), __ATOMIC_RELAXED);
+      }
+
       /**
-       * The equivalent-strain criterion with the bond stretch alone: every
-       * intact bond of an attached owned node, two bonds at a time and
-       * without a branch per bond. In the loaded bulk no cheap bound passes
-       * over most bonds, and a data-dependent branch per bond mispredicts;
-       * the exact test costs less. The last bond of an odd family fills
-       * both lanes. Marks broken bonds and sets lost_bond[i] as
+       * The equivalent-strain criterion with the bond stretch alone: each
+       * pair of directed bonds i->j, j->i of owned nodes once, from the
+       * node of smaller local index, which marks both (the test is
+       * symmetric in i and j to the bit); a bond to a ghost once from here
+       * (its owner decides the reverse alike), and a bond to a node passed
+       * over in this call from here alone. Two bonds at a time and without
+       * a branch per bond: in the loaded bulk no cheap bound passes over
+       * most bonds, and a data-dependent branch per bond mispredicts; the
+       * exact test costs less. The last bond of an odd count fills both
+       * lanes. Marks broken bonds and sets lost_bond as
        * BondFailure::find_broken_bonds() does; @p E holds the six raw
        * strain entries of each local node, @p crit the critical value per
        * directed bond (nullptr: @p crit_all for all).
        */
       void
-      break_bonds_with_stretch_in_pairs(const BondView            &bonds,
-                                        const double              *E,
-                                        const double              *crit,
-                                        const double               crit_all,
-                                        std::vector<std::uint8_t> &lost_bond)
+      break_bond_pairs_with_stretch(const BondView            &bonds,
+                                    const double              *E,
+                                    const double              *crit,
+                                    const double               crit_all,
+                                    std::vector<std::uint8_t> &lost_bond)
       {
         auto splat = [](const double a) { return Pair{a, a}; };
         // Local copies: the byte stores to intact would otherwise make the
@@ -158,14 +169,49 @@ namespace perideal
         std::uint8_t *const       intact   = bonds.intact;
         std::uint8_t *const       lost_at  = lost_bond.data();
         const Pair                c_all    = splat(crit_all);
+        const unsigned int        n_owned  = bonds.n_owned;
+        // Break j->i where j tests no bond this call itself: an owned j
+        // that is not passed over (its owner decides for a ghost).
+        auto break_reverse = [=](const unsigned int i, const unsigned int j) {
+          if (j >= n_owned || (passed && passed[j]))
+            return;
+          for (unsigned int r = offset[j]; r < offset[j + 1]; ++r)
+            if (neighbor[r] == i)
+              {
+                intact[r] = 0;
+                set_flag(lost_at[j]);
+                return;
+              }
+        };
         dealii::parallel::apply_to_subranges(
           0u,
-          bonds.n_owned,
+          n_owned,
           [=](const unsigned int begin, const unsigned int end) {
+            // The bonds node i evaluates (a work array per thread).
+            thread_local std::vector<unsigned int> evaluated;
             for (unsigned int i = begin; i < end; ++i)
               {
                 if (detached[i] || (passed && passed[i]))
                   continue;
+                const unsigned int first = offset[i], last = offset[i + 1];
+                if (evaluated.size() < last - first)
+                  evaluated.resize(last - first);
+                unsigned int *const list = evaluated.data();
+                unsigned int        n    = 0;
+                // Ghosts come after the owned nodes: j > i holds for them.
+                if (passed)
+                  for (unsigned int b = first; b < last; ++b)
+                    {
+                      list[n] = b;
+                      n += (neighbor[b] > i) | passed[neighbor[b]];
+                    }
+                else
+                  for (unsigned int b = first; b < last; ++b)
+                    {
+                      list[n] = b;
+                      n += neighbor[b] > i;
+                    }
+
                 const double *const Xi_p  = X + 3 * std::size_t(i);
                 const double *const yi_p  = y + 3 * std::size_t(i);
                 const double *const Ei_p  = E + 6 * std::size_t(i);
@@ -178,12 +224,12 @@ namespace perideal
                 Pair                Ei[6];
                 for (unsigned int k = 0; k < 6; ++k)
                   Ei[k] = splat(Ei_p[k]);
-                const unsigned int first = offset[i], last = offset[i + 1];
-                std::uint8_t       lost = 0;
-                for (unsigned int b = first; b < last; b += 2)
+                std::uint8_t lost = 0;
+                for (unsigned int k = 0; k < n; k += 2)
                   {
-                    const unsigned int  b1 = b + 1 < last ? b + 1 : b;
-                    const std::size_t   j0 = neighbor[b], j1 = neighbor[b1];
+                    const unsigned int  b0 = list[k];
+                    const unsigned int  b1 = list[k + 1 < n ? k + 1 : k];
+                    const std::size_t   j0 = neighbor[b0], j1 = neighbor[b1];
                     const double *const X0 = X + 3 * j0, *const X1 = X + 3 * j1;
                     const double *const y0 = y + 3 * j0, *const y1 = y + 3 * j1;
                     const double *const E0 = E + 6 * j0, *const E1 = E + 6 * j1;
@@ -196,22 +242,34 @@ namespace perideal
                     for (unsigned int k = 0; k < 6; ++k)
                       Ej[k] = Pair{E0[k], E1[k]};
                     const Pair Y2s = Y[0] * Y[0] + Y[1] * Y[1] + Y[2] * Y[2];
-                    const Pair c   = crit ? Pair{crit[b], crit[b1]} : c_all;
+                    const Pair c   = crit ? Pair{crit[b0], crit[b1]} : c_all;
                     const Pair c18 = 18. * (c * c);
                     Pair       xi2;
                     const auto exceeds =
                       scaled_equivalent_strain_squared(
                         Ei, Ej, x[0], x[1], x[2], Y2s, xi2) > c18 * (xi2 * xi2);
-                    // Without a branch: bonds already broken keep exceeding
-                    // the criterion, and a branch on it mispredicts along
-                    // the crack.
+                    // A branch on a new break alone: bonds already broken
+                    // keep exceeding the criterion, and a branch on that
+                    // would mispredict along the crack. A bond and its
+                    // reverse share their status (both break together, and
+                    // a detaching node breaks both), so the reverse is
+                    // looked for only when the bond breaks now.
                     const std::uint8_t k0 = exceeds[0] & 1, k1 = exceeds[1] & 1;
-                    lost |= (intact[b] & k0) | (intact[b1] & k1);
-                    intact[b] &= std::uint8_t(~k0);
-                    intact[b1] &= std::uint8_t(~k1);
+                    const std::uint8_t new0 = intact[b0] & k0,
+                                       new1 = intact[b1] & k1;
+                    if (new0 | new1)
+                      {
+                        lost = 1;
+                        intact[b0] &= std::uint8_t(~k0);
+                        intact[b1] &= std::uint8_t(~k1);
+                        if (new0)
+                          break_reverse(i, j0);
+                        if (new1 && b1 != b0)
+                          break_reverse(i, j1);
+                      }
                   }
                 if (lost)
-                  lost_at[i] = 1;
+                  set_flag(lost_at[i]);
               }
           },
           256);
@@ -447,8 +505,7 @@ namespace perideal
         use_equivalent && !use_volumetric && !use_stretch;
       if (equivalent_alone && with_bond_stretch)
         {
-          break_bonds_with_stretch_in_pairs(
-            bonds, E, crit, crit_all, lost_bond);
+          break_bond_pairs_with_stretch(bonds, E, crit, crit_all, lost_bond);
           return;
         }
 

@@ -222,18 +222,23 @@ namespace perideal
               }
           // The bonds that a void cuts are not bonds.
           if (!near_voids.empty())
-            n_found =
-              std::remove_if(found,
-                             found + n_found,
-                             [&](const std::uint64_t j) {
-                               return std::any_of(
-                                 near_voids.begin(),
-                                 near_voids.end(),
-                                 [&](const dealii::BoundingBox<3> *v) {
-                                   return segment_crosses_box(X[i], X[j], *v);
-                                 });
-                             }) -
-              found;
+            n_found = std::remove_if(
+                        found,
+                        found + n_found,
+                        [&](const std::uint64_t j) {
+                          return std::any_of(
+                            near_voids.begin(),
+                            near_voids.end(),
+                            [&](const dealii::BoundingBox<3> *v) {
+                              // From the end of lower position: the
+                              // same bits for i->j and j->i, so
+                              // families are symmetric.
+                              return nodes.position(i) < nodes.position(j) ?
+                                       segment_crosses_box(X[i], X[j], *v) :
+                                       segment_crosses_box(X[j], X[i], *v);
+                            });
+                        }) -
+                      found;
           // (position << 32 | neighbour): the sort needs only the
           // positions, which are unique.
           for (std::size_t b = 0; b < n_found; ++b)

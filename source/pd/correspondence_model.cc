@@ -646,9 +646,17 @@ namespace perideal
     SymmetricTensor<2, 3>
     CorrespondenceModel::lagrangian_strain(const unsigned int i) const
     {
-      const Tensor<2, 3> &F = deformation_gradient[i];
-      return 0.5 * (dealii::symmetrize(dealii::transpose(F) * F) -
-                    dealii::unit_symmetric_tensor<3>());
+      // The six independent entries of (F^T F - I)/2 alone (the failure
+      // check forms E at every node and step), each summed as the full
+      // product F^T F sums it.
+      const Tensor<2, 3>   &F = deformation_gradient[i];
+      SymmetricTensor<2, 3> E;
+      for (unsigned int a = 0; a < 3; ++a)
+        for (unsigned int b = a; b < 3; ++b)
+          E[a][b] =
+            0.5 * ((F[0][a] * F[0][b] + F[1][a] * F[1][b] + F[2][a] * F[2][b]) -
+                   (a == b ? 1. : 0.));
+      return E;
     }
 
 

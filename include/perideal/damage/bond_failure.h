@@ -125,9 +125,11 @@ namespace perideal
        * node whose criterion value exceeds its critical value, with the
        * Lagrangian strain E of every local node (ghosts included) in
        * @p strain, and set lost_bond[i] = 1 for each owned node i that lost
-       * one. Both directions of a bond
-       * decide alike (every test is symmetric in i and j), so a bond
-       * breaks as a whole.
+       * one. Every test is symmetric in i and j to the bit, so both
+       * directions of a bond decide alike and a bond breaks as a whole.
+       * With the equivalent strain and the bond stretch alone, each pair
+       * i->j, j->i of owned nodes is tested once, from the node of smaller
+       * local index, and both are marked (the families are symmetric).
        */
       void
       find_broken_bonds(

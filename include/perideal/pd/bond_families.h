@@ -18,7 +18,8 @@ namespace perideal
      * the bonds of node i are the entries [offset[i], offset[i+1]), sorted
      * by the neighbours' Morton positions (NodeSet::position()), an order
      * that does not depend on the partition. Each entry is a directed bond
-     * i->j.
+     * i->j, and an owned j holds the reverse bond j->i (the families are
+     * symmetric to the bit).
      */
     struct BondFamilies
     {

@@ -170,8 +170,10 @@ namespace perideal
         std::uint8_t *const       lost_at  = lost_bond.data();
         const Pair                c_all    = splat(crit_all);
         const unsigned int        n_owned  = bonds.n_owned;
-        // Break j->i where j tests no bond this call itself: an owned j
-        // that is not passed over (its owner decides for a ghost).
+        // Break j->i, the reverse of a bond i->j broken here (j does not
+        // test it: it tests the bonds to larger indices). Not for a ghost
+        // j, whose owner decides alike, nor for a j passed over, which
+        // tests its own bonds later.
         auto break_reverse = [=](const unsigned int i, const unsigned int j) {
           if (j >= n_owned || (passed && passed[j]))
             return;

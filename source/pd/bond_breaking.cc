@@ -3,6 +3,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parallel.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 
@@ -92,8 +93,16 @@ namespace perideal
         for (bool more = true; more;)
           {
             ghosts->update(model.detached);
+            // Only a ghost newly detached has intact bonds to it: the pass
+            // over every bond is for steps where one is.
+            const unsigned int n_detached =
+              std::count_if(model.detached.begin() + n_owned,
+                            model.detached.begin() + nodes.n_local(),
+                            [](const std::uint8_t d) { return d != 0; });
+            const bool newly_detached = n_detached != n_detached_ghosts;
+            n_detached_ghosts         = n_detached;
             std::vector<unsigned int> hit;
-            for (unsigned int i = 0; i < n_owned; ++i)
+            for (unsigned int i = 0; newly_detached && i < n_owned; ++i)
               {
                 bool lost = false;
                 for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];

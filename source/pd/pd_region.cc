@@ -449,9 +449,17 @@ namespace perideal
       energy_current       = false;
       estimate_current     = false;
       const NodeSet &nodes = model->get_nodes();
-      for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        model->current_position[i] =
-          nodes.reference_position[i] + model->displacement[i];
+      // On the threads: the kick and drift left the displacements spread
+      // over both cores' caches.
+      dealii::parallel::apply_to_subranges(
+        0u,
+        nodes.n_owned,
+        [&](const unsigned int begin, const unsigned int end) {
+          for (unsigned int i = begin; i < end; ++i)
+            model->current_position[i] =
+              nodes.reference_position[i] + model->displacement[i];
+        },
+        1024);
       ghosts->update(model->current_position);
       ghosts->update(model->velocity);
     }

@@ -112,6 +112,9 @@ namespace perideal
       std::vector<dealii::SymmetricTensor<2, 3>> strain;
       std::vector<std::uint8_t>                  lost_bond;
       unsigned long                              n_broken = 0;
+      /** Ghosts seen detached so far: a node never reattaches, and the
+       * bonds to a detached ghost are broken when it is first seen. */
+      unsigned int n_detached_ghosts = 0;
     };
   } // namespace PD
 } // namespace perideal

@@ -179,6 +179,15 @@ namespace perideal
     void
     CorrespondenceModel::initialize()
     {
+      initialize_shape_tensors();
+      initialize_kinematics();
+    }
+
+
+
+    void
+    CorrespondenceModel::initialize_shape_tensors()
+    {
       worst_condition = {0., 0};
       // The shape tensors in parallel, each node's stable step right after
       // its K^-1 (its family's positions still in the cache), then the
@@ -220,6 +229,13 @@ namespace perideal
             throw InputError("Peridynamics/Horizon factor", msg.str());
           }
       update_minimum_node_time_step();
+    }
+
+
+
+    void
+    CorrespondenceModel::initialize_kinematics()
+    {
       compute_deformation_gradients();
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {

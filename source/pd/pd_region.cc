@@ -194,8 +194,9 @@ namespace perideal
           probe_nodes.push_back(nearest.first);
         }
 
-      // Shape tensors now, so that a too-small horizon stops here.
-      initialize_model();
+      // Shape tensors now, so that a too-small horizon stops here; they
+      // depend on the bonds alone, which change only where they break.
+      initialize_model(true);
       find_setup_warnings();
     }
 
@@ -279,15 +280,20 @@ namespace perideal
 
 
     void
-    PeridynamicRegion::initialize_model()
+    PeridynamicRegion::initialize_model(const bool shape_tensors)
     {
       // An input error found on one process stops all of them.
       std::string error;
       try
         {
-          ghosts->update(model->current_position);
-          ghosts->update(model->velocity);
-          model->initialize();
+          if (shape_tensors)
+            model->initialize_shape_tensors();
+          else
+            {
+              ghosts->update(model->current_position);
+              ghosts->update(model->velocity);
+              model->initialize_kinematics();
+            }
         }
       catch (const InputError &e)
         {
@@ -297,7 +303,8 @@ namespace perideal
            dealii::Utilities::MPI::all_gather(comm, error))
         if (!e.empty())
           throw std::runtime_error(e);
-      ghosts->update(model->get_force_operators());
+      if (!shape_tensors)
+        ghosts->update(model->get_force_operators());
     }
 
 
@@ -469,7 +476,7 @@ namespace perideal
     void
     PeridynamicRegion::initialize_forces()
     {
-      initialize_model();
+      initialize_model(false);
       initial_node_time_step =
         dealii::Utilities::MPI::min(model->minimum_node_time_step(), comm);
       time_step_ratio = 1;

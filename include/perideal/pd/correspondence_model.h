@@ -39,13 +39,28 @@ namespace perideal
         const std::vector<dealii::BoundingBox<3>> &voids = {});
 
       /**
-       * Shape tensors of all nodes (throws an InputError naming the
-       * horizon if a family does not span 3D), F from the current
-       * displacement, R and V from its polar decomposition, and the force
-       * operators of the current (initial) stress.
+       * initialize_shape_tensors(), then initialize_kinematics().
        */
       void
       initialize();
+
+      /**
+       * Shape tensors of all nodes and their stable steps (throws an
+       * InputError naming the horizon if a family does not span 3D). They
+       * depend on the bonds alone: once at set-up, and again only where
+       * bonds break.
+       */
+      void
+      initialize_shape_tensors();
+
+      /**
+       * F from the current (initial) displacement (throws an InputError
+       * if it inverts the material), R and V from its polar
+       * decomposition, and the force operators of the current stress.
+       * Needs the shape tensors.
+       */
+      void
+      initialize_kinematics();
 
       /** Eq. 13: K_i = sum_j mu w V_j xi (x) xi, and its inverse.
        * Returns false if K_i is singular or too ill-conditioned. With
@@ -153,7 +168,8 @@ namespace perideal
       node_time_step(const unsigned int i) const;
 
       /** The smallest node_time_step() of this process's nodes, kept up
-       * to date by initialize() and update_after_bond_breaking(). */
+       * to date by initialize_shape_tensors() and
+       * update_after_bond_breaking(). */
       double
       minimum_node_time_step() const
       {

@@ -194,9 +194,10 @@ namespace perideal
           probe_nodes.push_back(nearest.first);
         }
 
-      // Shape tensors now, so that a too-small horizon stops here; they
-      // depend on the bonds alone, which change only where they break.
-      initialize_model(true);
+      // Shape tensors now, so that a too-small horizon stops here (on every
+      // process); they depend on the bonds alone, which change only where
+      // they break.
+      Base::collectively(comm, [&]() { model->initialize_shape_tensors(); });
       find_setup_warnings();
     }
 
@@ -275,36 +276,6 @@ namespace perideal
               initial_node_time_step);
         }
       return time_step_ratio;
-    }
-
-
-
-    void
-    PeridynamicRegion::initialize_model(const bool shape_tensors)
-    {
-      // An input error found on one process stops all of them.
-      std::string error;
-      try
-        {
-          if (shape_tensors)
-            model->initialize_shape_tensors();
-          else
-            {
-              ghosts->update(model->current_position);
-              ghosts->update(model->velocity);
-              model->initialize_kinematics();
-            }
-        }
-      catch (const InputError &e)
-        {
-          error = e.what();
-        }
-      for (const std::string &e :
-           dealii::Utilities::MPI::all_gather(comm, error))
-        if (!e.empty())
-          throw std::runtime_error(e);
-      if (!shape_tensors)
-        ghosts->update(model->get_force_operators());
     }
 
 
@@ -476,7 +447,10 @@ namespace perideal
     void
     PeridynamicRegion::initialize_forces()
     {
-      initialize_model(false);
+      ghosts->update(model->current_position);
+      ghosts->update(model->velocity);
+      Base::collectively(comm, [&]() { model->initialize_kinematics(); });
+      ghosts->update(model->get_force_operators());
       initial_node_time_step =
         dealii::Utilities::MPI::min(model->minimum_node_time_step(), comm);
       time_step_ratio = 1;

@@ -189,12 +189,6 @@ namespace perideal
                                const unsigned int rank,
                                const unsigned int n_ranks) const;
 
-      /** With @p shape_tensors the shape tensors and stable steps, else
-       * F, R, V and the force operators of the current state, with the
-       * ghosts brought up to date; input errors are collective. */
-      void
-      initialize_model(const bool shape_tensors);
-
       dealii::TimerOutput          &timer;
       const MPI_Comm                comm;
       Geometry::Scene               scene;

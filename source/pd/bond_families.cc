@@ -1,5 +1,6 @@
 #include <perideal/base/huge_pages.h>
 #include <perideal/pd/bond_families.h>
+#include <perideal/pd/cell_list.h>
 
 #include <algorithm>
 #include <array>
@@ -101,46 +102,11 @@ namespace perideal
       const unsigned int n_local = nodes.n_local();
       const auto        &X       = nodes.reference_position;
 
-      // Cell list: bins of half a horizon (a neighbour is at most two bins
-      // away: 125 bins hold fewer candidates than 27 of one horizon),
-      // counting sort of the nodes.
-      const double     bin_size = 0.5 * horizon;
-      dealii::Point<3> lo       = X.empty() ? dealii::Point<3>() : X[0];
-      dealii::Point<3> hi       = lo;
-      for (const auto &p : X)
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            lo[d] = std::min(lo[d], p[d]);
-            hi[d] = std::max(hi[d], p[d]);
-          }
-      std::array<long, 3> n_bins;
-      for (unsigned int d = 0; d < 3; ++d)
-        n_bins[d] = std::max(
-          1L, static_cast<long>(std::floor((hi[d] - lo[d]) / bin_size)) + 1);
-      auto bin_of = [&](const dealii::Point<3> &p, const unsigned int d) {
-        return std::min(n_bins[d] - 1,
-                        static_cast<long>(
-                          std::floor((p[d] - lo[d]) / bin_size)));
-      };
-      const std::size_t         total_bins = n_bins[0] * n_bins[1] * n_bins[2];
-      std::vector<unsigned int> bin_start(total_bins + 1, 0);
-      std::vector<unsigned int> node_bin(n_local);
-      for (unsigned int i = 0; i < n_local; ++i)
-        {
-          node_bin[i] =
-            bin_of(X[i], 0) +
-            n_bins[0] * (bin_of(X[i], 1) + n_bins[1] * bin_of(X[i], 2));
-          ++bin_start[node_bin[i] + 1];
-        }
-      for (std::size_t b = 0; b < total_bins; ++b)
-        bin_start[b + 1] += bin_start[b];
-      std::vector<unsigned int> bin_nodes(n_local);
-      {
-        std::vector<unsigned int> fill(bin_start.begin(), bin_start.end() - 1);
-        for (unsigned int i = 0; i < n_local; ++i)
-          bin_nodes[fill[node_bin[i]]++] = i;
-      }
-      std::vector<unsigned int>().swap(node_bin);
+      // Bins of half a horizon: a neighbour is at most two bins away.
+      const CellList                   cells(X, n_local, 0.5 * horizon);
+      const std::array<long, 3>       &n_bins    = cells.n_bins;
+      const std::vector<unsigned int> &bin_start = cells.bin_start;
+      const std::vector<unsigned int> &bin_nodes = cells.bin_points;
 
       BondFamilies bonds;
       bonds.per_bond_weights = !influence.is_constant();
@@ -181,8 +147,9 @@ namespace perideal
               if (d2 <= 1.01 * limit2)
                 near_voids.push_back(&v);
             }
-          const long bx = bin_of(X[i], 0), by = bin_of(X[i], 1),
-                     bz = bin_of(X[i], 2);
+          const long bx = cells.coordinate(X[i], 0),
+                     by = cells.coordinate(X[i], 1),
+                     bz = cells.coordinate(X[i], 2);
           const long x0 = std::max(0L, bx - 2),
                      x1 = std::min(n_bins[0] - 1, bx + 2);
           const long y0 = std::max(0L, by - 2),

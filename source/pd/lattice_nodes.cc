@@ -53,9 +53,9 @@ namespace perideal
         std::array<unsigned int, 3>
         index(const std::size_t c) const
         {
-          return {static_cast<unsigned int>(c % n[0]),
-                  static_cast<unsigned int>((c / n[0]) % n[1]),
-                  static_cast<unsigned int>(c / (std::size_t(n[0]) * n[1]))};
+          return {{static_cast<unsigned int>(c % n[0]),
+                   static_cast<unsigned int>((c / n[0]) % n[1]),
+                   static_cast<unsigned int>(c / (std::size_t(n[0]) * n[1]))}};
         }
 
         std::size_t
@@ -136,6 +136,8 @@ namespace perideal
       CellGeometry cells;
       Lattice      lattice(scene);
       const auto  &notches = scene.get_notches();
+      cells.centre.reserve(lattice.n_cells());
+      cells.measure.reserve(lattice.n_cells());
       for (std::size_t c = 0; c < lattice.n_cells(); ++c)
         {
           const auto             k = lattice.index(c);
@@ -207,7 +209,7 @@ namespace perideal
       };
 
       // Pass 2: the Morton positions, (code, cell) sorted; equal codes keep
-      // the cell order, as create_nodes()'s stable sort does.
+      // the cell order, as create_nodes()'s sort does.
       std::vector<std::pair<std::uint64_t, std::size_t>> order;
       order.reserve(n);
       for (std::size_t c = 0; c < n_cells; ++c)
@@ -274,9 +276,9 @@ namespace perideal
                 if (q == none || (q >= begin && q < end) || ghost[q])
                   continue;
                 const std::array<unsigned int, 3> kj = {
-                  static_cast<unsigned int>(jx),
-                  static_cast<unsigned int>(jy),
-                  static_cast<unsigned int>(jz)};
+                  {static_cast<unsigned int>(jx),
+                   static_cast<unsigned int>(jy),
+                   static_cast<unsigned int>(jz)}};
                 if (x.distance_square(lattice.centre(kj)) <= limit2)
                   ghost[q] = 1;
               }

@@ -1,10 +1,11 @@
-#include <perideal/pd/bond_families.h>
+#include <perideal/pd/cell_list.h>
 #include <perideal/pd/node_set.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 namespace perideal
 {
@@ -94,20 +95,21 @@ namespace perideal
       nodes.owned_position.resize(n);
       std::iota(nodes.owned_position.begin(), nodes.owned_position.end(), 0u);
 
-      std::vector<std::uint64_t> code(n);
+      // (code, cell) sorted: equal codes keep the cell order, as a stable
+      // sort by the code would.
+      std::vector<std::pair<std::uint64_t, unsigned int>> code(n);
       for (unsigned int c = 0; c < n; ++c)
         {
           std::uint64_t k[3];
           for (unsigned int d = 0; d < 3; ++d)
             k[d] = static_cast<std::uint64_t>(
               std::floor((centre[c][d] - lo[d]) / nodes.spacing + 0.5));
-          code[c] = morton_code(k[0], k[1], k[2]);
+          code[c] = {morton_code(k[0], k[1], k[2]), c};
         }
+      std::sort(code.begin(), code.end());
       std::vector<unsigned int> order(n);
-      std::iota(order.begin(), order.end(), 0u);
-      std::stable_sort(order.begin(), order.end(), [&](unsigned a, unsigned b) {
-        return code[a] < code[b];
-      });
+      for (unsigned int i = 0; i < n; ++i)
+        order[i] = code[i].second;
       if (reverse_order)
         std::reverse(order.begin(), order.end());
 
@@ -124,6 +126,102 @@ namespace perideal
         }
       return nodes;
     }
+
+
+
+    namespace
+    {
+      /**
+       * Whether each node of @p all that @p rank does not own lies within
+       * @p horizon of one it owns: the test of find_bond_families() (the
+       * same bins, the same sum, |bin offset| <= 2 in each direction)
+       * seen from the other end, so the set is exactly the neighbours the
+       * owned families would have without voids, without building them.
+       * Bins more than two bins from every owned node are passed over.
+       */
+      std::vector<std::uint8_t>
+      within_reach(const NodeSet                   &all,
+                   const std::vector<unsigned int> &owner,
+                   const unsigned int               rank,
+                   const double                     horizon)
+      {
+        const unsigned int        n = all.n_global;
+        std::vector<std::uint8_t> reached(n, 0);
+        if (std::all_of(owner.begin(), owner.end(), [rank](unsigned int r) {
+              return r == rank;
+            }))
+          return reached;
+        const auto    &X = all.reference_position;
+        const CellList cells(X, n, 0.5 * horizon);
+        const double   limit2 = std::pow(horizon * (1 + 1e-10), 2);
+        const auto    &n_bins = cells.n_bins;
+
+        // The bins within two of a bin with an owned node: dilate the
+        // owned bins by two along each direction in turn.
+        std::vector<std::uint8_t> near(cells.n_total_bins(), 0);
+        for (unsigned int p = 0; p < n; ++p)
+          if (owner[p] == rank)
+            near[cells.bin(cells.coordinate(X[p], 0),
+                           cells.coordinate(X[p], 1),
+                           cells.coordinate(X[p], 2))] = 1;
+        std::vector<std::uint8_t> dilated(near.size());
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            const std::size_t stride = d == 0 ? 1 :
+                                       d == 1 ? n_bins[0] :
+                                                n_bins[0] * n_bins[1];
+            for (std::size_t b = 0; b < near.size(); ++b)
+              {
+                const long k = static_cast<long>(
+                  (b / stride) % static_cast<std::size_t>(n_bins[d]));
+                std::uint8_t any = 0;
+                for (long o = std::max(0L, k - 2);
+                     o <= std::min(n_bins[d] - 1, k + 2);
+                     ++o)
+                  any |= near[b + (o - k) * static_cast<long>(stride)];
+                dilated[b] = any;
+              }
+            near.swap(dilated);
+          }
+
+        for (unsigned int q = 0; q < n; ++q)
+          {
+            if (owner[q] == rank)
+              continue;
+            const long bx = cells.coordinate(X[q], 0),
+                       by = cells.coordinate(X[q], 1),
+                       bz = cells.coordinate(X[q], 2);
+            if (!near[cells.bin(bx, by, bz)])
+              continue;
+            bool found = false;
+            for (long z = std::max(0L, bz - 2);
+                 !found && z <= std::min(n_bins[2] - 1, bz + 2);
+                 ++z)
+              for (long y = std::max(0L, by - 2);
+                   !found && y <= std::min(n_bins[1] - 1, by + 2);
+                   ++y)
+                {
+                  const std::size_t first =
+                    cells.bin_start[cells.bin(std::max(0L, bx - 2), y, z)];
+                  const std::size_t last =
+                    cells.bin_start
+                      [cells.bin(std::min(n_bins[0] - 1, bx + 2), y, z) + 1];
+                  for (std::size_t k = first; !found && k < last; ++k)
+                    {
+                      const unsigned int i = cells.bin_points[k];
+                      // The family search's sum, from the owned end.
+                      const double d0 = X[i][0] - X[q][0],
+                                   d1 = X[i][1] - X[q][1],
+                                   d2 = X[i][2] - X[q][2];
+                      found           = owner[i] == rank &&
+                              d0 * d0 + d1 * d1 + d2 * d2 <= limit2;
+                    }
+                }
+            reached[q] = found;
+          }
+        return reached;
+      }
+    } // namespace
 
 
 
@@ -151,51 +249,36 @@ namespace perideal
              ++k)
           owner[free_positions[k]] = r;
 
-      // All nodes with the owned ones first, to find the owned families.
-      NodeSet candidates;
-      candidates.spacing  = all.spacing;
-      candidates.n_global = n;
-      for (unsigned int p = 0; p < n; ++p)
-        (owner[p] == rank ? candidates.owned_position :
-                            candidates.ghost_position)
-          .push_back(p);
-      candidates.n_owned = candidates.owned_position.size();
-      candidates.n_ghost = candidates.ghost_position.size();
-      candidates.reference_position.resize(n);
-      candidates.volume.resize(n);
-      candidates.global_id.resize(n);
-      for (unsigned int l = 0; l < n; ++l)
-        {
-          const unsigned int p             = candidates.position(l);
-          candidates.reference_position[l] = all.reference_position[p];
-          candidates.volume[l]             = all.volume[p];
-          candidates.global_id[l]          = all.global_id[p];
-        }
-      const BondFamilies bonds =
-        find_bond_families(candidates, horizon, InfluenceFunction());
-      std::vector<bool> needed(n, false);
-      for (const unsigned int j : bonds.neighbor)
-        if (j >= candidates.n_owned)
-          needed[candidates.position(j)] = true;
+      // The ghosts: the other processes' nodes within the horizon of an
+      // owned node, by the family search's test on the same bins, from
+      // the ghost's side (without the voids, which only cut bonds).
+      const std::vector<std::uint8_t> needed =
+        within_reach(all, owner, rank, horizon);
 
       NodeSet nodes;
-      nodes.spacing        = all.spacing;
-      nodes.n_global       = n;
-      nodes.owned_position = candidates.owned_position;
-      nodes.n_owned        = nodes.owned_position.size();
+      nodes.spacing  = all.spacing;
+      nodes.n_global = n;
       for (unsigned int p = 0; p < n; ++p)
-        if (needed[p])
+        if (owner[p] == rank)
+          nodes.owned_position.push_back(p);
+        else if (needed[p])
           nodes.ghost_position.push_back(p);
+      nodes.n_owned = nodes.owned_position.size();
       nodes.n_ghost = nodes.ghost_position.size();
       if (n_ranks > 1)
         nodes.owner = std::move(owner);
-      for (unsigned int l = 0; l < nodes.n_local(); ++l)
+      const unsigned int n_local = nodes.n_local();
+      nodes.reference_position.resize(n_local);
+      nodes.volume.resize(n_local);
+      nodes.global_id.resize(n_local);
+      nodes.zone.resize(n_local);
+      for (unsigned int l = 0; l < n_local; ++l)
         {
-          const unsigned int p = nodes.position(l);
-          nodes.reference_position.push_back(all.reference_position[p]);
-          nodes.volume.push_back(all.volume[p]);
-          nodes.global_id.push_back(all.global_id[p]);
-          nodes.zone.push_back(all.zone[p]);
+          const unsigned int p        = nodes.position(l);
+          nodes.reference_position[l] = all.reference_position[p];
+          nodes.volume[l]             = all.volume[p];
+          nodes.global_id[l]          = all.global_id[p];
+          nodes.zone[l]               = all.zone[p];
         }
       return nodes;
     }

@@ -49,10 +49,9 @@ namespace perideal
     {
       /**
        * Sort @p keys (position << 32 | index, positions unique) by
-       * position: least significant digit first, 8 bits a pass, over the
-       * bytes in which the positions differ (three for a family in a
-       * million-node lattice). A family's sort by comparisons cost about
-       * 18 ns per bond, mostly mispredicted branches; this has none.
+       * position: least significant digit first, over the offsets from
+       * the family's lowest position. A family's sort by comparisons cost
+       * about 18 ns per bond, mostly mispredicted branches; this has none.
        */
       void
       sort_by_position(std::uint64_t *const        keys,
@@ -64,26 +63,43 @@ namespace perideal
             std::sort(keys, keys + n);
             return;
           }
-        std::uint32_t any = 0, all = ~0u;
+        // Digits of the offset from the lowest position, as few passes of
+        // at most 8 bits as its range needs, each of equal width: a
+        // family of a million-node lattice spans about 21 bits, three
+        // passes of 7 bits, whose counts need half the buckets of 8.
+        std::uint32_t lowest = ~0u, highest = 0;
         for (std::size_t k = 0; k < n; ++k)
           {
-            any |= static_cast<std::uint32_t>(keys[k] >> 32);
-            all &= static_cast<std::uint32_t>(keys[k] >> 32);
+            const auto p = static_cast<std::uint32_t>(keys[k] >> 32);
+            lowest       = std::min(lowest, p);
+            highest      = std::max(highest, p);
           }
-        const std::uint32_t differ = any ^ all;
+        const std::uint32_t range = highest - lowest;
+        if (range == 0)
+          return;
+        const unsigned int  bits     = 32 - __builtin_clz(range);
+        const unsigned int  n_passes = (bits + 7) / 8;
+        const unsigned int  width    = (bits + n_passes - 1) / n_passes;
+        const std::uint32_t mask     = (1u << width) - 1;
+        const unsigned int  n_digits = 1u << width;
         buffer.resize(n);
         std::uint64_t *from = keys, *to = buffer.data();
-        for (unsigned int shift = 32; shift < 64; shift += 8)
+        auto           digit = [lowest, mask](const std::uint64_t key,
+                                    const unsigned int  shift) {
+          return ((static_cast<std::uint32_t>(key >> 32) - lowest) >> shift) &
+                 mask;
+        };
+        for (unsigned int pass = 0; pass < n_passes; ++pass)
           {
-            if (((differ >> (shift - 32)) & 0xffu) == 0)
-              continue;
-            std::array<unsigned int, 257> start{};
+            const unsigned int            shift = pass * width;
+            std::array<unsigned int, 257> start;
+            std::fill(start.begin(), start.begin() + n_digits + 1, 0u);
             for (std::size_t k = 0; k < n; ++k)
-              ++start[((from[k] >> shift) & 0xffu) + 1];
-            for (unsigned int d = 0; d < 256; ++d)
+              ++start[digit(from[k], shift) + 1];
+            for (unsigned int d = 0; d < n_digits; ++d)
               start[d + 1] += start[d];
             for (std::size_t k = 0; k < n; ++k)
-              to[start[(from[k] >> shift) & 0xffu]++] = from[k];
+              to[start[digit(from[k], shift)]++] = from[k];
             std::swap(from, to);
           }
         if (from != keys)

@@ -75,18 +75,25 @@ namespace perideal
     const PD::Subdomain &
     OverlapCoupling::pd_subdomain(const FEM::FiniteElementRegion &fe_region)
     {
-      // The cells of the whole body's mesh, which the nodes are made of.
-      pd_part.cells                                = PD::scene_cells(scene);
+      // The cells of the part only: within the blending width and a
+      // horizon of the zone (the ghost layer's nodes follow the finite
+      // elements).
+      const double width = weight->get_width();
+      pd_part.cells      = PD::scene_cells(
+        scene,
+        [&](const dealii::Point<3> &x) {
+          return weight->distance_to_zone(x) < width + horizon;
+        },
+        pd_part.global_id);
       const std::vector<dealii::Point<3>> &centre  = pd_part.cells.centre;
-      const unsigned int                   n_cells = centre.size();
-      const double                         width   = weight->get_width();
-      pd_part.contains.assign(n_cells, 0);
-      pd_part.weight.assign(n_cells, 0.);
-      pd_part.slaved.assign(n_cells, 0);
+      const std::size_t                    n_cells = centre.size();
+      pd_part.weight.resize(n_cells);
+      pd_part.slaved.resize(n_cells);
       pd_part.owner.assign(n_cells, -1);
 
-      // The lattice as a grid of cell indices, to find the nodes inside a
-      // finite element cell without a search.
+      // The part's cells on a grid of lattice indices over the box they
+      // fill, to find the nodes inside a finite element cell without a
+      // search.
       const dealii::BoundingBox<3> body = scene.get_box();
       unsigned int                 n[3];
       double                       h[3];
@@ -96,21 +103,38 @@ namespace perideal
           h[d] = body.side_length(d) / n[d];
         }
       const dealii::Point<3> lo = body.get_boundary_points().first;
-      std::vector<int> grid(static_cast<std::size_t>(n[0]) * n[1] * n[2], -1);
-      for (unsigned int c = 0; c < n_cells; ++c)
+      auto lattice_index = [&](const dealii::Point<3> &x, const unsigned e) {
+        return static_cast<int>(std::floor((x[e] - lo[e]) / h[e]));
+      };
+      int box_lo[3] = {0, 0, 0}, box_n[3] = {0, 0, 0};
+      for (unsigned int e = 0; e < 3 && n_cells > 0; ++e)
+        {
+          int first = std::numeric_limits<int>::max(), last = 0;
+          for (const dealii::Point<3> &x : centre)
+            {
+              first = std::min(first, lattice_index(x, e));
+              last  = std::max(last, lattice_index(x, e));
+            }
+          box_lo[e] = first;
+          box_n[e]  = last - first + 1;
+        }
+      std::vector<int> grid(static_cast<std::size_t>(box_n[0]) * box_n[1] *
+                              box_n[2],
+                            -1);
+      auto             grid_entry = [&](const int i, const int j, const int k) {
+        return (static_cast<std::size_t>(i - box_lo[0]) * box_n[1] +
+                (j - box_lo[1])) *
+                 box_n[2] +
+               (k - box_lo[2]);
+      };
+      for (std::size_t c = 0; c < n_cells; ++c)
         {
           const dealii::Point<3> &x = centre[c];
           const double            d = weight->distance_to_zone(x);
-          if (d >= width + horizon)
-            continue;
-          pd_part.contains[c] = 1;
-          pd_part.weight[c]   = weight->value(x);
-          pd_part.slaved[c]   = d > 0;
-          std::size_t k       = 0;
-          for (unsigned int e = 0; e < 3; ++e)
-            k = k * n[e] +
-                static_cast<std::size_t>(std::floor((x[e] - lo[e]) / h[e]));
-          grid[k] = c;
+          pd_part.weight[c]         = weight->value(x);
+          pd_part.slaved[c]         = d > 0;
+          grid[grid_entry(
+            lattice_index(x, 0), lattice_index(x, 1), lattice_index(x, 2))] = c;
         }
 
       // Claim the slaved nodes inside the locally owned cells; a node on a
@@ -130,11 +154,11 @@ namespace perideal
               {
                 const double eps = 1e-9;
                 first[e] =
-                  std::max(0,
+                  std::max(box_lo[e],
                            static_cast<int>(std::ceil(
                              (box.lower_bound(e) - lo[e]) / h[e] - 0.5 - eps)));
                 last[e] =
-                  std::min(static_cast<int>(n[e]) - 1,
+                  std::min(box_lo[e] + box_n[e] - 1,
                            static_cast<int>(std::floor(
                              (box.upper_bound(e) - lo[e]) / h[e] - 0.5 + eps)));
               }
@@ -142,8 +166,7 @@ namespace perideal
               for (int j = first[1]; j <= last[1]; ++j)
                 for (int k = first[2]; k <= last[2]; ++k)
                   {
-                    const int c =
-                      grid[(static_cast<std::size_t>(i) * n[1] + j) * n[2] + k];
+                    const int c = grid[grid_entry(i, j, k)];
                     if (c >= 0 && pd_part.slaved[c] && claim[c] == n_ranks)
                       {
                         claim[c]      = rank;
@@ -153,7 +176,7 @@ namespace perideal
           }
       std::vector<unsigned int> owner(n_cells);
       dealii::Utilities::MPI::min(claim, comm, owner);
-      for (unsigned int c = 0; c < n_cells; ++c)
+      for (std::size_t c = 0; c < n_cells; ++c)
         if (pd_part.slaved[c])
           {
             AssertThrow(owner[c] < n_ranks,
@@ -197,9 +220,9 @@ namespace perideal
       dealii::Vector<double>                       cell_mass(n_cell_dofs);
       for (unsigned int s = 0; s < slaved.size(); ++s)
         {
-          const unsigned int i      = slaved[s];
-          const auto         c      = nodes.global_id[i];
-          const auto [level, index] = fe_cell_of[c];
+          const unsigned int i = slaved[s];
+          const auto [level, index] =
+            fe_cell_of[pd_part.index_of(nodes.global_id[i])];
           AssertThrow(level >= 0,
                       dealii::ExcMessage("a slaved node is owned by a "
                                          "process that does not own its "

@@ -133,22 +133,54 @@ namespace perideal
           scene.create_triangulation(tria);
           return cell_geometry(tria);
         }
+      std::vector<std::uint64_t> index;
+      return scene_cells(
+        scene, [](const dealii::Point<3> &) { return true; }, index);
+    }
+
+
+
+    CellGeometry
+    scene_cells(const Geometry::Scene                               &scene,
+                const std::function<bool(const dealii::Point<3> &)> &keep,
+                std::vector<std::uint64_t>                          &index)
+    {
       CellGeometry cells;
-      Lattice      lattice(scene);
-      const auto  &notches = scene.get_notches();
-      cells.centre.reserve(lattice.n_cells());
-      cells.measure.reserve(lattice.n_cells());
+      index.clear();
+      if (!is_lattice_scene(scene))
+        {
+          dealii::Triangulation<3> tria;
+          scene.create_triangulation(tria);
+          const CellGeometry all = cell_geometry(tria);
+          for (std::size_t c = 0; c < all.centre.size(); ++c)
+            if (keep(all.centre[c]))
+              {
+                cells.centre.push_back(all.centre[c]);
+                cells.measure.push_back(all.measure[c]);
+                cells.zone.push_back(all.zone[c]);
+                index.push_back(c);
+              }
+          return cells;
+        }
+      Lattice     lattice(scene);
+      const auto &notches = scene.get_notches();
+      // The index among the cells the notches leave.
+      std::uint64_t n_left = 0;
       for (std::size_t c = 0; c < lattice.n_cells(); ++c)
         {
           const auto             k = lattice.index(c);
           const dealii::Point<3> x = lattice.centre(k);
-          if (!in_notch(notches, x))
+          if (in_notch(notches, x))
+            continue;
+          if (keep(x))
             {
               cells.centre.push_back(x);
               cells.measure.push_back(lattice.measure(k));
+              index.push_back(n_left);
             }
+          ++n_left;
         }
-      require(!cells.centre.empty(),
+      require(n_left > 0,
               "Geometry/Notches",
               "the notches remove every cell of the body");
       cells.zone.assign(cells.centre.size(),

@@ -80,9 +80,9 @@ namespace perideal
           model->weight.resize(node_set.n_local());
           for (unsigned int l = 0; l < node_set.n_local(); ++l)
             {
-              const auto c     = node_set.global_id[l];
-              slaved[l]        = subdomain->slaved[c];
-              model->weight[l] = subdomain->weight[c];
+              const std::size_t c = subdomain->index_of(node_set.global_id[l]);
+              slaved[l]           = subdomain->slaved[c];
+              model->weight[l]    = subdomain->weight[c];
             }
           const BondFamilies &bonds = model->get_bonds();
           breaking.protect(slaved, bonds);
@@ -356,17 +356,17 @@ namespace perideal
       const unsigned int rank,
       const unsigned int n_ranks) const
     {
-      // Every process builds the same node list from the cells of the
-      // whole body and keeps its block of it (a coupling found the cells).
-      const CellGeometry  whole = coupled ? CellGeometry() : scene_cells(scene);
-      const CellGeometry &cells = coupled ? subdomain->cells : whole;
-      NodeSet all = coupled ? create_nodes(cells, false, subdomain->contains) :
-                              create_nodes(cells);
-      std::vector<int> imposed_owner;
+      // Every process builds the same node list from the cells (of the
+      // whole body, or of the part a coupling found) and keeps its block
+      // of it.
+      const CellGeometry whole = coupled ? CellGeometry() : scene_cells(scene);
+      NodeSet            all = create_nodes(coupled ? subdomain->cells : whole);
+      std::vector<int>   imposed_owner;
       if (coupled)
         {
           // Zones: pd where only peridynamics acts, overlap where the
-          // weight blends, fe for the ghost layer (weight 0).
+          // weight blends, fe for the ghost layer (weight 0). The nodes'
+          // identities: from the part's cells to the whole body's.
           imposed_owner.resize(all.n_global);
           for (unsigned int p = 0; p < all.n_global; ++p)
             {
@@ -376,6 +376,7 @@ namespace perideal
                 !subdomain->slaved[c]    ? Geometry::Zone::pd :
                      subdomain->weight[c] > 0 ? Geometry::Zone::overlap :
                                                 Geometry::Zone::fe);
+              all.global_id[p] = subdomain->global_id[c];
             }
         }
       return distribute_nodes(all,

@@ -101,8 +101,8 @@ namespace perideal
       PD::Subdomain                   pd_part;
       std::vector<bool>               probe_is_pd;
 
-      /** Per lattice cell claimed here: the finite element cell (level,
-       * index) it sits in. */
+      /** Per cell of the peridynamic part claimed here: the finite element
+       * cell (level, index) it sits in. */
       std::vector<std::pair<int, int>> fe_cell_of;
 
       PD::PeridynamicRegion    *pd = nullptr;

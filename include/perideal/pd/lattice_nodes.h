@@ -4,7 +4,9 @@
 #include <perideal/geometry/scene.h>
 #include <perideal/pd/node_set.h>
 
+#include <cstdint>
 #include <functional>
+#include <vector>
 
 namespace perideal
 {
@@ -26,6 +28,17 @@ namespace perideal
      */
     CellGeometry
     scene_cells(const Geometry::Scene &scene);
+
+    /**
+     * The cells of scene_cells() whose centre passes @p keep, in the same
+     * order, with the index of each among all cells (its global identity)
+     * in @p index. A lattice scene holds nothing of the cells it leaves
+     * out: a coupled scene keeps only those of its peridynamic part.
+     */
+    CellGeometry
+    scene_cells(const Geometry::Scene                               &scene,
+                const std::function<bool(const dealii::Point<3> &)> &keep,
+                std::vector<std::uint64_t>                          &index);
 
     /**
      * The nodes of process @p rank out of @p n_ranks for a lattice scene,

@@ -8,6 +8,7 @@
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parallel.h>
+#include <deal.II/lac/vector.h>
 
 #include <algorithm>
 #include <cmath>
@@ -391,15 +392,20 @@ namespace perideal
     void
     PeridynamicRegion::set_initial_conditions()
     {
-      const NodeSet &nodes = model->get_nodes();
+      // All components of a node in one call: each call looks up the
+      // parser's per-thread data under a lock.
+      const NodeSet         &nodes = model->get_nodes();
+      dealii::Vector<double> u(3), v(3);
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            model->displacement[i][d] =
-              initial.displacement->value(nodes.reference_position[i], d);
-            model->velocity[i][d] =
-              initial.velocity->value(nodes.reference_position[i], d);
-          }
+        {
+          initial.displacement->vector_value(nodes.reference_position[i], u);
+          initial.velocity->vector_value(nodes.reference_position[i], v);
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              model->displacement[i][d] = u[d];
+              model->velocity[i][d]     = v[d];
+            }
+        }
     }
 
 
@@ -413,10 +419,14 @@ namespace perideal
       const NodeSet &nodes = model->get_nodes();
       initial.body_acceleration->set_time(t);
       body_acceleration.resize(3 * nodes.n_owned);
+      dealii::Vector<double> b(3);
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
-        for (unsigned int d = 0; d < 3; ++d)
-          body_acceleration[3 * i + d] =
-            initial.body_acceleration->value(nodes.reference_position[i], d);
+        {
+          initial.body_acceleration->vector_value(nodes.reference_position[i],
+                                                  b);
+          for (unsigned int d = 0; d < 3; ++d)
+            body_acceleration[3 * i + d] = b[d];
+        }
     }
 
 

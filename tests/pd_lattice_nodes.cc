@@ -4,9 +4,13 @@
 // (distribute_nodes(create_nodes(tria))): the same Morton positions, global
 // identities, owners, owned block and ghosts, and the same centres and
 // volumes to the bit, for 1, 2 and 3 processes, on the notched bar's lattice
-// and on a lattice of unequal cell edges with two notches.
+// and on a lattice of unequal cell edges with two notches. On the cubic
+// lattice, the families found through the Morton bins (no sort) are those
+// of the cell list sorted by position, entry for entry, at horizon factors
+// 2.015, 3.015 and 4.015 and with the notch cutting bonds.
 
 #include <perideal/geometry/scene.h>
+#include <perideal/pd/bond_families.h>
 #include <perideal/pd/lattice_nodes.h>
 #include <perideal/pd/node_set.h>
 
@@ -101,5 +105,41 @@ main()
                                   (differs.empty() ? "" :
                                                      "; differ: " + differs));
         }
+      const bool cubic =
+        PD::create_lattice_nodes(scene, 0, 1, [](const double h) {
+          return h;
+        }).lattice;
+      perideal_tests::check(cubic == (c.name == "notched bar lattice"),
+                            c.name + ": marked a cubic lattice only if it is");
+      if (!cubic)
+        continue;
+      for (const double factor : {2.015, 3.015, 4.015})
+        for (const unsigned int n_ranks : {1u, 3u})
+          {
+            bool same = true;
+            for (unsigned int rank = 0; rank < n_ranks; ++rank)
+              {
+                const PD::NodeSet by_morton = PD::create_lattice_nodes(
+                  scene, rank, n_ranks, [&](const double spacing) {
+                    return factor * spacing;
+                  });
+                PD::NodeSet by_sort            = by_morton;
+                by_sort.lattice                = false;
+                const double           horizon = factor * by_morton.spacing;
+                const PD::BondFamilies a       = PD::find_bond_families(
+                  by_morton, horizon, PD::InfluenceFunction(), c.notches);
+                const PD::BondFamilies b = PD::find_bond_families(
+                  by_sort, horizon, PD::InfluenceFunction(), c.notches);
+                same = same && a.n_bonds() > 0 && a.offset == b.offset &&
+                       a.neighbor == b.neighbor &&
+                       a.family_volume == b.family_volume;
+              }
+            perideal_tests::check(same,
+                                  c.name + ", horizon factor " +
+                                    std::to_string(factor).substr(0, 5) + ", " +
+                                    std::to_string(n_ranks) +
+                                    " processes: the same families through "
+                                    "the Morton bins");
+          }
     }
 }

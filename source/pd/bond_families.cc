@@ -1,12 +1,14 @@
 #include <perideal/base/huge_pages.h>
 #include <perideal/pd/bond_families.h>
 #include <perideal/pd/cell_list.h>
+#include <perideal/pd/morton_bins.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 
 namespace perideal
 {
@@ -118,8 +120,9 @@ namespace perideal
       const unsigned int n_local = nodes.n_local();
       const auto        &X       = nodes.reference_position;
 
-      // Bins of half a horizon: a neighbour is at most two bins away.
-      const CellList                   cells(X, n_local, 0.5 * horizon);
+      // Bins of half a horizon: a neighbour is at most two bins away (none
+      // on a cubic lattice, whose Morton bins below take their place).
+      const CellList cells(X, nodes.lattice ? 0 : n_local, 0.5 * horizon);
       const std::array<long, 3>       &n_bins    = cells.n_bins;
       const std::vector<unsigned int> &bin_start = cells.bin_start;
       const std::vector<unsigned int> &bin_nodes = cells.bin_points;
@@ -142,10 +145,17 @@ namespace perideal
           if (bonds.per_bond_weights)
             Base::reserve_on_huge_pages(bonds.weight, capacity);
         }
+      // On a cubic lattice the families come in position order from bins
+      // aligned to the Morton code; otherwise from the cell list, sorted.
+      std::unique_ptr<MortonBins> morton_bins;
+      if (nodes.lattice)
+        morton_bins = std::make_unique<MortonBins>(nodes, horizon);
       // (position << 32 | neighbour): the sort needs only the positions,
       // which are unique.
       std::vector<std::uint64_t>                  family, sort_buffer;
       std::vector<const dealii::BoundingBox<3> *> near_voids;
+      if (morton_bins)
+        family.resize(morton_bins->max_candidates());
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
           // Only a void within a horizon of i can cut one of its bonds.
@@ -163,46 +173,54 @@ namespace perideal
               if (d2 <= 1.01 * limit2)
                 near_voids.push_back(&v);
             }
-          const long bx = cells.coordinate(X[i], 0),
-                     by = cells.coordinate(X[i], 1),
-                     bz = cells.coordinate(X[i], 2);
-          const long x0 = std::max(0L, bx - 2),
-                     x1 = std::min(n_bins[0] - 1, bx + 2);
-          const long y0 = std::max(0L, by - 2),
-                     y1 = std::min(n_bins[1] - 1, by + 2);
-          const long z0 = std::max(0L, bz - 2),
-                     z1 = std::min(n_bins[2] - 1, bz + 2);
-          // Room for every candidate first: with no reallocation in the
-          // loops below, their counters and sums stay in registers.
-          std::size_t n_candidates = 0;
-          for (long z = z0; z <= z1; ++z)
-            for (long y = y0; y <= y1; ++y)
-              {
-                const std::size_t row = n_bins[0] * (y + n_bins[1] * z);
-                n_candidates += bin_start[row + x1 + 1] - bin_start[row + x0];
-              }
-          if (family.size() < n_candidates)
-            family.resize(n_candidates);
-          std::uint64_t *const found   = family.data();
-          std::size_t          n_found = 0;
-          const double         x = X[i][0], y = X[i][1], z = X[i][2];
-          for (long bin_z = z0; bin_z <= z1; ++bin_z)
-            for (long bin_y = y0; bin_y <= y1; ++bin_y)
-              {
-                const std::size_t row = n_bins[0] * (bin_y + n_bins[1] * bin_z);
-                const std::size_t first = bin_start[row + x0];
-                const std::size_t last  = bin_start[row + x1 + 1];
-                // No call in this loop: its counters stay in registers. The
-                // sum is that of Point::distance_square().
-                for (std::size_t k = first; k < last; ++k)
+          std::uint64_t *found   = family.data();
+          std::size_t    n_found = 0;
+          if (morton_bins)
+            n_found = morton_bins->gather(i, limit2, found);
+          else
+            {
+              const long bx = cells.coordinate(X[i], 0),
+                         by = cells.coordinate(X[i], 1),
+                         bz = cells.coordinate(X[i], 2);
+              const long x0 = std::max(0L, bx - 2),
+                         x1 = std::min(n_bins[0] - 1, bx + 2);
+              const long y0 = std::max(0L, by - 2),
+                         y1 = std::min(n_bins[1] - 1, by + 2);
+              const long z0 = std::max(0L, bz - 2),
+                         z1 = std::min(n_bins[2] - 1, bz + 2);
+              // Room for every candidate first: with no reallocation in the
+              // loops below, their counters and sums stay in registers.
+              std::size_t n_candidates = 0;
+              for (long z = z0; z <= z1; ++z)
+                for (long y = y0; y <= y1; ++y)
                   {
-                    const unsigned int j  = bin_nodes[k];
-                    const double       d0 = x - X[j][0], d1 = y - X[j][1],
-                                 d2 = z - X[j][2];
-                    if (j != i && d0 * d0 + d1 * d1 + d2 * d2 <= limit2)
-                      found[n_found++] = j;
+                    const std::size_t row = n_bins[0] * (y + n_bins[1] * z);
+                    n_candidates +=
+                      bin_start[row + x1 + 1] - bin_start[row + x0];
                   }
-              }
+              if (family.size() < n_candidates)
+                family.resize(n_candidates);
+              found          = family.data();
+              const double x = X[i][0], y = X[i][1], z = X[i][2];
+              for (long bin_z = z0; bin_z <= z1; ++bin_z)
+                for (long bin_y = y0; bin_y <= y1; ++bin_y)
+                  {
+                    const std::size_t row =
+                      n_bins[0] * (bin_y + n_bins[1] * bin_z);
+                    const std::size_t first = bin_start[row + x0];
+                    const std::size_t last  = bin_start[row + x1 + 1];
+                    // No call in this loop: its counters stay in registers. The
+                    // sum is that of Point::distance_square().
+                    for (std::size_t k = first; k < last; ++k)
+                      {
+                        const unsigned int j  = bin_nodes[k];
+                        const double       d0 = x - X[j][0], d1 = y - X[j][1],
+                                     d2 = z - X[j][2];
+                        if (j != i && d0 * d0 + d1 * d1 + d2 * d2 <= limit2)
+                          found[n_found++] = j;
+                      }
+                  }
+            }
           // The bonds that a void cuts are not bonds.
           if (!near_voids.empty())
             n_found = std::remove_if(
@@ -224,12 +242,15 @@ namespace perideal
                       found;
           // (position << 32 | neighbour): the sort needs only the
           // positions, which are unique.
-          for (std::size_t b = 0; b < n_found; ++b)
-            found[b] |= std::uint64_t(nodes.position(found[b])) << 32;
           // Families in Morton order of the neighbours, independent of the
           // partition: sums over a family add in the same order on any
           // number of processes.
-          sort_by_position(found, n_found, sort_buffer);
+          if (!morton_bins)
+            {
+              for (std::size_t b = 0; b < n_found; ++b)
+                found[b] |= std::uint64_t(nodes.position(found[b])) << 32;
+              sort_by_position(found, n_found, sort_buffer);
+            }
           const std::size_t first_bond = bonds.neighbor.size();
           bonds.neighbor.resize(first_bond + n_found);
           unsigned int *const neighbor = bonds.neighbor.data() + first_bond;

@@ -317,9 +317,15 @@ namespace perideal
           }
 
       NodeSet nodes;
-      nodes.spacing  = spacing;
-      nodes.n_global = n;
-      nodes.n_owned  = end - begin;
+      nodes.spacing = spacing;
+      // Cubic cells: the Morton index of every centre steps by one cell.
+      nodes.lattice = true;
+      for (unsigned int d = 0; d < 3; ++d)
+        nodes.lattice = nodes.lattice &&
+                        std::abs(lattice.delta[d] - spacing) <= 1e-9 * spacing;
+      nodes.lattice_origin = lo;
+      nodes.n_global       = n;
+      nodes.n_owned        = end - begin;
       for (unsigned int p = begin; p < end; ++p)
         nodes.owned_position.push_back(p);
       for (unsigned int p = 0; p < n; ++p)

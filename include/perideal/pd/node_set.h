@@ -40,6 +40,15 @@ namespace perideal
       /** Lattice spacing: cube root of the smallest node volume [m]. */
       double spacing = 0;
 
+      /**
+       * Whether the nodes are the centres of a box lattice of cubic cells
+       * (create_lattice_nodes()): the Morton code of a node is then that
+       * of round((X - lattice_origin) / spacing), and the family search
+       * finds the families in position order without a sort (MortonBins).
+       */
+      bool             lattice = false;
+      dealii::Point<3> lattice_origin;
+
       /** The number of all nodes (of all processes). */
       unsigned int n_global = 0;
       /** Morton positions of the owned nodes (ascending). */

@@ -7,7 +7,8 @@
 // and on a lattice of unequal cell edges with two notches. On the cubic
 // lattice, the families found through the Morton bins (no sort) are those
 // of the cell list sorted by position, entry for entry, at horizon factors
-// 2.015, 3.015 and 4.015 and with the notch cutting bonds.
+// 2.015, 3.015, 4.015 and 6.03 (a window of more than 128 bins) and with
+// the notch cutting bonds.
 
 #include <perideal/geometry/scene.h>
 #include <perideal/pd/bond_families.h>
@@ -113,7 +114,7 @@ main()
                             c.name + ": marked a cubic lattice only if it is");
       if (!cubic)
         continue;
-      for (const double factor : {2.015, 3.015, 4.015})
+      for (const double factor : {2.015, 3.015, 4.015, 6.03})
         for (const unsigned int n_ranks : {1u, 3u})
           {
             bool same = true;

@@ -150,8 +150,6 @@ namespace perideal
       std::unique_ptr<MortonBins> morton_bins;
       if (nodes.lattice)
         morton_bins = std::make_unique<MortonBins>(nodes, horizon);
-      // (position << 32 | neighbour): the sort needs only the positions,
-      // which are unique.
       std::vector<std::uint64_t>                  family, sort_buffer;
       std::vector<const dealii::BoundingBox<3> *> near_voids;
       if (morton_bins)
@@ -240,11 +238,10 @@ namespace perideal
                             });
                         }) -
                       found;
-          // (position << 32 | neighbour): the sort needs only the
-          // positions, which are unique.
           // Families in Morton order of the neighbours, independent of the
           // partition: sums over a family add in the same order on any
-          // number of processes.
+          // number of processes. Sorted as (position << 32 | neighbour):
+          // the sort needs only the positions, which are unique.
           if (!morton_bins)
             {
               for (std::size_t b = 0; b < n_found; ++b)

@@ -131,10 +131,7 @@ namespace perideal
                   if (bin_start[b] == bin_start[b + 1] ||
                       double(gap_squared(low, high, at)) > reach_squared)
                     continue;
-                  // (code << 7 | entry): at most 125 bins, codes of bins
-                  // below 2^19 in each direction.
-                  window.push_back(morton_code(x, y, z) << 7 |
-                                   window_bins.size());
+                  window.emplace_back(morton_code(x, y, z), window_bins.size());
                   window_bins.push_back({b, at});
                 }
           std::sort(window.begin(), window.end());
@@ -143,9 +140,9 @@ namespace perideal
       const auto  &X = nodes.reference_position;
       const double x = X[i][0], y = X[i][1], z = X[i][2];
       std::size_t  n_found = 0;
-      for (const std::uint64_t key : window)
+      for (const auto &[code, entry] : window)
         {
-          const WindowBin &w = window_bins[key & 0x7f];
+          const WindowBin &w = window_bins[entry];
           if (double(gap_squared(k, k, w.at)) > reach_squared)
             continue;
           for (unsigned int e = bin_start[w.bin]; e < bin_start[w.bin + 1]; ++e)

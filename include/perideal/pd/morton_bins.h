@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace perideal
@@ -45,28 +46,27 @@ namespace perideal
       gather(unsigned int i, double limit2, std::uint64_t *found);
 
     private:
+      const NodeSet &nodes;
       /** Lattice index of every local node. */
       std::vector<std::array<std::uint32_t, 3>> index;
       /** Bins over the local nodes' box: first bin and size per direction. */
       std::array<std::uint32_t, 3> first_bin, n_bins;
       std::vector<unsigned int>    bin_start, bin_nodes;
-      /** Reach in lattice cells. */
-      std::uint32_t  reach;
-      const NodeSet &nodes;
+      /** The horizon in lattice cells: whole cells along a direction, and
+       * squared (with a margin). */
+      std::uint32_t reach;
+      double        reach_squared;
 
-      /** The horizon squared, in lattice cells (with a margin). */
-      double reach_squared;
-
-      /** The window of the bin last asked for: its bins, and (code << 7 |
-       * entry) for each, in the order of codes. */
+      /** The window of the bin last asked for: its bins, and (code, entry)
+       * for each, in the order of codes. */
       struct WindowBin
       {
         std::size_t                  bin;
         std::array<std::uint32_t, 3> at;
       };
-      std::size_t                window_of = ~std::size_t(0);
-      std::vector<WindowBin>     window_bins;
-      std::vector<std::uint64_t> window;
+      std::size_t            window_of = ~std::size_t(0);
+      std::vector<WindowBin> window_bins;
+      std::vector<std::pair<std::uint64_t, std::size_t>> window;
 
       std::size_t
       bin_of(const std::array<std::uint32_t, 3> &b) const

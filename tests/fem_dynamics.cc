@@ -9,10 +9,13 @@
 //   round-off; the St. Venant-Kirchhoff body is conserved to O(dt^2)
 //   (acceptance: within 0.1% of the initial value).
 // - Stability: the central difference is stable iff dt < 2 / omega_max;
-//   the printed estimate is 2 / omega_max from power iteration. 10% above
+//   the printed estimate is 2 / omega_max from the Lanczos process (the
+//   largest Ritz value of M^-1 K plus its residual). 10% above
 //   it the run must stop with the time loop's "unstable" message, 90% of
 //   it must run stably (from a rough initial velocity that excites the
-//   highest mode).
+//   highest mode). The estimate is within 0.1% below the critical step:
+//   100% of it runs stably, 101% stops (the power iteration's estimate,
+//   from below omega_max, failed the first).
 // - Tractions: a free bar pulled by 1 MPa on the face x = 0.06 (boundary
 //   id 1) and by 1 MPa in -x on the face x = 0 (selected by region). For
 //   a linear body with constant loads the central difference conserves
@@ -163,5 +166,14 @@ main(int argc, char **argv)
             << below.n_steps << " steps " << below.message << std::endl;
   check(below.stable && below.n_steps == 3000,
         "90% of the stable step: 3000 steps stable");
+  // The estimate errs on the safe side by at most the Lanczos residual
+  // (0.1% of omega_max^2): stable at 100% of it, unstable at 101%.
+  const auto at = run_at(1.0, stable);
+  check(at.stable && at.n_steps == 3000,
+        "100% of the stable step: 3000 steps stable");
+  const auto just_above = run_at(1.01, stable);
+  check(!just_above.stable &&
+          just_above.message.find("unstable") != std::string::npos,
+        "101% of the stable step: detected");
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <perideal/base/parameter_tools.h>
 #include <perideal/fem/fe_region.h>
 #include <perideal/fem/field_frame.h>
+#include <perideal/fem/lanczos.h>
 #include <perideal/fem/lumped_mass.h>
 #include <perideal/fem/matrix_free_force.h>
 #include <perideal/geometry/probe_points.h>
@@ -182,22 +183,30 @@ namespace perideal
       setup_probes(coupled ? subdomain->probes :
                              Geometry::parse_probe_points(prm));
 
-      law = std::make_unique<ElasticLaw>(parameters.law,
+      law            = std::make_unique<ElasticLaw>(parameters.law,
                                          material.lame_lambda(),
                                          material.shear_modulus());
+      internal_force = make_force_kernel(parameters.matrix_free,
+                                         mapping,
+                                         dof_handler,
+                                         constraints,
+                                         *law,
+                                         damping_parameters(),
+                                         weight);
+    }
+
+
+
+    DampingParameters
+    FiniteElementRegion::damping_parameters() const
+    {
       DampingParameters damping;
       damping.stiffness  = parameters.stiffness_damping;
       damping.linear     = parameters.bulk_viscosity_linear;
       damping.quadratic  = parameters.bulk_viscosity_quadratic;
       damping.density    = material.density;
       damping.wave_speed = material.dilatational_wave_speed();
-      internal_force     = make_force_kernel(parameters.matrix_free,
-                                         mapping,
-                                         dof_handler,
-                                         constraints,
-                                         *law,
-                                         damping,
-                                         weight);
+      return damping;
     }
 
 
@@ -570,12 +579,7 @@ namespace perideal
           << ", rho = " << material.density << " kg/m^3\n"
           << "  smallest cell edge     " << h_min << " m\n"
           << "  damping                "
-          << (parameters.stiffness_damping > 0 ||
-                  parameters.bulk_viscosity_linear > 0 ||
-                  parameters.bulk_viscosity_quadratic > 0 ?
-                "on" :
-                "off")
-          << "\n";
+          << (damping_parameters().active() ? "on" : "off") << "\n";
       return out.str();
     }
 
@@ -598,65 +602,67 @@ namespace perideal
       const double               element = element_time_step();
 
       // The largest eigenvalue of M^-1 K of the actual mesh (linearised at
-      // the reference state, prescribed dofs fixed) by power iteration:
-      // dt = 2 / omega_max is then the step at which the central difference
-      // becomes unstable. The Rayleigh quotient approaches omega_max^2 from
-      // below, so the estimate errs on the large side by a fraction of a
-      // percent after these iterations.
-      const ElasticLaw linear(FEParameters::Law::linear_elastic,
+      // the reference state, prescribed dofs fixed): dt = 2 / omega_max is
+      // the step at which the central difference becomes unstable. Lanczos
+      // on the symmetric M^-1/2 K M^-1/2 over the free dofs; its largest
+      // Ritz value plus the residual errs on the safe (small dt) side.
+      // The run's kernel when it is that of K (linear and undamped), else
+      // one of the same kind (the cell loop is the faster for Q1).
+      const ElasticLaw             linear(FEParameters::Law::linear_elastic,
                               material.lame_lambda(),
                               material.shear_modulus());
-      // With the kernel the run uses (the cell loop is the faster for Q1).
-      const std::unique_ptr<ForceKernel> stiffness =
-        make_force_kernel(parameters.matrix_free,
-                          mapping,
-                          dof_handler,
-                          constraints,
-                          linear,
-                          DampingParameters(),
-                          weight);
+      std::unique_ptr<ForceKernel> own_kernel;
+      if (parameters.law != FEParameters::Law::linear_elastic ||
+          damping_parameters().active())
+        own_kernel = make_force_kernel(parameters.matrix_free,
+                                       mapping,
+                                       dof_handler,
+                                       constraints,
+                                       linear,
+                                       DampingParameters(),
+                                       weight);
+      const ForceKernel &stiffness = own_kernel ? *own_kernel : *internal_force;
       VectorType         x(displacement), Kx(displacement);
-      const unsigned int n_owned = x.locally_owned_size();
-      for (unsigned int l = 0; l < n_owned; ++l)
-        x.local_element(l) =
-          prescribed_component[l] ?
-            0. :
-            position_noise(support_points[l], dof_component[l]);
-      double lambda = 0;
-      for (unsigned int it = 0; it < 80; ++it)
-        {
-          constraints.distribute(x);
-          x.update_ghost_values();
-          // Kx = -K x
-          stiffness->compute(x, x, Kx);
-          double xKx = 0, xMx = 0;
-          for (unsigned int l = 0; l < n_owned; ++l)
-            if (!prescribed_component[l])
-              {
-                xKx -= x.local_element(l) * Kx.local_element(l);
-                xMx += x.local_element(l) * mass.local_element(l) *
-                       x.local_element(l);
-              }
-          xKx    = dealii::Utilities::MPI::sum(xKx, comm);
-          xMx    = dealii::Utilities::MPI::sum(xMx, comm);
-          lambda = xKx / xMx;
-          x.zero_out_ghost_values();
-          for (unsigned int l = 0; l < n_owned; ++l)
-            x.local_element(l) =
-              prescribed_component[l] ?
-                0. :
-                -Kx.local_element(l) * inverse_mass.local_element(l);
-          const double norm = x.linfty_norm();
-          x /= norm;
-        }
-      const double global = 2. / std::sqrt(lambda);
+      std::vector<unsigned int> free_dofs;
+      std::vector<double>       scale, start; // M^-1/2; M^1/2 of the noise
+      for (unsigned int l = 0; l < x.locally_owned_size(); ++l)
+        if (!prescribed_component[l] && inverse_mass.local_element(l) > 0)
+          {
+            free_dofs.push_back(l);
+            scale.push_back(std::sqrt(inverse_mass.local_element(l)));
+            start.push_back(
+              position_noise(support_points[l], dof_component[l]) /
+              scale.back());
+          }
+      const auto apply = [&](const std::vector<double> &z,
+                             std::vector<double>       &out) {
+        x = 0;
+        for (unsigned int i = 0; i < free_dofs.size(); ++i)
+          x.local_element(free_dofs[i]) = scale[i] * z[i];
+        constraints.distribute(x);
+        x.update_ghost_values();
+        stiffness.compute(x, x, Kx); // Kx = -K x
+        x.zero_out_ghost_values();
+        for (unsigned int i = 0; i < free_dofs.size(); ++i)
+          out[i] = -scale[i] * Kx.local_element(free_dofs[i]);
+      };
+      const EigenvalueEstimate omega2 =
+        largest_eigenvalue(apply, start, comm, 1e-3, 100);
+      // Every dof prescribed: no dynamics of its own to limit the step.
+      const double global = omega2.upper() > 0 ?
+                              2. / std::sqrt(omega2.upper()) :
+                              std::numeric_limits<double>::max();
       out << "  wave speed             " << c_d
           << " m/s (dilatational, sqrt((lambda + 2 mu) / rho))\n"
           << "  stable step, element   " << element
           << " s (h_min / (c_d k(p)), k(" << parameters.degree
           << ") = " << element_frequency_factor(parameters.degree) << ")\n"
           << "  stable step, mesh      " << global
-          << " s (2 / omega_max of M^-1 K, power iteration; used)\n";
+          << " s (2 / omega_max of M^-1 K, " << omega2.iterations
+          << " Lanczos steps, omega_max^2 = " << omega2.ritz_value << " + "
+          << omega2.residual
+          << (omega2.converged ? "" : ", not converged: the bound is loose")
+          << "; used)\n";
       return global;
     }
 

@@ -192,6 +192,9 @@ namespace perideal
       setup_probes(const std::vector<dealii::Point<3>> &points);
       void
       add_tractions(const double t);
+      /** The damping of the input, for the force kernel. */
+      DampingParameters
+      damping_parameters() const;
 
       MPI_Comm                                        comm;
       dealii::TimerOutput                            &timer;

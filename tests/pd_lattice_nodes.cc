@@ -8,7 +8,9 @@
 // lattice, the families found through the Morton bins (no sort) are those
 // of the cell list sorted by position, entry for entry, at horizon factors
 // 2.015, 3.015, 4.015 and 6.03 (a window of more than 128 bins) and with
-// the notch cutting bonds.
+// the notch cutting bonds; likewise for the nodes create_nodes() makes of a
+// part of the mesh's cells (a coupling's PD part), which it marks a lattice
+// too (and not when asked for the reversed order).
 
 #include <perideal/geometry/scene.h>
 #include <perideal/pd/bond_families.h>
@@ -18,6 +20,8 @@
 #include <deal.II/grid/tria.h>
 
 #include "tests.h"
+
+#include <functional>
 
 using namespace dealii;
 using namespace perideal;
@@ -44,6 +48,9 @@ namespace
       return "zones";
     if (a.volume != b.volume)
       return "volumes";
+    if (a.lattice != b.lattice ||
+        a.lattice_origin.distance(b.lattice_origin) > 1e-9 * a.spacing)
+      return "lattice marks";
     for (unsigned int l = 0; l < a.n_local(); ++l)
       if (a.reference_position[l] != b.reference_position[l])
         return "centres";
@@ -114,33 +121,72 @@ main()
                             c.name + ": marked a cubic lattice only if it is");
       if (!cubic)
         continue;
-      for (const double factor : {2.015, 3.015, 4.015, 6.03})
-        for (const unsigned int n_ranks : {1u, 3u})
-          {
-            bool same = true;
-            for (unsigned int rank = 0; rank < n_ranks; ++rank)
+      // At each horizon factor, on 1 and 3 processes: the families of the
+      // nodes through the Morton bins, entry for entry those of the sorted
+      // cell list.
+      const auto check_families =
+        [&](
+          const std::string                                        &what,
+          const std::vector<double>                                &factors,
+          const std::function<PD::NodeSet(
+            const double, const unsigned int, const unsigned int)> &nodes_for) {
+          for (const double factor : factors)
+            for (const unsigned int n_ranks : {1u, 3u})
               {
-                const PD::NodeSet by_morton = PD::create_lattice_nodes(
-                  scene, rank, n_ranks, [&](const double spacing) {
-                    return factor * spacing;
-                  });
-                PD::NodeSet by_sort            = by_morton;
-                by_sort.lattice                = false;
-                const double           horizon = factor * by_morton.spacing;
-                const PD::BondFamilies a       = PD::find_bond_families(
-                  by_morton, horizon, PD::InfluenceFunction(), c.notches);
-                const PD::BondFamilies b = PD::find_bond_families(
-                  by_sort, horizon, PD::InfluenceFunction(), c.notches);
-                same = same && a.n_bonds() > 0 && a.offset == b.offset &&
-                       a.neighbor == b.neighbor &&
-                       a.family_volume == b.family_volume;
+                bool same = true;
+                for (unsigned int rank = 0; rank < n_ranks; ++rank)
+                  {
+                    const PD::NodeSet by_morton =
+                      nodes_for(factor, rank, n_ranks);
+                    PD::NodeSet by_sort            = by_morton;
+                    by_sort.lattice                = false;
+                    const double           horizon = factor * by_morton.spacing;
+                    const PD::BondFamilies a       = PD::find_bond_families(
+                      by_morton, horizon, PD::InfluenceFunction(), c.notches);
+                    const PD::BondFamilies b = PD::find_bond_families(
+                      by_sort, horizon, PD::InfluenceFunction(), c.notches);
+                    same = same && by_morton.lattice && a.n_bonds() > 0 &&
+                           a.offset == b.offset && a.neighbor == b.neighbor &&
+                           a.family_volume == b.family_volume;
+                  }
+                perideal_tests::check(same,
+                                      what + ", horizon factor " +
+                                        std::to_string(factor).substr(0, 5) +
+                                        ", " + std::to_string(n_ranks) +
+                                        " processes: the same families "
+                                        "through the Morton bins");
               }
-            perideal_tests::check(same,
-                                  c.name + ", horizon factor " +
-                                    std::to_string(factor).substr(0, 5) + ", " +
-                                    std::to_string(n_ranks) +
-                                    " processes: the same families through "
-                                    "the Morton bins");
-          }
+        };
+      perideal_tests::check(!PD::create_nodes(tria, true).lattice,
+                            c.name + ": nodes in reversed order not marked");
+      // A part of the body's cells (as a coupling keeps its PD part):
+      // still a lattice, its families through the Morton bins those of
+      // the sorted cell list.
+      std::vector<std::uint8_t> keep(tria.n_active_cells(), 0);
+      for (const auto &cell : tria.active_cell_iterators())
+        keep[cell->active_cell_index()] = std::abs(cell->center()[0]) < 0.03;
+      const PD::NodeSet part = PD::create_nodes(tria, false, keep);
+      perideal_tests::check(part.lattice && part.n_global < all.n_global,
+                            c.name + ": a part of its cells marked a lattice");
+      check_families(c.name + ", a part",
+                     {3.015, 6.03},
+                     [&](const double       factor,
+                         const unsigned int rank,
+                         const unsigned int n_ranks) {
+                       return PD::distribute_nodes(part,
+                                                   rank,
+                                                   n_ranks,
+                                                   factor * part.spacing);
+                     });
+      check_families(c.name,
+                     {2.015, 3.015, 4.015, 6.03},
+                     [&](const double       factor,
+                         const unsigned int rank,
+                         const unsigned int n_ranks) {
+                       return PD::create_lattice_nodes(
+                         scene, rank, n_ranks, [&](const double spacing) {
+                           return factor * spacing;
+                         });
+                     });
     }
 }

@@ -107,6 +107,21 @@ namespace perideal
           code[c] = {morton_code(k[0], k[1], k[2]), c};
         }
       std::sort(code.begin(), code.end());
+      // Cubes of one size, centred on the grid from lo: the Morton bins of
+      // the family search apply (their code is the one sorted here).
+      nodes.lattice        = !reverse_order && n > 0;
+      nodes.lattice_origin = lo;
+      for (unsigned int c = 0; c < n && nodes.lattice; ++c)
+        {
+          nodes.lattice =
+            std::abs(measure[c] - min_volume) <= 1e-9 * min_volume;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              const double k = (centre[c][d] - lo[d]) / nodes.spacing;
+              nodes.lattice =
+                nodes.lattice && std::abs(k - std::round(k)) <= 1e-6;
+            }
+        }
       std::vector<unsigned int> order(n);
       for (unsigned int i = 0; i < n; ++i)
         order[i] = code[i].second;
@@ -256,8 +271,10 @@ namespace perideal
         within_reach(all, owner, rank, horizon);
 
       NodeSet nodes;
-      nodes.spacing  = all.spacing;
-      nodes.n_global = n;
+      nodes.spacing        = all.spacing;
+      nodes.lattice        = all.lattice;
+      nodes.lattice_origin = all.lattice_origin;
+      nodes.n_global       = n;
       for (unsigned int p = 0; p < n; ++p)
         if (owner[p] == rank)
           nodes.owned_position.push_back(p);

@@ -41,8 +41,9 @@ namespace perideal
       double spacing = 0;
 
       /**
-       * Whether the nodes are the centres of a box lattice of cubic cells
-       * (create_lattice_nodes()): the Morton code of a node is then that
+       * Whether the nodes are the centres of a lattice of equal cubic cells
+       * (create_lattice_nodes(), or create_nodes() of such cells, in their
+       * Morton order): the Morton code of a node is then that
        * of round((X - lattice_origin) / spacing), and the family search
        * finds the families in position order without a sort (MortonBins).
        */

@@ -169,9 +169,14 @@ main(int argc, char **argv)
   // The estimate errs on the safe side by at most the Lanczos residual
   // (0.1% of omega_max^2): stable at 100% of it, unstable at 101%.
   const auto at = run_at(1.0, stable);
+  std::cout << "at 100%: " << (at.stable ? "ran " : "stopped after ")
+            << at.n_steps << " steps " << at.message << std::endl;
   check(at.stable && at.n_steps == 3000,
         "100% of the stable step: 3000 steps stable");
   const auto just_above = run_at(1.01, stable);
+  std::cout << "at 101%: " << (just_above.stable ? "ran " : "stopped after ")
+            << just_above.n_steps << " steps: " << just_above.message
+            << std::endl;
   check(!just_above.stable &&
           just_above.message.find("unstable") != std::string::npos,
         "101% of the stable step: detected");

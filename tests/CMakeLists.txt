@@ -5,6 +5,21 @@ set(TEST_LIBRARIES perideal_lib)
 set(TEST_TARGET perideal)
 deal_ii_pickup_tests()
 
+# A test with a serial and an mpirun=2 variant builds one executable from
+# both: run concurrently (ctest -j), one could start it while the other
+# still links it ("Text file busy"). The pair shares a lock.
+file(GLOB _parallel_outputs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*.mpirun=2.output)
+foreach(_output ${_parallel_outputs})
+  string(REPLACE ".mpirun=2.output" "" _name ${_output})
+  foreach(_build release debug)
+    if(TEST tests/${_name}.${_build} AND TEST tests/${_name}.mpirun=2.${_build})
+      set_tests_properties(tests/${_name}.${_build} tests/${_name}.mpirun=2.${_build}
+        PROPERTIES RESOURCE_LOCK executable_${_name})
+    endif()
+  endforeach()
+endforeach()
+
 # Bad input: the executable must stop with exit code 1 and a message naming
 # the parameter (see bad_input/README).
 file(GLOB _bad_inputs ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/*.prm)

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 
 namespace perideal
 {
@@ -120,13 +121,6 @@ namespace perideal
       const unsigned int n_local = nodes.n_local();
       const auto        &X       = nodes.reference_position;
 
-      // Bins of half a horizon: a neighbour is at most two bins away (none
-      // on a cubic lattice, whose Morton bins below take their place).
-      const CellList cells(X, nodes.lattice ? 0 : n_local, 0.5 * horizon);
-      const std::array<long, 3>       &n_bins    = cells.n_bins;
-      const std::vector<unsigned int> &bin_start = cells.bin_start;
-      const std::vector<unsigned int> &bin_nodes = cells.bin_points;
-
       BondFamilies bonds;
       bonds.per_bond_weights = !influence.is_constant();
       bonds.offset.resize(nodes.n_owned + 1, 0);
@@ -146,10 +140,14 @@ namespace perideal
             Base::reserve_on_huge_pages(bonds.weight, capacity);
         }
       // On a cubic lattice the families come in position order from bins
-      // aligned to the Morton code; otherwise from the cell list, sorted.
+      // aligned to the Morton code; otherwise from a cell list of bins of
+      // half a horizon, sorted.
       std::unique_ptr<MortonBins> morton_bins;
+      std::optional<CellList>     cells;
       if (nodes.lattice)
         morton_bins = std::make_unique<MortonBins>(nodes, horizon);
+      else
+        cells.emplace(X, n_local, 0.5 * horizon);
       std::vector<std::uint64_t>                  family, sort_buffer;
       std::vector<const dealii::BoundingBox<3> *> near_voids;
       if (morton_bins)
@@ -171,54 +169,12 @@ namespace perideal
               if (d2 <= 1.01 * limit2)
                 near_voids.push_back(&v);
             }
-          std::uint64_t *found   = family.data();
-          std::size_t    n_found = 0;
-          if (morton_bins)
-            n_found = morton_bins->gather(i, limit2, found);
-          else
-            {
-              const long bx = cells.coordinate(X[i], 0),
-                         by = cells.coordinate(X[i], 1),
-                         bz = cells.coordinate(X[i], 2);
-              const long x0 = std::max(0L, bx - 2),
-                         x1 = std::min(n_bins[0] - 1, bx + 2);
-              const long y0 = std::max(0L, by - 2),
-                         y1 = std::min(n_bins[1] - 1, by + 2);
-              const long z0 = std::max(0L, bz - 2),
-                         z1 = std::min(n_bins[2] - 1, bz + 2);
-              // Room for every candidate first: with no reallocation in the
-              // loops below, their counters and sums stay in registers.
-              std::size_t n_candidates = 0;
-              for (long z = z0; z <= z1; ++z)
-                for (long y = y0; y <= y1; ++y)
-                  {
-                    const std::size_t row = n_bins[0] * (y + n_bins[1] * z);
-                    n_candidates +=
-                      bin_start[row + x1 + 1] - bin_start[row + x0];
-                  }
-              if (family.size() < n_candidates)
-                family.resize(n_candidates);
-              found          = family.data();
-              const double x = X[i][0], y = X[i][1], z = X[i][2];
-              for (long bin_z = z0; bin_z <= z1; ++bin_z)
-                for (long bin_y = y0; bin_y <= y1; ++bin_y)
-                  {
-                    const std::size_t row =
-                      n_bins[0] * (bin_y + n_bins[1] * bin_z);
-                    const std::size_t first = bin_start[row + x0];
-                    const std::size_t last  = bin_start[row + x1 + 1];
-                    // No call in this loop: its counters stay in registers. The
-                    // sum is that of Point::distance_square().
-                    for (std::size_t k = first; k < last; ++k)
-                      {
-                        const unsigned int j  = bin_nodes[k];
-                        const double       d0 = x - X[j][0], d1 = y - X[j][1],
-                                     d2 = z - X[j][2];
-                        if (j != i && d0 * d0 + d1 * d1 + d2 * d2 <= limit2)
-                          found[n_found++] = j;
-                      }
-                  }
-            }
+          // Every candidate of i: from the Morton bins in position order,
+          // or from the cell list, to be sorted below.
+          std::size_t n_found =
+            morton_bins ? morton_bins->gather(i, limit2, family.data()) :
+                          cells->gather(X, i, limit2, family);
+          std::uint64_t *const found = family.data();
           // The bonds that a void cuts are not bonds.
           if (!near_voids.empty())
             n_found = std::remove_if(

@@ -252,8 +252,7 @@ namespace perideal
           const dealii::Point<3> x = lattice.centre(k);
           std::uint64_t          m[3];
           for (unsigned int d = 0; d < 3; ++d)
-            m[d] = static_cast<std::uint64_t>(
-              std::floor((x[d] - lo[d]) / spacing + 0.5));
+            m[d] = lattice_coordinate(x, lo, spacing, d);
           order.emplace_back(morton_code(m[0], m[1], m[2]), c);
         }
       std::sort(order.begin(), order.end());

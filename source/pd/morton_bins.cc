@@ -12,12 +12,12 @@ namespace perideal
     {
       const unsigned int n_local = nodes.n_local();
       const auto        &X       = nodes.reference_position;
-      // The lattice index as create_lattice_nodes() forms it for the code.
+      // The lattice index the node positions were ordered by.
       index.resize(n_local);
       for (unsigned int l = 0; l < n_local; ++l)
         for (unsigned int d = 0; d < 3; ++d)
-          index[l][d] = static_cast<std::uint32_t>(std::floor(
-            (X[l][d] - nodes.lattice_origin[d]) / nodes.spacing + 0.5));
+          index[l][d] = static_cast<std::uint32_t>(
+            lattice_coordinate(X[l], nodes.lattice_origin, nodes.spacing, d));
       // A neighbour within the horizon is at most this many cells away
       // along each direction (a margin far above the centres' round-off).
       reach = static_cast<std::uint32_t>(

@@ -102,8 +102,7 @@ namespace perideal
         {
           std::uint64_t k[3];
           for (unsigned int d = 0; d < 3; ++d)
-            k[d] = static_cast<std::uint64_t>(
-              std::floor((centre[c][d] - lo[d]) / nodes.spacing + 0.5));
+            k[d] = lattice_coordinate(centre[c], lo, nodes.spacing, d);
           code[c] = {morton_code(k[0], k[1], k[2]), c};
         }
       std::sort(code.begin(), code.end());

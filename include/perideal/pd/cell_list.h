@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace perideal
@@ -44,6 +45,19 @@ namespace perideal
       {
         return x + n_bins[0] * (y + n_bins[1] * z);
       }
+
+      /**
+       * Write the binned points j != i within the radius of point @p i of
+       * @p points (squared distance at most @p limit2, the sum of
+       * Point::distance_square()) to @p found, bin by bin, growing it as
+       * needed; return their number. With bins of half the radius, the
+       * 5 x 5 x 5 bins around i's hold them all.
+       */
+      std::size_t
+      gather(const std::vector<dealii::Point<3>> &points,
+             unsigned int                         i,
+             double                               limit2,
+             std::vector<std::uint64_t>          &found) const;
 
       std::size_t
       n_total_bins() const

@@ -6,6 +6,7 @@
 #include <deal.II/base/point.h>
 #include <deal.II/grid/tria.h>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -117,6 +118,19 @@ namespace perideal
                      const unsigned int      n_ranks,
                      const double            horizon,
                      const std::vector<int> &imposed_owner = {});
+
+    /** The lattice coordinate of @p x along @p d: the nearest whole number
+     * of @p spacing from @p origin. The node positions, and the Morton bins
+     * that rely on their order, all take it from here. */
+    inline std::uint64_t
+    lattice_coordinate(const dealii::Point<3> &x,
+                       const dealii::Point<3> &origin,
+                       const double            spacing,
+                       const unsigned int      d)
+    {
+      return static_cast<std::uint64_t>(
+        std::floor((x[d] - origin[d]) / spacing + 0.5));
+    }
 
     /** Interleave the low 21 bits of three lattice coordinates (Morton
      * code): the order of the node positions. */

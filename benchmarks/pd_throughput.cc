@@ -11,6 +11,9 @@
 //   --threads T         threads per process (default 1)
 //   --bond-strain S     'average' or 'stretch' (the failure check with the
 //                       bond's own stretch; default: the scene's)
+//   --energy-check C    'on': every step evaluates the energy balance by
+//                       the energy check's route, as the time loop does
+//                       between output steps (default 'off')
 //
 // Prints directed bonds per second (each i->j entry counts once per step),
 // node-steps per second, the set-up time (nodes, families, ghosts, shape
@@ -29,6 +32,7 @@
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/timer.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +85,7 @@ main(int argc, char **argv)
   std::string  file = std::string(PERIDEAL_SOURCE_DIR) + "/prm/notched_bar.prm";
   unsigned int refine = 1, n_steps = 200, n_threads = 1;
   std::string  bond_strain;
+  bool         energy_check = false;
   for (int a = 1; a + 1 < argc; a += 2)
     {
       const std::string key = argv[a], value = argv[a + 1];
@@ -94,6 +99,8 @@ main(int argc, char **argv)
         n_threads = std::stoi(value);
       else if (key == "--bond-strain")
         bond_strain = value;
+      else if (key == "--energy-check" && (value == "on" || value == "off"))
+        energy_check = value == "on";
       else
         {
           if (root)
@@ -165,9 +172,16 @@ main(int argc, char **argv)
   const double setup_seconds = setup_clock.wall_time();
   timer.reset();
 
-  Timer clock;
+  Timer                          clock;
+  TimeIntegration::EnergyBalance balance;
   for (unsigned int n = 0; n < n_steps; ++n)
-    integrator.advance(n * dt, dt);
+    {
+      if (energy_check)
+        integrator.request_strain_energy_estimate();
+      integrator.advance(n * dt, dt);
+      if (energy_check)
+        balance = integrator.energy_balance(dt);
+    }
   MPI_Barrier(comm);
   const double seconds = clock.wall_time();
 
@@ -187,6 +201,14 @@ main(int argc, char **argv)
   const double pd_memory =
     Utilities::MPI::sum(double(model.memory_consumption()), comm);
   const unsigned long broken = region.n_broken_bonds();
+  // Detached nodes have no intact bond: the bond passes skip them, while
+  // the figures below count every directed bond.
+  const unsigned long detached =
+    Utilities::MPI::sum(static_cast<unsigned long>(std::count(
+                          model.detached.begin(),
+                          model.detached.begin() + model.get_nodes().n_owned,
+                          std::uint8_t(1))),
+                        comm);
   const auto sections = timer.get_summary_data(TimerOutput::total_wall_time);
   if (root)
     {
@@ -194,14 +216,21 @@ main(int argc, char **argv)
       std::cout << "processes " << n_ranks << ", threads per process "
                 << n_threads << ": " << n_nodes << " nodes, " << n_bonds
                 << " directed bonds, " << n_steps << " steps in " << seconds
-                << " s; bond strain: " << bond_strain << "\n"
+                << " s; bond strain: " << bond_strain
+                << "; energy check: " << (energy_check ? "on" : "off") << "\n"
                 << "  directed bonds per second  "
                 << n_bonds * n_steps / seconds / 1e6 << " million\n"
                 << "  node-steps per second      "
                 << n_nodes * n_steps / seconds / 1e6 << " million\n"
                 << "  set-up                     " << setup_seconds << " s\n"
-                << "  broken bonds at the end    " << broken << "\n"
-                << "  peak memory, all processes " << memory / 1048576.
+                << "  broken bonds at the end    " << broken << " (" << detached
+                << " nodes detached)\n";
+      if (energy_check)
+        std::cout << "  energy balance at the end  " << balance.total()
+                  << " J (kinetic " << balance.kinetic << ", strain "
+                  << balance.strain << ", external work "
+                  << balance.external_work << ")\n";
+      std::cout << "  peak memory, all processes " << memory / 1048576.
                 << " MiB (largest process " << max_memory / 1048576.
                 << " MiB) = " << memory / n_nodes << " B per node, "
                 << memory / n_bonds << " B per directed bond\n"

@@ -455,6 +455,15 @@ namespace perideal
                                   const unsigned int end) {
           for (unsigned int i = begin; i < end; ++i)
             {
+              // A detached node has no intact bond: every term below would
+              // be +-0, and the sums +0.
+              if (detached[i])
+                {
+                  if (with_energy)
+                    family_sums[i] = 0;
+                  force_density[i] = Tensor<1, 3>();
+                  continue;
+                }
               // Components 0 and 1 in a pair, 2 alone. Each bond adds
               // w [(alpha_i B_i + alpha_j B_j) xi + (alpha_i + alpha_j) g Y],
               // term for term the negative of what it adds to j: the pair

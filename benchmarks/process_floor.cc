@@ -1,0 +1,52 @@
+// The memory every PeriDeal process holds before it creates a node: the
+// libraries' pages (deal.II with Trilinos, p4est, OpenCASCADE, gmsh, MPI
+// and the rest, as the Debian packages link them) and MPI's start-up.
+// It bounds what a second process can save: at P processes the total peak
+// is at least the one-process peak plus (P - 1) times this floor.
+//
+// Usage: [mpirun -np P] process_floor
+//
+// Prints, per process, the peak resident memory (VmHWM), the resident
+// pages of mapped files (RssFile) and the anonymous ones (RssAnon), read
+// from /proc/self/status after MPI_Init, as pd_throughput reads them.
+
+#include <deal.II/base/mpi.h>
+
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+namespace
+{
+  /** A field of /proc/self/status in MiB ("VmHWM:", "RssFile:"). */
+  double
+  status_mib(const std::string &field)
+  {
+    std::ifstream in("/proc/self/status");
+    std::string   line;
+    while (std::getline(in, line))
+      if (line.rfind(field, 0) == 0)
+        return std::stod(line.substr(field.size())) / 1024.;
+    return 0;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const MPI_Comm                           comm = MPI_COMM_WORLD;
+  std::ostringstream                       line;
+  line << "process " << dealii::Utilities::MPI::this_mpi_process(comm)
+       << ": peak " << status_mib("VmHWM:") << " MiB (file pages "
+       << status_mib("RssFile:") << " MiB, anonymous " << status_mib("RssAnon:")
+       << " MiB)\n";
+  // Rank by rank, so that the lines do not interleave.
+  const auto lines = dealii::Utilities::MPI::gather(comm, line.str(), 0);
+  for (const auto &l : lines)
+    std::cout << l;
+  const double total = dealii::Utilities::MPI::sum(status_mib("VmHWM:"), comm);
+  if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+    std::cout << "all processes: peak " << total << " MiB" << std::endl;
+}

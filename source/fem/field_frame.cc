@@ -64,6 +64,16 @@ namespace perideal
       std::vector<dealii::Point<3>>               &points = geometry->points;
       std::vector<std::uint32_t> &connectivity = geometry->connectivity;
       geometry->nodes_per_cell                 = 8;
+      // Sized once: the arrays below grow cell by cell.
+      std::size_t n_cells = 0;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        n_cells += cell->is_locally_owned();
+      cell_points.reserve(n_cells * n_lattice);
+      cell_dofs.reserve(3 * n_cells * n_lattice);
+      cell_is_affine.reserve(n_cells);
+      cell_inverse_jacobian.reserve(n_cells);
+      connectivity.reserve(8 * n_cells * degree * degree * degree);
+      points.reserve(point_of_dof.size() / 3);
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {

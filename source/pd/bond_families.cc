@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <memory>
 #include <optional>
 
 namespace perideal
@@ -142,10 +141,10 @@ namespace perideal
       // On a cubic lattice the families come in position order from bins
       // aligned to the Morton code; otherwise from a cell list of bins of
       // half a horizon, sorted.
-      std::unique_ptr<MortonBins> morton_bins;
-      std::optional<CellList>     cells;
+      std::optional<MortonBins> morton_bins;
+      std::optional<CellList>   cells;
       if (nodes.lattice)
-        morton_bins = std::make_unique<MortonBins>(nodes, horizon);
+        morton_bins.emplace(nodes, horizon);
       else
         cells.emplace(X, n_local, 0.5 * horizon);
       std::vector<std::uint64_t>                  family, sort_buffer;

@@ -32,6 +32,8 @@
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/timer.h>
 
+#include "proc_status.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -44,17 +46,7 @@ using namespace perideal;
 
 namespace
 {
-  /** A field of /proc/self/status in bytes ("VmHWM:", "RssFile:"). */
-  double
-  status_bytes(const std::string &field)
-  {
-    std::ifstream in("/proc/self/status");
-    std::string   line;
-    while (std::getline(in, line))
-      if (line.rfind(field, 0) == 0)
-        return std::stod(line.substr(field.size())) * 1024.;
-    return 0;
-  }
+  using benchmarks::status_bytes;
 
   /** Peak resident memory of this process [bytes] (VmHWM). */
   double

@@ -12,6 +12,8 @@
 
 #include <deal.II/base/mpi.h>
 
+#include "proc_status.h"
+
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -19,16 +21,11 @@
 
 namespace
 {
-  /** A field of /proc/self/status in MiB ("VmHWM:", "RssFile:"). */
+  /** A field of /proc/self/status in MiB. */
   double
   status_mib(const std::string &field)
   {
-    std::ifstream in("/proc/self/status");
-    std::string   line;
-    while (std::getline(in, line))
-      if (line.rfind(field, 0) == 0)
-        return std::stod(line.substr(field.size())) / 1024.;
-    return 0;
+    return benchmarks::status_bytes(field) / 1048576.;
   }
 } // namespace
 

@@ -14,7 +14,6 @@
 
 #include "proc_status.h"
 
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>

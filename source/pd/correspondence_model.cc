@@ -689,11 +689,40 @@ namespace perideal
     double
     CorrespondenceModel::damage(const unsigned int i) const
     {
-      double intact = 0;
-      for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-        intact += bonds.weight_of(b, nodes.volume);
       const double all = bonds.family_volume[i];
-      return all > 0 ? 1. - intact / all : 1.;
+      // A detached node has no intact bond: the sum below would be +0.
+      if (!(all > 0) || detached[i])
+        return 1.;
+      // The status as a factor, not a branch: a family half broken would
+      // mispredict every other bond. V * 1 = V and V * 0 = +0, so the sum
+      // is that of the intact weights to the bit.
+      const unsigned int begin = bonds.offset[i], end = bonds.offset[i + 1];
+      double             intact = 0;
+      if (bonds.per_bond_weights)
+        for (unsigned int b = begin; b < end; ++b)
+          intact += bonds.weight[b];
+      else
+        for (unsigned int b = begin; b < end; ++b)
+          intact += nodes.volume[bonds.neighbor[b]] * bonds.intact[b];
+      return 1. - intact / all;
+    }
+
+
+
+    bool
+    CorrespondenceModel::is_damaged(const unsigned int i) const
+    {
+      // With the status as the weight, a node is damaged if and only if
+      // a bond of it is broken (every V_j > 0), and an empty family has
+      // damage 1: a scan of the status bytes, without the volumes.
+      if (bonds.per_bond_weights)
+        return damage(i) > 0;
+      if (!(bonds.family_volume[i] > 0) || detached[i])
+        return true;
+      for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+        if (bonds.intact[b] == 0)
+          return true;
+      return false;
     }
 
 

@@ -598,7 +598,7 @@ namespace perideal
               [&](const unsigned int begin, const unsigned int end) {
                 unsigned long count = 0;
                 for (unsigned int i = begin; i < end; ++i)
-                  count += (model->damage(i) > 0);
+                  count += model->is_damaged(i);
                 return count;
               },
               0u,

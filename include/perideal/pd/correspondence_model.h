@@ -146,6 +146,11 @@ namespace perideal
       double
       damage(const unsigned int i) const;
 
+      /** Whether damage(i) > 0, without summing the weights where the
+       * bond status is the weight. */
+      bool
+      is_damaged(const unsigned int i) const;
+
       /**
        * Stable step bound of Silling & Askari (2005):
        * min_i sqrt(2 rho / sum_j V_j c / |xi_ij|).

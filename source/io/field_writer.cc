@@ -3,6 +3,7 @@
 #include <perideal/io/field_writer.h>
 
 #include <deal.II/base/parallel.h>
+#include <deal.II/base/thread_management.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/grid/reference_cell.h>
 
@@ -462,67 +463,105 @@ namespace perideal
     {
       const Geometry     &geometry = *geometry_pointer;
       const std::uint64_t n        = geometry.points.size();
-      const std::uint64_t n_cells  = geometry.n_cells();
       const unsigned int  rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      // This process's VTU piece: local files only, no MPI call.
+      const auto write_own_piece = [&]() -> bool {
+        if (n == 0)
+          return true;
+        try
+          {
+            const std::string piece =
+              directory + "/" + stem + "." +
+              dealii::Utilities::int_to_string(rank, 4) + ".vtu";
+            write_piece(piece + ".tmp", geometry, arrays, values, buffers);
+            rename_file(piece + ".tmp", piece);
+            return true;
+          }
+        catch (const std::exception &)
+          {
+            return false;
+          }
+      };
+      // With both formats the piece is written on a task beside the HDF5
+      // file: two writers of the same values, each on one core (this
+      // thread keeps the HDF5 and MPI calls). With one thread allowed the
+      // task runs at its join.
+      dealii::Threads::Task<bool> piece;
+      bool                        piece_written = true;
+      if (vtu && hdf5)
+        piece = dealii::Threads::new_task(write_own_piece);
+      else if (vtu)
+        piece_written = write_own_piece();
+      if (hdf5)
+        try
+          {
+            write_hdf5_part(geometry_pointer, arrays, values, time, stem);
+          }
+        catch (...)
+          {
+            if (piece.joinable())
+              piece.join();
+            throw;
+          }
       if (vtu)
         {
-          bool ok = true;
-          if (n > 0)
-            try
-              {
-                const std::string piece =
-                  directory + "/" + stem + "." +
-                  dealii::Utilities::int_to_string(rank, 4) + ".vtu";
-                write_piece(piece + ".tmp", geometry, arrays, values, buffers);
-                rename_file(piece + ".tmp", piece);
-              }
-            catch (const std::exception &)
-              {
-                ok = false;
-              }
-          check_all(ok, "the VTU pieces of " + stem, comm);
+          if (piece.joinable())
+            piece_written = piece.return_value();
+          check_all(piece_written, "the VTU pieces of " + stem, comm);
           publish_vtu(stem, time, n > 0, arrays);
         }
-      if (hdf5)
+    }
+
+
+
+    void
+    FieldWriter::write_hdf5_part(
+      const std::shared_ptr<const Geometry> &geometry_pointer,
+      const std::vector<CloudArray>         &arrays,
+      const std::vector<float>              &values,
+      const double                           time,
+      const std::string                     &stem)
+    {
+      const Geometry     &geometry = *geometry_pointer;
+      const std::uint64_t n        = geometry.points.size();
+      const std::uint64_t n_cells  = geometry.n_cells();
+      const unsigned int  rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      std::uint64_t       local[2] = {n, n_cells}, offsets[2] = {0, 0};
+      const int           ierr =
+        MPI_Exscan(local, offsets, 2, MPI_UINT64_T, MPI_SUM, comm);
+      AssertThrowMPI(ierr);
+      if (rank == 0)
+        offsets[0] = offsets[1] = 0;
+      const std::uint64_t n_total = dealii::Utilities::MPI::sum(n, comm);
+      const std::uint64_t n_cells_total =
+        dealii::Utilities::MPI::sum(n_cells, comm);
+      const std::string name          = stem + ".h5";
+      const bool        with_geometry = !hdf5_has_geometry(geometry_pointer);
+      if (with_geometry)
+        hdf5_geometry_file = name;
+      write_hdf5(directory + "/" + name + ".tmp",
+                 geometry,
+                 with_geometry,
+                 arrays,
+                 values,
+                 offsets[0],
+                 n_total,
+                 offsets[1],
+                 n_cells_total,
+                 comm,
+                 buffers.cells);
+      check_all(true, name, comm);
+      if (rank == 0)
         {
-          std::uint64_t local[2] = {n, n_cells}, offsets[2] = {0, 0};
-          const int     ierr =
-            MPI_Exscan(local, offsets, 2, MPI_UINT64_T, MPI_SUM, comm);
-          AssertThrowMPI(ierr);
-          if (rank == 0)
-            offsets[0] = offsets[1] = 0;
-          const std::uint64_t n_total = dealii::Utilities::MPI::sum(n, comm);
-          const std::uint64_t n_cells_total =
-            dealii::Utilities::MPI::sum(n_cells, comm);
-          const std::string name   = stem + ".h5";
-          const bool with_geometry = !hdf5_has_geometry(geometry_pointer);
-          if (with_geometry)
-            hdf5_geometry_file = name;
-          write_hdf5(directory + "/" + name + ".tmp",
-                     geometry,
-                     with_geometry,
-                     arrays,
-                     values,
-                     offsets[0],
-                     n_total,
-                     offsets[1],
-                     n_cells_total,
-                     comm,
-                     buffers.cells);
-          check_all(true, name, comm);
-          if (rank == 0)
-            {
-              rename_file(directory + "/" + name + ".tmp",
-                          directory + "/" + name);
-              xdmf_grids.push_back(xdmf_grid(name,
-                                             hdf5_geometry_file,
-                                             time,
-                                             n_total,
-                                             n_cells_total,
-                                             geometry.nodes_per_cell,
-                                             arrays));
-              write_xdmf();
-            }
+          rename_file(directory + "/" + name + ".tmp", directory + "/" + name);
+          xdmf_grids.push_back(xdmf_grid(name,
+                                         hdf5_geometry_file,
+                                         time,
+                                         n_total,
+                                         n_cells_total,
+                                         geometry.nodes_per_cell,
+                                         arrays));
+          write_xdmf();
         }
     }
 

@@ -98,6 +98,16 @@ namespace perideal
         const double                                                 time,
         const std::string                                           &stem);
 
+      /** This process's rows of the HDF5 file of frame @p stem, then the
+       * XDMF series (collective; the arguments as for write_parts()). */
+      void
+      write_hdf5_part(
+        const std::shared_ptr<const TimeIntegration::FieldGeometry> &geometry,
+        const std::vector<internal::FieldArray>                     &arrays,
+        const std::vector<float>                                    &values,
+        const double                                                 time,
+        const std::string                                           &stem);
+
       /** Whether the HDF5 file named by hdf5_geometry_file holds
        * @p geometry on every process (collective). */
       bool

@@ -485,7 +485,7 @@ namespace perideal
       // With both formats the piece is written on a task beside the HDF5
       // file: two writers of the same values, each on one core (this
       // thread keeps the HDF5 and MPI calls). With one thread allowed the
-      // task runs at its join.
+      // task runs at once, before the HDF5 file.
       dealii::Threads::Task<bool> piece;
       bool                        piece_written = true;
       if (vtu && hdf5)

@@ -55,7 +55,7 @@ namespace perideal
                        const unsigned int             n_values,
                        const double                  *values,
                        const std::vector<CloudArray> &arrays,
-                       std::vector<float>            &out)
+                       Base::HugePageVector<float>   &out)
       {
         std::vector<std::size_t>  base(n_values);
         std::vector<unsigned int> stride(n_values);
@@ -129,11 +129,11 @@ namespace perideal
        * hexahedra), Float32 point data.
        */
       void
-      write_piece(const std::string             &filename,
-                  const Geometry                &geometry,
-                  const std::vector<CloudArray> &arrays,
-                  const std::vector<float>      &values,
-                  internal::WriteBuffers        &buffers)
+      write_piece(const std::string                 &filename,
+                  const Geometry                    &geometry,
+                  const std::vector<CloudArray>     &arrays,
+                  const Base::HugePageVector<float> &values,
+                  internal::WriteBuffers            &buffers)
       {
         const std::uint64_t n       = geometry.points.size();
         const std::uint64_t n_cells = geometry.n_cells();
@@ -237,17 +237,17 @@ namespace perideal
        * the same file, without the 5 ms of an MPI-IO open and close.
        */
       void
-      write_hdf5(const std::string             &filename,
-                 const Geometry                &geometry,
-                 const bool                     with_geometry,
-                 const std::vector<CloudArray> &arrays,
-                 const std::vector<float>      &values,
-                 const std::uint64_t            offset,
-                 const std::uint64_t            n_total,
-                 const std::uint64_t            cell_offset,
-                 const std::uint64_t            n_cells_total,
-                 const MPI_Comm                 comm,
-                 std::vector<std::uint32_t>    &cells)
+      write_hdf5(const std::string                 &filename,
+                 const Geometry                    &geometry,
+                 const bool                         with_geometry,
+                 const std::vector<CloudArray>     &arrays,
+                 const Base::HugePageVector<float> &values,
+                 const std::uint64_t                offset,
+                 const std::uint64_t                n_total,
+                 const std::uint64_t                cell_offset,
+                 const std::uint64_t                n_cells_total,
+                 const MPI_Comm                     comm,
+                 std::vector<std::uint32_t>        &cells)
       {
         const hsize_t n    = geometry.points.size();
         const bool  serial = dealii::Utilities::MPI::n_mpi_processes(comm) == 1;
@@ -457,7 +457,7 @@ namespace perideal
     FieldWriter::write_parts(
       const std::shared_ptr<const Geometry> &geometry_pointer,
       const std::vector<CloudArray>         &arrays,
-      const std::vector<float>              &values,
+      const Base::HugePageVector<float>     &values,
       const double                           time,
       const std::string                     &stem)
     {
@@ -518,7 +518,7 @@ namespace perideal
     FieldWriter::write_hdf5_part(
       const std::shared_ptr<const Geometry> &geometry_pointer,
       const std::vector<CloudArray>         &arrays,
-      const std::vector<float>              &values,
+      const Base::HugePageVector<float>     &values,
       const double                           time,
       const std::string                     &stem)
     {

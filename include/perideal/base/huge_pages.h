@@ -38,6 +38,63 @@ namespace perideal
       v.swap(fresh);
     }
 
+    /**
+     * Room for @p bytes: from 1 MiB on, whole 2 MiB pages (aligned,
+     * rounded up) with the advice of advise_huge_pages(); below, the
+     * ordinary operator new. Throws std::bad_alloc.
+     */
+    void *
+    allocate_on_huge_pages(std::size_t bytes);
+
+    /** Give back what allocate_on_huge_pages(@p bytes) returned. */
+    void
+    deallocate_on_huge_pages(void *data, std::size_t bytes) noexcept;
+
+    /**
+     * The allocator of arrays that are written in full soon after they
+     * are allocated, such as the buffers of a field frame: their first
+     * touch costs one page fault per 2 MiB instead of one per 4 KiB.
+     */
+    template <typename T>
+    struct HugePageAllocator
+    {
+      using value_type = T;
+
+      HugePageAllocator() noexcept = default;
+      template <typename U>
+      HugePageAllocator(const HugePageAllocator<U> &) noexcept
+      {}
+
+      T *
+      allocate(const std::size_t n)
+      {
+        return static_cast<T *>(allocate_on_huge_pages(n * sizeof(T)));
+      }
+
+      void
+      deallocate(T *data, const std::size_t n) noexcept
+      {
+        deallocate_on_huge_pages(data, n * sizeof(T));
+      }
+
+      template <typename U>
+      bool
+      operator==(const HugePageAllocator<U> &) const noexcept
+      {
+        return true;
+      }
+      template <typename U>
+      bool
+      operator!=(const HugePageAllocator<U> &) const noexcept
+      {
+        return false;
+      }
+    };
+
+    /** A std::vector through HugePageAllocator. */
+    template <typename T>
+    using HugePageVector = std::vector<T, HugePageAllocator<T>>;
+
     /** reserve_on_huge_pages(), then v.assign(n, value). */
     template <typename T, typename Allocator>
     void

@@ -1,6 +1,7 @@
 #ifndef perideal_io_field_writer_h
 #define perideal_io_field_writer_h
 
+#include <perideal/base/huge_pages.h>
 #include <perideal/time_integration/region.h>
 
 #include <deal.II/base/data_out_base.h>
@@ -32,10 +33,11 @@ namespace perideal
        * cost a fault each, a large part of writing a frame. */
       struct WriteBuffers
       {
-        std::vector<float>         values, points;
-        std::vector<std::int32_t>  offsets;
-        std::vector<std::uint8_t>  types;
-        std::vector<std::uint32_t> cells;
+        Base::HugePageVector<float> values;
+        std::vector<float>          points;
+        std::vector<std::int32_t>   offsets;
+        std::vector<std::uint8_t>   types;
+        std::vector<std::uint32_t>  cells;
       };
     } // namespace internal
 
@@ -94,7 +96,7 @@ namespace perideal
       write_parts(
         const std::shared_ptr<const TimeIntegration::FieldGeometry> &geometry,
         const std::vector<internal::FieldArray>                     &arrays,
-        const std::vector<float>                                    &values,
+        const Base::HugePageVector<float>                           &values,
         const double                                                 time,
         const std::string                                           &stem);
 
@@ -104,7 +106,7 @@ namespace perideal
       write_hdf5_part(
         const std::shared_ptr<const TimeIntegration::FieldGeometry> &geometry,
         const std::vector<internal::FieldArray>                     &arrays,
-        const std::vector<float>                                    &values,
+        const Base::HugePageVector<float>                           &values,
         const double                                                 time,
         const std::string                                           &stem);
 

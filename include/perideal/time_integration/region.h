@@ -2,6 +2,7 @@
 #define perideal_time_integration_region_h
 
 #include <perideal/base/binary_archive.h>
+#include <perideal/base/huge_pages.h>
 #include <perideal/time_integration/prescribed_motion.h>
 #include <perideal/time_integration/state_view.h>
 
@@ -76,8 +77,9 @@ namespace perideal
     {
       std::shared_ptr<const FieldGeometry> geometry;
       std::vector<std::string>             names;
-      /** values[i * names.size() + c]: component c at point i. */
-      std::vector<double> values;
+      /** values[i * names.size() + c]: component c at point i (on huge
+       * pages: a frame is written in full at once). */
+      Base::HugePageVector<double> values;
     };
 
     /**

@@ -1,12 +1,16 @@
 #include <perideal/pd/fragments.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
+#include <deal.II/base/thread_management.h>
 
 #include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <numeric>
+#include <utility>
+#include <vector>
 
 namespace perideal
 {
@@ -41,8 +45,66 @@ namespace perideal
           parent[std::max(root, y)] = std::min(root, y);
           return std::min(root, y);
         }
+        /** Join the sets of @p a and @p b. */
+        void
+        join(const unsigned int a, const unsigned int b)
+        {
+          join_to_root(find(a), b);
+        }
         std::vector<unsigned int> parent;
       };
+
+      /**
+       * The sets of @p sets (each node its own set on entry) joined across
+       * every intact bond of the owned nodes, bonds with a @p permanent end
+       * left out (if @p permanent is given). On the threads: each range of
+       * owned nodes joins the bonds between its own nodes (their parents
+       * stay inside the range, so the ranges touch disjoint entries), and
+       * keeps the others (to another range or a ghost) for a join in turn
+       * at the end. The sets are those of one pass in node order and each
+       * root is still its set's smallest index, whatever the ranges.
+       */
+      void
+      join_intact_bonds(DisjointSets       &sets,
+                        const BondFamilies &bonds,
+                        const unsigned int  n_owned,
+                        const std::uint8_t *permanent)
+      {
+        using Bond                  = std::pair<unsigned int, unsigned int>;
+        const unsigned int n_ranges = std::max(
+          1u, std::min(dealii::MultithreadInfo::n_threads(), n_owned / 4096));
+        std::vector<std::vector<Bond>> between(n_ranges);
+        auto                           join_range = [&](const unsigned int r) {
+          const unsigned int begin = std::uint64_t(n_owned) * r / n_ranges;
+          const unsigned int end = std::uint64_t(n_owned) * (r + 1) / n_ranges;
+          for (unsigned int i = begin; i < end; ++i)
+            {
+              if (permanent && permanent[i])
+                continue;
+              unsigned int root = sets.find(i);
+              for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
+                   ++b)
+                {
+                  const unsigned int j = bonds.neighbor[b];
+                  if (!bonds.intact[b] || (permanent && permanent[j]))
+                    continue;
+                  if (j >= begin && j < end)
+                    root = sets.join_to_root(root, j);
+                  else
+                    between[r].emplace_back(i, j);
+                }
+            }
+        };
+        dealii::Threads::TaskGroup<void> ranges;
+        for (unsigned int r = 1; r < n_ranges; ++r)
+          ranges +=
+            dealii::Threads::new_task([&join_range, r]() { join_range(r); });
+        join_range(0);
+        ranges.join_all();
+        for (const std::vector<Bond> &list : between)
+          for (const auto &[i, j] : list)
+            sets.join(i, j);
+      }
     } // namespace
 
 
@@ -103,21 +165,16 @@ namespace perideal
         dealii::Utilities::MPI::n_mpi_processes(comm);
 
       // Components of the local graph (owned nodes, their intact bonds,
-      // ghosts as ends); they do not change below. A base holds those of
-      // the permanent bonds already (each root its own parent).
+      // ghosts as ends); they do not change below. A base adds those of
+      // the permanent bonds.
       DisjointSets sets(n_local);
+      join_intact_bonds(sets,
+                        bonds,
+                        n_owned,
+                        base ? base->permanent->data() : nullptr);
       if (base)
-        sets.parent = base->root;
-      const std::uint8_t *permanent = base ? base->permanent->data() : nullptr;
-      for (unsigned int i = 0; i < n_owned; ++i)
-        {
-          if (permanent && permanent[i])
-            continue;
-          unsigned int root = sets.find(i);
-          for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-            if (bonds.intact[b] && !(permanent && permanent[bonds.neighbor[b]]))
-              root = sets.join_to_root(root, bonds.neighbor[b]);
-        }
+        for (unsigned int l = 0; l < n_local; ++l)
+          sets.join(l, base->root[l]);
       std::vector<unsigned int> root(n_local);
       for (unsigned int l = 0; l < n_local; ++l)
         root[l] = sets.find(l);

@@ -2,17 +2,23 @@
 // (PD::permanent_components, used by a coupled run for the slaved nodes'
 // bonds) gives what the search over every bond gives. A lattice has two
 // end slabs marked permanent (like the overlaps of a coupling); bonds are
-// broken only where neither end is permanent: (1) every bond across x = 0,
-// which leaves exactly two fragments, each holding one slab; (2) random
-// fractions of the remaining free bonds, with small pieces cut loose. In
-// every case each node gets the same fragment number both ways.
+// broken only where neither end is permanent: (0) none, one fragment;
+// (1) every bond across x = 0, which leaves exactly two fragments, each
+// holding one slab; (2) random fractions of the remaining free bonds, with
+// small pieces cut loose. In
+// every case each node gets the same fragment number both ways, on two
+// threads (the lattice is large enough for two ranges of nodes) and on one,
+// and the fragments are the components of the plain serial union
+// (PD::fragment_labels).
 
 #include <perideal/pd/fragments.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 
 #include "tests.h"
 
+#include <map>
 #include <random>
 
 using namespace dealii;
@@ -21,14 +27,14 @@ using namespace perideal;
 int
 main(int argc, char **argv)
 {
-  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 2);
   perideal_tests::initlog();
   ParameterHandler prm;
   perideal_tests::parse_from_string(prm, R"(
     subsection Geometry
-      set Box lower corner = -0.006, -0.003, -0.003
-      set Box upper corner = 0.006, 0.003, 0.003
-      set Subdivisions = 12, 6, 6
+      set Box lower corner = -0.016, -0.008, -0.008
+      set Box upper corner = 0.016, 0.008, 0.008
+      set Subdivisions = 32, 16, 16
     end
     subsection Output
       set Directory = out
@@ -43,7 +49,7 @@ main(int argc, char **argv)
   std::vector<std::uint8_t> permanent(nodes.n_local(), 0);
   unsigned int              n_permanent = 0;
   for (unsigned int l = 0; l < nodes.n_local(); ++l)
-    if (std::abs(nodes.reference_position[l][0]) > 0.0035)
+    if (std::abs(nodes.reference_position[l][0]) > 0.0115)
       {
         permanent[l] = 1;
         ++n_permanent;
@@ -62,10 +68,37 @@ main(int argc, char **argv)
                             plain.fragment_of_node ==
                               from_base.fragment_of_node,
                           what + ": the same fragment of every node");
+    MultithreadInfo::set_thread_limit(1);
+    const PD::Fragments one_thread =
+      PD::find_fragments(nodes, bonds, 0, nullptr, &base);
+    MultithreadInfo::set_thread_limit(2);
+    perideal_tests::check(one_thread.n_fragments == plain.n_fragments &&
+                            one_thread.fragment_of_node ==
+                              plain.fragment_of_node,
+                          what + ": the same on one thread");
+    // The same partition as the serial union: label <-> fragment is one
+    // to one.
+    const std::vector<unsigned int> label =
+      PD::fragment_labels(bonds, nodes.n_owned);
+    std::map<unsigned int, unsigned int> fragment_of_label, label_of_fragment;
+    bool                                 same_partition = true;
+    for (unsigned int i = 0; i < nodes.n_owned; ++i)
+      {
+        const unsigned int f = plain.fragment_of_node[i];
+        same_partition &=
+          fragment_of_label.emplace(label[i], f).first->second == f &&
+          label_of_fragment.emplace(f, label[i]).first->second == label[i];
+      }
+    perideal_tests::check(same_partition &&
+                            fragment_of_label.size() == plain.n_fragments,
+                          what + ": the components of the serial union");
     if (expected > 0)
       perideal_tests::check(plain.n_fragments == expected,
                             what + ": the expected count");
   };
+
+  // (0) Nothing broken: one body.
+  same_both_ways("no bond broken", 1);
 
   // (1) The cut across x = 0.
   for (unsigned int i = 0; i < nodes.n_owned; ++i)

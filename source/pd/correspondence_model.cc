@@ -193,8 +193,10 @@ namespace perideal
       // its K^-1 (its family's positions still in the cache), then the
       // first failure and the worst condition in node order (the same
       // message on any number of threads).
-      std::vector<double>       condition(nodes.n_owned, 0.);
+      std::vector<double> condition;
+      Base::assign_on_huge_pages(condition, nodes.n_owned, 0.);
       std::vector<std::uint8_t> regular(nodes.n_owned, 0);
+      Base::reserve_on_huge_pages(node_time_steps, nodes.n_owned);
       node_time_steps.resize(nodes.n_owned);
       dealii::parallel::apply_to_subranges(
         0u,

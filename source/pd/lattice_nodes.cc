@@ -1,3 +1,4 @@
+#include <perideal/base/huge_pages.h>
 #include <perideal/base/input_error.h>
 #include <perideal/pd/lattice_nodes.h>
 
@@ -243,7 +244,7 @@ namespace perideal
       // Pass 2: the Morton positions, (code, cell) sorted; equal codes keep
       // the cell order, as create_nodes()'s sort does.
       std::vector<std::pair<std::uint64_t, std::size_t>> order;
-      order.reserve(n);
+      Base::reserve_on_huge_pages(order, n);
       for (std::size_t c = 0; c < n_cells; ++c)
         {
           if (!removed.empty() && is_removed(c))
@@ -259,7 +260,8 @@ namespace perideal
       std::vector<unsigned int> position_of_cell(n_cells, none);
       for (std::size_t p = 0; p < n; ++p)
         position_of_cell[order[p].second] = p;
-      std::vector<std::size_t> cell_of_position(n);
+      std::vector<std::size_t> cell_of_position;
+      Base::assign_on_huge_pages(cell_of_position, n, std::size_t(0));
       for (std::size_t p = 0; p < n; ++p)
         cell_of_position[p] = order[p].second;
       std::vector<std::pair<std::uint64_t, std::size_t>>().swap(order);
@@ -332,8 +334,11 @@ namespace perideal
           nodes.ghost_position.push_back(p);
       nodes.n_ghost              = nodes.ghost_position.size();
       const unsigned int n_local = nodes.n_local();
+      Base::reserve_on_huge_pages(nodes.reference_position, n_local);
       nodes.reference_position.resize(n_local);
+      Base::reserve_on_huge_pages(nodes.volume, n_local);
       nodes.volume.resize(n_local);
+      Base::reserve_on_huge_pages(nodes.global_id, n_local);
       nodes.global_id.resize(n_local);
       nodes.zone.assign(n_local, static_cast<std::uint8_t>(scene.get_zone()));
       for (unsigned int l = 0; l < n_local; ++l)

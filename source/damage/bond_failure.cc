@@ -446,8 +446,7 @@ namespace perideal
         values.clear();
         if (dist.kind == "constant")
           return;
-        Base::reserve_on_huge_pages(values, bonds.n_bonds);
-        values.resize(bonds.n_bonds);
+        Base::resize_on_huge_pages(values, bonds.n_bonds);
         for (unsigned int i = 0; i < bonds.n_owned; ++i)
           for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
             values[b] = dist.value(gid[i], gid[bonds.neighbor[b]]);

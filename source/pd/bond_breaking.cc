@@ -54,8 +54,7 @@ namespace perideal
       const NodeSet     &nodes   = model.get_nodes();
       BondFamilies      &bonds   = model.get_bonds();
       const unsigned int n_owned = nodes.n_owned;
-      Base::reserve_on_huge_pages(strain, nodes.n_local());
-      strain.resize(nodes.n_local());
+      Base::resize_on_huge_pages(strain, nodes.n_local());
       dealii::parallel::apply_to_subranges(
         0u,
         n_owned,

@@ -196,8 +196,7 @@ namespace perideal
       std::vector<double> condition;
       Base::assign_on_huge_pages(condition, nodes.n_owned, 0.);
       std::vector<std::uint8_t> regular(nodes.n_owned, 0);
-      Base::reserve_on_huge_pages(node_time_steps, nodes.n_owned);
-      node_time_steps.resize(nodes.n_owned);
+      Base::resize_on_huge_pages(node_time_steps, nodes.n_owned);
       dealii::parallel::apply_to_subranges(
         0u,
         nodes.n_owned,

@@ -334,12 +334,9 @@ namespace perideal
           nodes.ghost_position.push_back(p);
       nodes.n_ghost              = nodes.ghost_position.size();
       const unsigned int n_local = nodes.n_local();
-      Base::reserve_on_huge_pages(nodes.reference_position, n_local);
-      nodes.reference_position.resize(n_local);
-      Base::reserve_on_huge_pages(nodes.volume, n_local);
-      nodes.volume.resize(n_local);
-      Base::reserve_on_huge_pages(nodes.global_id, n_local);
-      nodes.global_id.resize(n_local);
+      Base::resize_on_huge_pages(nodes.reference_position, n_local);
+      Base::resize_on_huge_pages(nodes.volume, n_local);
+      Base::resize_on_huge_pages(nodes.global_id, n_local);
       nodes.zone.assign(n_local, static_cast<std::uint8_t>(scene.get_zone()));
       for (unsigned int l = 0; l < n_local; ++l)
         {

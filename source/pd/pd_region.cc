@@ -104,10 +104,8 @@ namespace perideal
       // A slaved node's mass belongs to the finite elements it follows.
       const double rho = model->get_density();
       Base::assign_on_huge_pages(force, 3 * node_set.n_owned, 0.);
-      Base::reserve_on_huge_pages(mass, 3 * node_set.n_owned);
-      mass.resize(3 * node_set.n_owned);
-      Base::reserve_on_huge_pages(inverse_mass, 3 * node_set.n_owned);
-      inverse_mass.resize(3 * node_set.n_owned);
+      Base::resize_on_huge_pages(mass, 3 * node_set.n_owned);
+      Base::resize_on_huge_pages(inverse_mass, 3 * node_set.n_owned);
       for (unsigned int i = 0; i < node_set.n_owned; ++i)
         for (unsigned int d = 0; d < 3; ++d)
           {
@@ -421,8 +419,7 @@ namespace perideal
       // Serially: muparser's time is shared.
       const NodeSet &nodes = model->get_nodes();
       initial.body_acceleration->set_time(t);
-      Base::reserve_on_huge_pages(body_acceleration, 3 * nodes.n_owned);
-      body_acceleration.resize(3 * nodes.n_owned);
+      Base::resize_on_huge_pages(body_acceleration, 3 * nodes.n_owned);
       dealii::Vector<double> b(3);
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {

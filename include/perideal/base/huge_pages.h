@@ -95,6 +95,15 @@ namespace perideal
     template <typename T>
     using HugePageVector = std::vector<T, HugePageAllocator<T>>;
 
+    /** reserve_on_huge_pages(), then v.resize(n). */
+    template <typename T, typename Allocator>
+    void
+    resize_on_huge_pages(std::vector<T, Allocator> &v, const std::size_t n)
+    {
+      reserve_on_huge_pages(v, n);
+      v.resize(n);
+    }
+
     /** reserve_on_huge_pages(), then v.assign(n, value). */
     template <typename T, typename Allocator>
     void

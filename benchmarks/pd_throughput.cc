@@ -168,7 +168,7 @@ main(int argc, char **argv)
   for (unsigned int n = 0; n < n_steps; ++n)
     {
       if (energy_check)
-        integrator.request_strain_energy_estimate();
+        integrator.request_strain_energy();
       integrator.advance(n * dt, dt);
       if (energy_check)
         balance = integrator.energy_balance(dt);

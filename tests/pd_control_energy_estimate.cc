@@ -1,16 +1,19 @@
-// The control energy's family sums from the deformation-gradient pass
-// (CorrespondenceModel::compute_deformation_gradients with family sums,
-// which the energy check uses between output steps) equal those that
+// The control energy's family sums from the force pass
+// (CorrespondenceModel::compute_force_densities with family sums, which the
+// energy check and the output rows use) equal those that
 // stabilization_energy() evaluates bond by bond, sum_j w |Y - F_i xi|^2.
-// The identity rests on F minimising that sum. Checked on a 12 x 6 x 6
-// lattice with free surfaces for (1) an affine motion (rotation and
-// stretch, no control energy: both forms must give 0 to round-off of the
-// control energy at unit strain) and (2) that motion with a random
-// non-affine part of 1e-4 of the spacing added, after breaking some bonds
-// (the families differ from node to node): both forms within 1e-8 of each
-// other and within 1e-12 of the scale. Dropping the H : (H K) term, or using
-// sum w |Y|^2 without the terms in tr N and tr K, fails both by many orders of
-// magnitude.
+// The force pass takes them from sum_j w |Y|^2 and the identity that F
+// minimises the sum, except at the nodes whose family changed after F
+// (bonds broke in between), where it sums bond by bond. Checked on a
+// 12 x 6 x 6 lattice with free surfaces for (1) an affine motion (rotation
+// and stretch, no control energy: both forms must give 0 to round-off of
+// the control energy at unit strain), (2) that motion with a random
+// non-affine part of 1e-2 of the spacing added, (3) after breaking some
+// bonds with F still that of the families before (the forces of a step in
+// which bonds broke) and (4) with F of the new families: both forms
+// within 1e-8 of each other and within 1e-12 of the scale. Dropping the
+// H : (H K) term, using sum w |Y|^2 without the terms in tr N and tr K, or
+// the identity at the changed families, fails by orders of magnitude.
 
 #include <perideal/pd/pd_region.h>
 
@@ -76,31 +79,34 @@ main(int argc, char **argv)
   const double scale = model.stabilization_energy(&unit);
 
   std::vector<double> sums(n);
-  auto                both = [&](const std::string &what, const bool affine) {
-    model.compute_deformation_gradients(true, sums.data());
-    const double estimate = model.stabilization_energy(&sums);
-    const double exact    = model.stabilization_energy();
-    if (affine)
-      perideal_tests::check(std::abs(estimate) < 1e-13 * scale &&
-                              std::abs(exact) < 1e-13 * scale,
-                            what + ": both forms give 0");
-    else
-      perideal_tests::check(exact > 1e-6 * scale &&
-                              std::abs(estimate - exact) < 1e-12 * scale &&
-                              std::abs(estimate - exact) < 1e-8 * exact,
-                            what + ": both forms agree");
-  };
+  auto                both =
+    [&](const std::string &what, const bool affine, const bool new_F) {
+      if (new_F)
+        model.compute_deformation_gradients();
+      model.compute_force_densities(sums);
+      const double estimate = model.stabilization_energy(&sums);
+      const double exact    = model.stabilization_energy();
+      if (affine)
+        perideal_tests::check(std::abs(estimate) < 1e-13 * scale &&
+                                std::abs(exact) < 1e-13 * scale,
+                              what + ": both forms give 0");
+      else
+        perideal_tests::check(exact > 1e-6 * scale &&
+                                std::abs(estimate - exact) < 1e-12 * scale &&
+                                std::abs(estimate - exact) < 1e-8 * exact,
+                              what + ": both forms agree");
+    };
 
   for (unsigned int i = 0; i < nodes.n_local(); ++i)
     model.current_position[i] = Point<3>(F * nodes.reference_position[i]);
-  both("affine motion", true);
+  both("affine motion", true, true);
 
   std::mt19937                           random(7);
   std::uniform_real_distribution<double> noise(-1., 1.);
   for (unsigned int i = 0; i < nodes.n_local(); ++i)
     for (unsigned int d = 0; d < 3; ++d)
       model.current_position[i][d] += 1e-2 * nodes.spacing * noise(random);
-  both("non-affine motion", false);
+  both("non-affine motion", false, true);
 
   // Break every seventh bond of the first half of the nodes (and its
   // reverse); the shape tensors of both ends follow.
@@ -117,5 +123,6 @@ main(int argc, char **argv)
     if (changed[i])
       queue.push_back(i);
   model.update_after_bond_breaking(queue);
-  both("non-affine motion, bonds broken", false);
+  both("non-affine motion, bonds broken after F", false, false);
+  both("non-affine motion, bonds broken, new F", false, true);
 }

@@ -105,7 +105,7 @@ namespace
       if (changed[i])
         queue.push_back(i);
     model.update_after_bond_breaking(queue);
-    model.compute_deformation_gradients(true, nullptr);
+    model.compute_deformation_gradients(true);
     model.update_stresses(1e-9);
     model.compute_force_densities();
     const auto &Bt = model.get_force_operators();

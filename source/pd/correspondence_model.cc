@@ -49,25 +49,26 @@ namespace perideal
 
 
       /**
-       * sum_j w |Y - F xi|^2 of a family from @p yy = sum_j w |Y|^2,
-       * @p N = sum_j w Y (x) xi, @p F = N K^-1 and @p Kinv: F minimises the
+       * sum_j w |Y - F xi|^2 of a family from @p yy = sum_j w |Y|^2, its
+       * @p F = N K^-1 (N = sum_j w Y (x) xi) and @p Kinv: F minimises the
        * sum, which with eta = Y - xi and H = F - I is sum w |eta|^2 -
-       * H : (H K), and sum w |eta|^2 = yy - 2 tr N + tr K. yy is of the
-       * size of sum w |xi|^2, so the result keeps its round-off (about
-       * 1e-16 of the control energy at unit strain), far below what the
-       * energy check resolves. Out of line: inlined, it costs the bond
-       * loop its registers.
+       * H : (H K), and sum w |eta|^2 = yy - 2 tr N + tr K with N = F K.
+       * yy is of the size of sum w |xi|^2, so the result keeps its
+       * round-off (about 1e-16 of the control energy at unit strain), far
+       * below what the energy check resolves. Out of line: inlined, it
+       * costs the bond loop its registers.
        */
       __attribute__((noinline)) double
       control_family_sum(const double        yy,
-                         const Tensor<2, 3> &N,
                          const Tensor<2, 3> &F,
                          const Tensor<2, 3> &Kinv)
       {
-        const Tensor<2, 3> H = F - dealii::unit_symmetric_tensor<3>();
-        const Tensor<2, 3> K = dealii::invert(Kinv);
+        const Tensor<2, 3> K  = dealii::invert(Kinv);
+        const Tensor<2, 3> N  = F * K;
+        const Tensor<2, 3> HK = N - K;
         return (yy - 2. * dealii::trace(N) + dealii::trace(K)) -
-               dealii::scalar_product(H, H * K);
+               dealii::scalar_product(F - dealii::unit_symmetric_tensor<3>(),
+                                      HK);
       }
     } // namespace
 
@@ -116,6 +117,7 @@ namespace perideal
                                  SymmetricTensor<2, 3>());
       Base::assign_on_huge_pages(strain_energy_density, n_owned, 0.);
       Base::assign_on_huge_pages(detached, n_local, 0);
+      family_changed.assign(n_owned, 0);
       Base::assign_on_huge_pages(force_operator, n_local, Tensor<2, 3>());
     }
 
@@ -257,23 +259,12 @@ namespace perideal
 
 
     void
-    CorrespondenceModel::compute_deformation_gradients(const bool include_inert,
-                                                       double    *family_sums)
+    CorrespondenceModel::compute_deformation_gradients(const bool include_inert)
     {
-      if (family_sums == nullptr)
-        compute_deformation_gradients_impl<false>(include_inert, nullptr);
-      else
-        compute_deformation_gradients_impl<true>(include_inert, family_sums);
-    }
-
-
-
-    template <bool with_energy>
-    void
-    CorrespondenceModel::compute_deformation_gradients_impl(
-      const bool include_inert,
-      double    *family_sums)
-    {
+      // F below is of the present families.
+      for (const unsigned int i : changed_families)
+        family_changed[i] = 0;
+      changed_families.clear();
       const std::uint8_t *skip =
         include_inert || inert.empty() ? nullptr : inert.data();
       const auto *X   = nodes.reference_position.data();
@@ -286,8 +277,6 @@ namespace perideal
                                   const unsigned int end) {
           for (unsigned int i = begin; i < end; ++i)
             {
-              if (with_energy)
-                family_sums[i] = 0;
               if (detached[i] || (skip && skip[i]))
                 continue;
               // N = sum w V Y (x) xi,  N' = sum w V (v_j - v_i) (x) xi; row
@@ -301,8 +290,6 @@ namespace perideal
               const Pair yv_i[3] = {Pair{y[i][0], v[i][0]},
                                     Pair{y[i][1], v[i][1]},
                                     Pair{y[i][2], v[i][2]}};
-              // (sum w |Y|^2, sum w |V|^2); the first for control_family_sum().
-              Pair yy_vv = {};
               for (unsigned int b = off[i]; b < off[i + 1]; ++b)
                 {
                   const unsigned int j   = nb[b];
@@ -321,11 +308,7 @@ namespace perideal
                       nd01[r] += splat(YV[r][1]) * e01;
                       n2nd2[r] += YV[r] * e2;
                     }
-                  if (with_energy)
-                    yy_vv += splat(w) *
-                             (YV[0] * YV[0] + YV[1] * YV[1] + YV[2] * YV[2]);
                 }
-              const double yy = yy_vv[0];
               Tensor<2, 3> N, Nd;
               for (unsigned int r = 0; r < 3; ++r)
                 {
@@ -338,11 +321,6 @@ namespace perideal
                 }
               deformation_gradient[i]      = N * shape_tensor_inverse[i];
               deformation_gradient_rate[i] = Nd * shape_tensor_inverse[i];
-              if (with_energy)
-                family_sums[i] = control_family_sum(yy,
-                                                    N,
-                                                    deformation_gradient[i],
-                                                    shape_tensor_inverse[i]);
             }
         };
         dealii::parallel::apply_to_subranges(0u,
@@ -483,14 +461,9 @@ namespace perideal
               const Pair    bi0 = load_pair(Bi), bi1 = load_pair(Bi + 3),
                          bi2    = load_pair(Bi + 6);
               const double bi20 = Bi[2], bi21 = Bi[5], bi22 = Bi[8];
-              // sum_j w |Y - F_i xi|^2 of the control energy, as in
-              // stabilization_energy().
-              const Tensor<2, 3> &Fi = deformation_gradient[i];
-              // Columns of F_i: rows 0 and 1 in a pair, row 2 alone.
-              const Pair fc0 = {Fi[0][0], Fi[1][0]}, fc1 = {Fi[0][1], Fi[1][1]},
-                         fc2  = {Fi[0][2], Fi[1][2]};
-              Pair   energy01 = {};
-              double energy2  = 0;
+              // sum_j w |Y|^2 for control_family_sum().
+              Pair   yy01 = {};
+              double yy2  = 0;
               for (unsigned int b = off[i]; b < off[i + 1]; ++b)
                 {
                   const unsigned int j  = nb[b];
@@ -517,17 +490,14 @@ namespace perideal
                   f2 += w * g2;
                   if (with_energy)
                     {
-                      const Pair z01 =
-                        Y01 -
-                        (fc0 * splat(d0) + fc1 * splat(d1) + fc2 * splat(d2));
-                      const double z2 =
-                        Y2 - (Fi[2][0] * d0 + Fi[2][1] * d1 + Fi[2][2] * d2);
-                      energy01 += splat(w) * (z01 * z01);
-                      energy2 += w * (z2 * z2);
+                      yy01 += splat(w) * (Y01 * Y01);
+                      yy2 += w * (Y2 * Y2);
                     }
                 }
               if (with_energy)
-                family_sums[i] = (energy01[0] + energy01[1]) + energy2;
+                family_sums[i] = control_family_sum((yy01[0] + yy01[1]) + yy2,
+                                                    deformation_gradient[i],
+                                                    shape_tensor_inverse[i]);
               force_density[i][0] = f01[0];
               force_density[i][1] = f01[1];
               force_density[i][2] = f2;
@@ -538,6 +508,28 @@ namespace perideal
                                              chunk,
                                              grain_size);
       });
+      // Where bonds broke after F, F is not the minimiser of the present
+      // family's sum: those sums bond by bond.
+      if (with_energy)
+        for (const unsigned int i : changed_families)
+          family_sums[i] = detached[i] ? 0. : control_family_sum_of(i);
+    }
+
+
+
+    double
+    CorrespondenceModel::control_family_sum_of(const unsigned int i) const
+    {
+      const auto &X   = nodes.reference_position;
+      double      sum = 0;
+      for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
+        {
+          const unsigned int j = bonds.neighbor[b];
+          const Tensor<1, 3> z = (current_position[j] - current_position[i]) -
+                                 deformation_gradient[i] * (X[j] - X[i]);
+          sum += bonds.weight_of(b, nodes.volume) * z.norm_square();
+        }
+      return sum;
     }
 
 
@@ -562,6 +554,16 @@ namespace perideal
       const bool   any        = !queue.empty();
       // K^-1 of node i's present family, then the force operator and the
       // stable step, which use it; false if the family is too poor.
+      // The nodes whose family changes, for the control energy's sums.
+      const auto note_change = [this](const unsigned int i) {
+        if (!family_changed[i])
+          {
+            family_changed[i] = 1;
+            changed_families.push_back(i);
+          }
+      };
+      for (const unsigned int i : queue)
+        note_change(i);
       auto refresh = [this](const unsigned int i) {
         if (!compute_shape_tensor(i))
           return false;
@@ -608,7 +610,10 @@ namespace perideal
               {
                 bonds.break_bond(i, b, nodes.n_owned);
                 if (bonds.neighbor[b] < nodes.n_owned)
-                  queue.push_back(bonds.neighbor[b]);
+                  {
+                    queue.push_back(bonds.neighbor[b]);
+                    note_change(bonds.neighbor[b]);
+                  }
               }
           force_operator[i]        = Tensor<2, 3>();
           cauchy_stress[i]         = SymmetricTensor<2, 3>();
@@ -737,8 +742,6 @@ namespace perideal
       // The sum over each family on threads, the sum over the nodes in
       // their order: the same figure as a serial loop, on any number of
       // threads.
-      const auto         &X = nodes.reference_position;
-      std::vector<double> family_sum;
       if (family_sums != nullptr)
         {
           double e = 0;
@@ -747,21 +750,10 @@ namespace perideal
                  (*family_sums)[i];
           return 0.5 * stabilization_modulus * e;
         }
-      family_sum.resize(nodes.n_owned);
+      std::vector<double> family_sum(nodes.n_owned);
       auto chunk = [&](const unsigned int begin, const unsigned int end) {
         for (unsigned int i = begin; i < end; ++i)
-          {
-            double sum = 0;
-            for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
-              {
-                const unsigned int j = bonds.neighbor[b];
-                const Tensor<1, 3> z =
-                  (current_position[j] - current_position[i]) -
-                  deformation_gradient[i] * (X[j] - X[i]);
-                sum += bonds.weight_of(b, nodes.volume) * z.norm_square();
-              }
-            family_sum[i] = sum;
-          }
+          family_sum[i] = control_family_sum_of(i);
       };
       dealii::parallel::apply_to_subranges(0u,
                                            nodes.n_owned,

@@ -437,7 +437,6 @@ namespace perideal
     {
       dealii::TimerOutput::Scope scope(timer, "pd: configuration");
       energy_current       = false;
-      estimate_current     = false;
       const NodeSet &nodes = model->get_nodes();
       // On the threads: the kick and drift left the displacements spread
       // over both cores' caches.
@@ -478,14 +477,7 @@ namespace perideal
     {
       dealii::TimerOutput::Scope scope(timer, "pd: deformation gradients");
       // The inert nodes' F serves only the figures of a complete step.
-      if (estimate_requested)
-        estimated_sums.resize(model->get_nodes().n_owned);
-      model->compute_deformation_gradients(complete_check_requested,
-                                           estimate_requested ?
-                                             estimated_sums.data() :
-                                             nullptr);
-      estimate_current   = estimate_requested;
-      estimate_requested = false;
+      model->compute_deformation_gradients(complete_check_requested);
     }
 
 
@@ -575,9 +567,8 @@ namespace perideal
         e += (coupled ? model->weight[i] : 1.) * nodes.volume[i] *
              model->strain_energy_density[i];
       return dealii::Utilities::MPI::sum(
-        e + model->stabilization_energy(energy_current   ? &stabilization_sums :
-                                        estimate_current ? &estimated_sums :
-                                                           nullptr),
+        e + model->stabilization_energy(energy_current ? &stabilization_sums :
+                                                         nullptr),
         comm);
     }
 
@@ -994,12 +985,10 @@ namespace perideal
       model->recompute_node_time_steps();
       breaking.recount(*model, comm);
       // Recompute the step ratio and the damage figures at their next call.
-      broken_at_ratio    = std::numeric_limits<unsigned long>::max();
-      damage_known       = false;
-      energy_current     = false;
-      energy_requested   = false;
-      estimate_current   = false;
-      estimate_requested = false;
+      broken_at_ratio  = std::numeric_limits<unsigned long>::max();
+      damage_known     = false;
+      energy_current   = false;
+      energy_requested = false;
     }
   } // namespace PD
 } // namespace perideal

@@ -176,15 +176,6 @@ namespace perideal
 
 
     void
-    Integrator::request_strain_energy_estimate()
-    {
-      for (Region *region : regions)
-        region->request_strain_energy_estimate();
-    }
-
-
-
-    void
     Integrator::request_complete_failure_check()
     {
       for (Region *region : regions)

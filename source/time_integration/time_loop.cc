@@ -328,16 +328,14 @@ namespace perideal
           const unsigned int k       = step - state.step_base;
           const bool         last    = k == schedule.n_steps;
           const double       step_dt = schedule.step_size(k);
-          // An output step ahead: the regions evaluate their strain
-          // energy with the forces of this step, not in a pass of its own;
-          // other steps, for the energy check, by their cheaper route.
+          // An output step ahead, or the energy check: the regions
+          // evaluate their strain energy with the forces of this step, not
+          // in a pass of its own.
           const double time_after = schedule.time(k, state.t_base, end_time);
           const bool   output_ahead =
             last || time_after >= state.next_output - 1e-9 * step_dt;
-          if (output_ahead)
+          if (output_ahead || energy_check.active())
             integrator.request_strain_energy();
-          else if (energy_check.active())
-            integrator.request_strain_energy_estimate();
           // Bonds that cannot break (a coupling's overlap) are tested for
           // the output's figures and, for the warning, every few steps.
           if (output_ahead || step % complete_failure_check_interval == 0)

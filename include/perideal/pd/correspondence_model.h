@@ -88,17 +88,9 @@ namespace perideal
       /**
        * Eq. 14: F and F' of every owned node from positions and
        * velocities; without @p include_inert, not at the inert nodes.
-       * With @p family_sums (n_owned entries), also the family sums
-       * sum_j w |Y - F_i xi|^2 of stabilization_energy(), in the same pass:
-       * F minimises that sum, so it equals sum_j w |Y - xi|^2 - H : (H K)
-       * with H = F - I, one accumulation per bond instead of the force
-       * loop's evaluation of Y - F xi. The two agree to round-off of the
-       * sums' scale, except at nodes whose bonds break before the forces
-       * (here the broken bonds still count).
        */
       void
-      compute_deformation_gradients(const bool include_inert = true,
-                                    double    *family_sums   = nullptr);
+      compute_deformation_gradients(const bool include_inert = true);
 
       /**
        * Eq. 15-27 and the constitutive model: for every owned node, the
@@ -120,7 +112,12 @@ namespace perideal
 
       /** The same, and per owned node the family sum
        * sum_j mu w V_j |Y - F_i xi|^2 of stabilization_energy() into
-       * @p family_sums, in the same pass over the bonds. */
+       * @p family_sums. F minimises the sum over the family it was
+       * computed from, which gives it as sum_j w |Y|^2 - H : (H K) with
+       * H = F - I: one accumulation per bond in the pass of the forces
+       * instead of an evaluation of Y - F xi. At the nodes whose family
+       * changed since compute_deformation_gradients(), the sum is taken
+       * bond by bond. */
       void
       compute_force_densities(std::vector<double> &family_sums);
 
@@ -266,18 +263,22 @@ namespace perideal
 
 
     private:
-      /** compute_deformation_gradients() without or with the family
-       * sums. */
-      template <bool with_energy>
-      void
-      compute_deformation_gradients_impl(const bool include_inert,
-                                         double    *family_sums);
-
       /** compute_force_densities() without or with the weights, and
        * with the family sums of the control energy if @p family_sums. */
       template <bool blended, bool with_energy>
       void
       compute_force_densities_impl(double *family_sums);
+
+      /** sum_j w |Y - F_i xi|^2 over the intact bonds of node @p i,
+       * bond by bond. */
+      double
+      control_family_sum_of(const unsigned int i) const;
+
+      /** The owned nodes whose family changed (bonds broke) since the
+       * last compute_deformation_gradients(), each once, and their
+       * flags. */
+      std::vector<unsigned int> changed_families;
+      std::vector<std::uint8_t> family_changed;
 
       /** B_i = P_i K_i^-1 - C_s (c/delta) F_i: with it the force of a
        * bond is mu w V_j [(B_i + B_j) xi + 2 C_s (c/delta) Y]. Blended,

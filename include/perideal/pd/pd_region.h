@@ -97,13 +97,6 @@ namespace perideal
       {
         energy_requested = true;
       }
-      /** The control energy's family sums from the deformation gradient
-       * pass (CorrespondenceModel::compute_deformation_gradients()). */
-      void
-      request_strain_energy_estimate() override
-      {
-        estimate_requested = true;
-      }
       void
       request_complete_failure_check() override
       {
@@ -243,11 +236,6 @@ namespace perideal
       std::vector<double> stabilization_sums;
       bool                energy_requested = false;
       bool                energy_current   = false;
-      /** The same sums from the deformation gradients of the current
-       * configuration, valid while estimate_current. */
-      std::vector<double> estimated_sums;
-      bool                estimate_requested = false;
-      bool                estimate_current   = false;
 
       /** Coupled: part of a Subdomain, with slaved[l] per local node. */
       const bool                coupled;

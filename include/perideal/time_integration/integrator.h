@@ -72,14 +72,11 @@ namespace perideal
       double
       total_mass(Region &region) const;
 
-      /** The step that advance() makes next ends at an output step: every
-       * region may evaluate its strain energy with the forces. */
+      /** The step that advance() makes next ends at an output step, or
+       * the energy check needs it: every region may evaluate its strain
+       * energy with the forces. */
       void
       request_strain_energy();
-      /** The step that advance() makes next needs the strain energy for
-       * the energy check only (Region::request_strain_energy_estimate()). */
-      void
-      request_strain_energy_estimate();
 
       /** The step that advance() makes next tests every bond of every
        * region (see Region::request_complete_failure_check()). */

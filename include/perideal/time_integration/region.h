@@ -192,22 +192,13 @@ namespace perideal
       virtual double
       strain_energy() const = 0;
 
-      /** The next compute_forces() is that of an output step: a region
-       * may evaluate its strain energy along with the forces there, for
-       * strain_energy() to return until the configuration changes. */
+      /** The next compute_forces() is that of an output step or of a step
+       * the energy check watches: a region may evaluate its strain energy
+       * along with the forces there, for strain_energy() to return until
+       * the configuration changes. */
       virtual void
       request_strain_energy()
       {}
-
-      /** The next step needs strain_energy() for the energy check only:
-       * a region may evaluate it by a cheaper route that agrees with the
-       * output's figure to round-off of the energy in play. By default
-       * the same as request_strain_energy(). */
-      virtual void
-      request_strain_energy_estimate()
-      {
-        request_strain_energy();
-      }
 
       /** The next break_bonds() tests every bond, also those that never
        * break (a coupling's overlap), for the figures of an output step;

@@ -552,8 +552,6 @@ namespace perideal
     {
       unsigned int n_detached = 0;
       const bool   any        = !queue.empty();
-      // K^-1 of node i's present family, then the force operator and the
-      // stable step, which use it; false if the family is too poor.
       // The nodes whose family changes, for the control energy's sums.
       const auto note_change = [this](const unsigned int i) {
         if (!family_changed[i])
@@ -564,6 +562,8 @@ namespace perideal
       };
       for (const unsigned int i : queue)
         note_change(i);
+      // K^-1 of node i's present family, then the force operator and the
+      // stable step, which use it; false if the family is too poor.
       auto refresh = [this](const unsigned int i) {
         if (!compute_shape_tensor(i))
           return false;
@@ -790,7 +790,9 @@ namespace perideal
              material_state.size() * sizeof(Materials::MaterialState) +
              memory_consumption(cauchy_stress) +
              memory_consumption(strain_energy_density) +
-             memory_consumption(detached) + memory_consumption(force_operator);
+             memory_consumption(detached) + memory_consumption(force_operator) +
+             memory_consumption(family_changed) +
+             memory_consumption(changed_families);
     }
 
 

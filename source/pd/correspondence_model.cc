@@ -509,10 +509,20 @@ namespace perideal
                                              grain_size);
       });
       // Where bonds broke after F, F is not the minimiser of the present
-      // family's sum: those sums bond by bond.
+      // family's sum: those sums bond by bond, on the threads (a step of
+      // heavy fracture lists thousands of nodes).
       if (with_energy)
-        for (const unsigned int i : changed_families)
-          family_sums[i] = detached[i] ? 0. : control_family_sum_of(i);
+        dealii::parallel::apply_to_subranges(
+          std::size_t(0),
+          changed_families.size(),
+          [&](const std::size_t begin, const std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k)
+              {
+                const unsigned int i = changed_families[k];
+                family_sums[i] = detached[i] ? 0. : control_family_sum_of(i);
+              }
+          },
+          16);
     }
 
 

@@ -5,7 +5,9 @@
 // parallel run) is written again by every process; a writer resumed from
 // its checkpoint state keeps naming the earlier file for an equal
 // geometry and writes a changed one. Every reference of the XDMF series
-// resolves to a dataset of the shape it states.
+// resolves to a dataset of the shape it states. A run into a directory
+// that holds an earlier run's frames replaces them (VTU pieces, .pvtu and
+// HDF5 files) and leaves no temporary file behind.
 
 #include <perideal/base/binary_archive.h>
 #include <perideal/io/field_writer.h>
@@ -13,6 +15,7 @@
 #include "tests.h"
 #include <hdf5.h>
 
+#include <limits>
 #include <regex>
 
 using namespace dealii;
@@ -30,13 +33,55 @@ namespace
   }
 
   TimeIntegration::FieldFrame
-  frame(const std::shared_ptr<const TimeIntegration::FieldGeometry> &g)
+  frame(const std::shared_ptr<const TimeIntegration::FieldGeometry> &g,
+        const double value = 0.25)
   {
     TimeIntegration::FieldFrame f;
     f.geometry = g;
     f.names    = {"damage"};
-    f.values.assign(g->points.size(), 0.25);
+    f.values.assign(g->points.size(), value);
     return f;
+  }
+
+  /** The first value of dataset @p name in HDF5 file @p filename (NaN if
+   * there is none). */
+  float
+  first_value(const std::string &filename, const std::string &name)
+  {
+    float       value = std::numeric_limits<float>::quiet_NaN();
+    const hid_t h5    = H5Fopen(filename.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (h5 >= 0 && H5Lexists(h5, name.c_str(), H5P_DEFAULT) > 0)
+      {
+        const hid_t        set = H5Dopen2(h5, name.c_str(), H5P_DEFAULT);
+        std::vector<float> all(H5Dget_storage_size(set) / sizeof(float));
+        if (!all.empty() && H5Dread(set,
+                                    H5T_NATIVE_FLOAT,
+                                    H5S_ALL,
+                                    H5S_ALL,
+                                    H5P_DEFAULT,
+                                    all.data()) >= 0)
+          value = all[0];
+        H5Dclose(set);
+      }
+    if (h5 >= 0)
+      H5Fclose(h5);
+    return value;
+  }
+
+  /** Whether file @p filename holds the raw Float32 bytes of @p value
+   * @p n times in a row (a VTU piece's appended data). */
+  bool
+  holds_values(const std::string &filename,
+               const float        value,
+               const unsigned int n)
+  {
+    std::ifstream     in(filename, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)),
+                           std::istreambuf_iterator<char>());
+    std::string       run;
+    for (unsigned int i = 0; i < n; ++i)
+      run.append(reinterpret_cast<const char *>(&value), sizeof(value));
+    return text.find(run) != std::string::npos;
   }
 
   /** Per frame of the series, the file named for its nodes and the one
@@ -149,8 +194,41 @@ main(int argc, char **argv)
   }
   MPI_Barrier(comm);
 
+  // Two runs into one directory, the second with other values.
+  const std::string rerun = "field_writer_rerun";
+  if (rank == 0)
+    {
+      std::filesystem::remove_all(rerun);
+      std::filesystem::create_directory(rerun);
+    }
+  MPI_Barrier(comm);
+  for (const double value : {0.25, 0.75})
+    {
+      IO::FieldWriter writer(rerun, "pd_fields", true, true, comm);
+      writer.write(frame(a, value), 0.);
+      writer.write(frame(a, value), 1.);
+    }
+  MPI_Barrier(comm);
+  const std::string piece =
+    rerun + "/pd_fields-00001." + Utilities::int_to_string(rank, 4) + ".vtu";
+  const bool piece_replaced = holds_values(piece, 0.75f, a->points.size()) &&
+                              !holds_values(piece, 0.25f, a->points.size());
+  const bool all_pieces_replaced =
+    Utilities::MPI::min(piece_replaced ? 1u : 0u, comm) == 1;
+
   if (rank != 0)
     return 0;
+  unsigned int n_temporary = 0;
+  for (const auto &entry : std::filesystem::directory_iterator(rerun))
+    n_temporary += entry.path().extension() == ".tmp";
+  perideal_tests::check(
+    all_pieces_replaced &&
+      first_value(rerun + "/pd_fields-00000.h5", "damage") == 0.75f &&
+      first_value(rerun + "/pd_fields-00001.h5", "damage") == 0.75f,
+    "a second run replaces the first run's VTU pieces and HDF5 files");
+  perideal_tests::check(n_temporary == 0,
+                        "no temporary file left",
+                        std::to_string(n_temporary));
   bool                     resolve        = true;
   const auto               frames         = series(directory, resolve);
   std::vector<std::string> expected_nodes = {"pd_fields-00000.h5",

@@ -108,6 +108,33 @@ namespace perideal
 
 
     void
+    put_in_place(const std::string &complete,
+                 const std::string &filename,
+                 const Replace      how)
+    {
+#ifdef RENAME_EXCHANGE
+      if (how == Replace::swap && ::renameat2(AT_FDCWD,
+                                              complete.c_str(),
+                                              AT_FDCWD,
+                                              filename.c_str(),
+                                              RENAME_EXCHANGE) == 0)
+        {
+          // The old content, now under the temporary name; if it stays
+          // (the process killed here), the next write replaces it.
+          ::unlink(complete.c_str());
+          return;
+        }
+#else
+      (void)how;
+#endif
+      if (std::rename(complete.c_str(), filename.c_str()) != 0)
+        throw std::runtime_error("cannot rename '" + complete + "' to '" +
+                                 filename + "'");
+    }
+
+
+
+    void
     write_file_atomically(const std::string &filename,
                           const std::string &content,
                           const Replace      how)
@@ -121,24 +148,7 @@ namespace perideal
         if (!out)
           throw std::runtime_error("cannot write '" + tmp + "'");
       }
-#ifdef RENAME_EXCHANGE
-      if (how == Replace::swap && ::renameat2(AT_FDCWD,
-                                              tmp.c_str(),
-                                              AT_FDCWD,
-                                              filename.c_str(),
-                                              RENAME_EXCHANGE) == 0)
-        {
-          // The old content, now under the temporary name; if it stays
-          // (the process killed here), the next write replaces it.
-          ::unlink(tmp.c_str());
-          return;
-        }
-#else
-      (void)how;
-#endif
-      if (std::rename(tmp.c_str(), filename.c_str()) != 0)
-        throw std::runtime_error("cannot rename '" + tmp + "' to '" + filename +
-                                 "'");
+      put_in_place(tmp, filename, how);
     }
   } // namespace IO
 } // namespace perideal

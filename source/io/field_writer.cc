@@ -9,6 +9,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -49,7 +50,10 @@ namespace perideal
 
       /** @p n points' values (n_values per point, point by point) as
        * Float32 into @p out, array by array (each n x n_components, row
-       * major), in one pass on the threads. */
+       * major), in one pass on the threads. Block by block of points, and
+       * array by array within a block: the writes run along each array
+       * and the block's values stay in cache for the reads (the frame's
+       * megabytes do not). */
       void
       transpose_values(const std::size_t              n,
                        const unsigned int             n_values,
@@ -57,27 +61,31 @@ namespace perideal
                        const std::vector<CloudArray> &arrays,
                        Base::HugePageVector<float>   &out)
       {
-        std::vector<std::size_t>  base(n_values);
-        std::vector<unsigned int> stride(n_values);
-        for (const CloudArray &a : arrays)
-          for (unsigned int j = 0; j < a.n_components; ++j)
-            {
-              base[a.first_column + j]   = n * a.first_column + j;
-              stride[a.first_column + j] = a.n_components;
-            }
+        constexpr std::size_t block = 256;
         out.resize(n * n_values);
+        float *const result = out.data();
         dealii::parallel::apply_to_subranges(
           std::size_t(0),
-          n,
-          [&](const std::size_t begin, const std::size_t end) {
-            for (std::size_t i = begin; i < end; ++i)
+          (n + block - 1) / block,
+          [&](const std::size_t first_block, const std::size_t end_block) {
+            for (std::size_t k = first_block; k < end_block; ++k)
               {
-                const double *v = &values[i * n_values];
-                for (unsigned int c = 0; c < n_values; ++c)
-                  out[base[c] + i * stride[c]] = static_cast<float>(v[c]);
+                const std::size_t begin = k * block;
+                const std::size_t end   = std::min(n, begin + block);
+                for (const CloudArray &a : arrays)
+                  {
+                    const unsigned int m = a.n_components;
+                    float *const  to = result + n * a.first_column + begin * m;
+                    const double *from =
+                      values + begin * n_values + a.first_column;
+                    for (std::size_t i = 0; i < end - begin;
+                         ++i, from += n_values)
+                      for (unsigned int j = 0; j < m; ++j)
+                        to[i * m + j] = static_cast<float>(from[j]);
+                  }
               }
           },
-          4096);
+          16);
       }
 
       /**
@@ -115,12 +123,13 @@ namespace perideal
                                    " (failed on at least one process)");
       }
 
+      /** A frame's file in place. An earlier run's file of the same name
+       * is swapped out, not renamed over: ext4 would flush the new one
+       * first (1-2 ms a frame here). */
       void
       rename_file(const std::string &from, const std::string &to)
       {
-        if (std::rename(from.c_str(), to.c_str()) != 0)
-          throw std::runtime_error("cannot rename '" + from + "' to '" + to +
-                                   "'");
+        put_in_place(from, to, Replace::swap);
       }
 
       /**
@@ -600,7 +609,7 @@ namespace perideal
               << dealii::Utilities::int_to_string(r, 4) << ".vtu\"/>\n";
       out << "  </PUnstructuredGrid>\n</VTKFile>\n";
       const std::string name = stem + ".pvtu";
-      write_file_atomically(directory + "/" + name, out.str());
+      write_file_atomically(directory + "/" + name, out.str(), Replace::swap);
       vtu_series.emplace_back(time, name);
       std::ostringstream pvd;
       dealii::DataOutBase::write_pvd_record(pvd, vtu_series);

@@ -64,11 +64,20 @@ namespace perideal
       rename,
       /** Exchange the two names (Linux renameat2) and remove the old
        * content: as atomic for a reader or a killed process, not flushed,
-       * and 0.1-1 ms cheaper per call on ext4 here. For the series files
-       * that every field frame rewrites; a rename where the exchange is
-       * not available (first write, other file systems). */
+       * and 0.1-1 ms cheaper per call on ext4 here, 1-2 ms for a frame's
+       * megabytes. For the series files that every field frame rewrites,
+       * and for the frames of a run into a directory that holds an
+       * earlier run's; a rename where the exchange is not available
+       * (first write, other file systems). */
       swap
     };
+
+    /** Put the complete file @p complete in place as @p filename, as
+     * @p how says; throws if that fails. */
+    void
+    put_in_place(const std::string &complete,
+                 const std::string &filename,
+                 const Replace      how);
 
     /** Write @p content to @p filename through a temporary file, put in
      * place as @p how says. */

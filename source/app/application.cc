@@ -19,6 +19,8 @@
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -28,6 +30,7 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <system_error>
 
 namespace perideal
 {
@@ -584,10 +587,15 @@ namespace perideal
        * A run started without a launcher (no mpirun, srun or PMI rank in
        * the environment) is one process: Open MPI would still probe UCX
        * for a network, 0.2 s of its start; the ob1 layer over shared
-       * memory needs no probe. (Its runtime daemon, another 0.2 s, stays:
-       * isolated singletons share one job id, and two of them writing
-       * HDF5 at once would collide in Open MPI's shared-file-pointer
-       * files.) Settings of the user's own (OMPI_MCA_*) are kept.
+       * memory needs no probe. It would also start its runtime daemon
+       * (orted) for the singleton, another 0.14 s: an isolated singleton
+       * has none. Isolated singletons share one job id, so two of them
+       * must not meet in MPI-IO's shared files: one process writes its
+       * HDF5 files through the POSIX driver (IO::FieldWriter) and makes
+       * no other MPI-IO call. Nor in the session directory named by that
+       * id: each gets a tree of its own (Open MPI creates and removes
+       * it), or one run's exit could remove the directory another run is
+       * creating. Settings of the user's own (OMPI_MCA_*) are kept.
        */
       void
       configure_single_process_start()
@@ -600,6 +608,14 @@ namespace perideal
           if (std::getenv(launched) != nullptr)
             return;
         setenv("OMPI_MCA_pml", "ob1", 0);
+        setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+        std::error_code       error;
+        std::filesystem::path tmp = std::filesystem::temp_directory_path(error);
+        if (error || tmp.empty())
+          tmp = "/tmp";
+        const std::string top =
+          (tmp / ("ompi.perideal." + std::to_string(::getpid()))).string();
+        setenv("OMPI_MCA_orte_top_session_dir", top.c_str(), 0);
       }
     } // namespace
 

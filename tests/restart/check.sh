@@ -185,6 +185,8 @@ case "$case" in
         sleep $delay
       fi
       kill -KILL $pid; wait $pid 2>/dev/null
+      # A killed run leaves its Open MPI session tree (App::main names it).
+      rm -rf "${TMPDIR:-/tmp}/ompi.perideal.$pid"
       if ! ls killed/checkpoints/*/record >/dev/null 2>&1; then
         # Killed before the first checkpoint was complete: nothing to use.
         run 1 --restart killed killed.prm

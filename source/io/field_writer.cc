@@ -123,15 +123,6 @@ namespace perideal
                                    " (failed on at least one process)");
       }
 
-      /** A frame's file in place. An earlier run's file of the same name
-       * is swapped out, not renamed over: ext4 would flush the new one
-       * first (1-2 ms a frame here). */
-      void
-      rename_file(const std::string &from, const std::string &to)
-      {
-        put_in_place(from, to, Replace::swap);
-      }
-
       /**
        * This process's part as a VTU piece in raw appended binary
        * (header_type UInt64): Float32 points, Int32 cells (vertices or
@@ -483,7 +474,9 @@ namespace perideal
               directory + "/" + stem + "." +
               dealii::Utilities::int_to_string(rank, 4) + ".vtu";
             write_piece(piece + ".tmp", geometry, arrays, values, buffers);
-            rename_file(piece + ".tmp", piece);
+            // Swapped, not renamed over an earlier run's piece: ext4
+            // would flush the new one first (1-2 ms a frame here).
+            put_in_place(piece + ".tmp", piece, Replace::swap);
             return true;
           }
         catch (const std::exception &)
@@ -562,7 +555,9 @@ namespace perideal
       check_all(true, name, comm);
       if (rank == 0)
         {
-          rename_file(directory + "/" + name + ".tmp", directory + "/" + name);
+          put_in_place(directory + "/" + name + ".tmp",
+                       directory + "/" + name,
+                       Replace::swap);
           xdmf_grids.push_back(xdmf_grid(name,
                                          hdf5_geometry_file,
                                          time,

@@ -178,16 +178,91 @@ namespace perideal
       }
 
       /**
+       * A value with a brace is either a parameter study's variant
+       * {a|b|...} or a slip, and deal.II checks neither against the
+       * entry's pattern (a study's values only as each run starts, without
+       * naming the entry). Check each value the entry @p name in
+       * subsection @p path would take against its pattern now, through
+       * @p prm (parse_input() sets the file's values again afterwards);
+       * @p where names the line.
+       */
+      void
+      check_braced_value(dealii::ParameterHandler       &prm,
+                         const std::vector<std::string> &path,
+                         const std::string              &name,
+                         const std::string              &value,
+                         const std::string              &where)
+      {
+        const std::size_t open = value.find('{'), close = value.rfind('}');
+        if (open == std::string::npos)
+          return;
+        // The values as deal.II's MultipleParameterLoop makes them.
+        const bool balanced = close != std::string::npos && close > open;
+        std::vector<std::string> values;
+        if (!balanced)
+          values.push_back(value);
+        else
+          {
+            std::string inner = value.substr(open + 1, close - open - 1);
+            if (!inner.empty() && inner.front() == '{')
+              inner.erase(0, 1);
+            if (!inner.empty() && inner.back() == '}')
+              inner.pop_back();
+            for (const std::string &part :
+                 dealii::Utilities::split_string_list(inner, '|'))
+              values.push_back(value.substr(0, open) + part +
+                               value.substr(close + 1));
+          }
+        std::string entry;
+        for (const std::string &p : path)
+          entry += p + "/";
+        entry += name;
+        for (const std::string &v : values)
+          {
+            for (const std::string &p : path)
+              prm.enter_subsection(p);
+            std::string error;
+            try
+              {
+                prm.set(name, v);
+              }
+            catch (const dealii::ExceptionBase &e)
+              {
+                error = exception_text(e);
+              }
+            for (unsigned int k = 0; k < path.size(); ++k)
+              prm.leave_subsection();
+            if (error.empty())
+              continue;
+            // deal.II's text: "The string <v> does not match the given
+            // pattern <P>."
+            const std::size_t from = error.find("pattern <");
+            const std::string allowed =
+              from != std::string::npos && error.size() > from + 11 ?
+                error.substr(from + 9, error.size() - from - 11) :
+                error;
+            throw std::runtime_error(
+              where + "'" + entry + "' = '" + v +
+              "' does not match its pattern " + allowed +
+              (balanced && values.size() > 1 ?
+                 std::string("; it is one of the values of '") + value + "'" :
+                 std::string("; braces make a parameter study: "
+                             "{a|b} with two or more values")));
+          }
+      }
+
+      /**
        * Check that every 'subsection' and 'set' line of @p text names a
        * declared subsection or entry, and say where it is declared if it
        * is not: deal.II's message names neither the current subsection nor
-       * the right one. Files with include lines are left to deal.II (the
+       * the right one; check the values with braces (check_braced_value()).
+       * Files with include lines are left to deal.II (the
        * included text's place in the nesting is its own).
        */
       void
-      check_declared(const dealii::ParameterHandler &prm,
-                     const std::string              &text,
-                     const std::string              &filename)
+      check_declared(dealii::ParameterHandler &prm,
+                     const std::string        &text,
+                     const std::string        &filename)
       {
         // The declared paths, from the printed defaults.
         std::ostringstream printed;
@@ -281,7 +356,15 @@ namespace perideal
                     std::find(found->second.begin(),
                               found->second.end(),
                               current) != found->second.end())
-                  continue;
+                  {
+                    check_braced_value(prm,
+                                       path,
+                                       name,
+                                       dealii::Utilities::trim(
+                                         s.substr(s.find('=') + 1)),
+                                       where);
+                    continue;
+                  }
                 std::string elsewhere;
                 if (found != entries.end())
                   for (const std::string &p : found->second)

@@ -75,6 +75,20 @@ namespace perideal
       require(hardening_modulus >= 0,
               "Material/Hardening modulus",
               "must not be negative");
+      // No elastic wave outruns light: a faster one is a slip of units,
+      // and near the overflow of doubles the stable step cannot be found.
+      const double c_light = 299792458;
+      if (!(dilatational_wave_speed() < c_light))
+        {
+          std::ostringstream msg;
+          msg << youngs_modulus << " Pa with Material/Density = " << density
+              << " kg/m^3 (Poisson's ratio " << poissons_ratio
+              << ") gives a dilatational wave speed of "
+              << dilatational_wave_speed()
+              << " m/s, which is not below the speed of light (" << c_light
+              << " m/s): check the units (Pa, kg/m^3)";
+          throw InputError("Material/Young's modulus", msg.str());
+        }
     }
 
 

@@ -13,7 +13,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 # output directory (created on rank 0 only) and the memory estimate.
 cases="malformed_value include_missing initial_velocity_nan boundary_velocity_nan_late
        horizon_too_small probe_outside region_empty output_directory memory_too_large
-       coupled_overlap_narrow fem_boundary_id"
+       coupled_overlap_narrow fem_boundary_id brace_unbalanced wave_speed"
 status=0
 for name in $cases; do
   prm="$dir/$name.prm"

@@ -88,6 +88,25 @@ main(int argc, char **argv)
     check(e <= 0.03, "input file: RMS error of u_x, v_x within 3%");
   }
 
+  // Over 0 - 8 us the gauges at 0.051 and 0.127 m lie where the exact
+  // field is affine (u = 100 x t / l whatever c). Over a period of the
+  // fundamental mode (4 l / c = 201 us) the reflections from the free end
+  // sweep every gauge, and the wave speed sets the phase: a modulus or a
+  // mass 10% off moves c by about 5%. Q2, 50 x 2 x 2 cells: 2.1% at worst
+  // in doc/studies/bar_fem.md (0 - 200 us, the automatic step).
+  {
+    dealii::ParameterHandler prm;
+    read_parameters(prm,
+                    quiet +
+                      "subsection Simulation\n set End time = 2e-4\nend\n"
+                      "subsection Geometry\n set Subdivisions = 50, 2, 2\n"
+                      "end\n",
+                    prm_file);
+    const History history = run_problem(prm, MPI_COMM_WORLD);
+    const double  e       = bar_error(history, 5e-8, "0 - 200 us, Q2 50 cells");
+    check(e <= 0.03, "0 - 200 us: RMS error of u_x, v_x within 3%");
+  }
+
   // Refinement study: Q1, h = 10.16, 5.08, 2.54 mm along the bar.
   std::vector<double> errors;
   for (const unsigned int n : {25u, 50u, 100u})

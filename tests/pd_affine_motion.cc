@@ -9,6 +9,7 @@
 
 #include <deal.II/base/tensor.h>
 
+#include "box_nodes.h"
 #include "tests.h"
 
 #include <random>
@@ -21,18 +22,17 @@ main()
 {
   perideal_tests::initlog();
 
-  Geometry::Scene scene;
-  scene.set_box(Point<3>(0, 0, 0),
-                Point<3>(0.010, 0.008, 0.006),
-                {10, 8, 6},
-                {BoundingBox<3>(std::make_pair(Point<3>(0.004, -1, -1),
-                                               Point<3>(0.006, 0.003, 1)))});
-  Triangulation<3> tria;
-  scene.create_triangulation(tria);
-
   PD::PDParameters              pd;
   Materials::MaterialParameters material;
-  PD::CorrespondenceModel       model(PD::create_nodes(tria), pd, material);
+  PD::CorrespondenceModel       model(
+    perideal_tests::box_nodes(Point<3>(0, 0, 0),
+                              Point<3>(0.010, 0.008, 0.006),
+                              {10, 8, 6},
+                              {BoundingBox<3>(
+                                std::make_pair(Point<3>(0.004, -1, -1),
+                                               Point<3>(0.006, 0.003, 1)))}),
+    pd,
+    material);
   model.initialize();
 
   std::mt19937                           rng(42);

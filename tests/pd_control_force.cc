@@ -13,6 +13,7 @@
 #include <perideal/materials/material_parameters.h>
 #include <perideal/pd/correspondence_model.h>
 
+#include "box_nodes.h"
 #include "tests.h"
 
 #include <cmath>
@@ -27,10 +28,6 @@ main()
 {
   perideal_tests::initlog();
 
-  Geometry::Scene scene;
-  scene.set_box(Point<3>(0, 0, 0), Point<3>(0.006, 0.005, 0.004), {6, 5, 4});
-  Triangulation<3> tria;
-  scene.create_triangulation(tria);
   Materials::MaterialParameters material; // E = 200 GPa, nu = 0.3
 
   const double dt = 1e-8;
@@ -47,10 +44,12 @@ main()
     {
       PD::PDParameters pd;
       pd.stabilization_coefficient = control[m];
-      model[m] =
-        std::make_unique<PD::CorrespondenceModel>(PD::create_nodes(tria),
-                                                  pd,
-                                                  material);
+      model[m]                     = std::make_unique<PD::CorrespondenceModel>(
+        perideal_tests::box_nodes(Point<3>(0, 0, 0),
+                                  Point<3>(0.006, 0.005, 0.004),
+                                  {6, 5, 4}),
+        pd,
+        material);
       model[m]->initialize();
       const PD::NodeSet &nodes = model[m]->get_nodes();
       for (unsigned int i = 0; i < nodes.n_owned; ++i)

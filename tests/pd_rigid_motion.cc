@@ -10,6 +10,7 @@
 #include <perideal/materials/material_parameters.h>
 #include <perideal/pd/correspondence_model.h>
 
+#include "box_nodes.h"
 #include "tests.h"
 
 using namespace dealii;
@@ -20,16 +21,14 @@ main()
 {
   perideal_tests::initlog();
 
-  Geometry::Scene scene;
-  scene.set_box(Point<3>(-0.004, -0.003, -0.002),
-                Point<3>(0.004, 0.003, 0.002),
-                {8, 6, 4});
-  Triangulation<3> tria;
-  scene.create_triangulation(tria);
-
   PD::PDParameters              pd;
   Materials::MaterialParameters material; // E = 200 GPa, nu = 0.3
-  PD::CorrespondenceModel       model(PD::create_nodes(tria), pd, material);
+  PD::CorrespondenceModel       model(
+    perideal_tests::box_nodes(Point<3>(-0.004, -0.003, -0.002),
+                              Point<3>(0.004, 0.003, 0.002),
+                              {8, 6, 4}),
+    pd,
+    material);
   model.initialize();
   const PD::NodeSet &nodes = model.get_nodes();
 

@@ -5,6 +5,7 @@
 #include <perideal/materials/von_mises_plasticity.h>
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace perideal
@@ -80,14 +81,24 @@ namespace perideal
       const double c_light = 299792458;
       if (!(dilatational_wave_speed() < c_light))
         {
+          // With a shear wave below it, the Poisson's ratio is to blame.
+          const bool nu = std::sqrt(shear_modulus() / density) < c_light;
           std::ostringstream msg;
-          msg << youngs_modulus << " Pa with Material/Density = " << density
-              << " kg/m^3 (Poisson's ratio " << poissons_ratio
-              << ") gives a dilatational wave speed of "
+          if (nu)
+            msg << std::setprecision(15) << poissons_ratio
+                << std::setprecision(6)
+                << ", so close to 0.5 (with Young's modulus " << youngs_modulus
+                << " Pa and Density " << density << " kg/m^3),";
+          else
+            msg << youngs_modulus << " Pa with Material/Density = " << density
+                << " kg/m^3 (Poisson's ratio " << poissons_ratio << ")";
+          msg << " gives a dilatational wave speed of "
               << dilatational_wave_speed()
               << " m/s, which is not below the speed of light (" << c_light
-              << " m/s): check the units (Pa, kg/m^3)";
-          throw InputError("Material/Young's modulus", msg.str());
+              << " m/s)" << (nu ? "" : ": check the units (Pa, kg/m^3)");
+          throw InputError(nu ? "Material/Poisson's ratio" :
+                                "Material/Young's modulus",
+                           msg.str());
         }
     }
 

@@ -79,12 +79,14 @@ namespace perideal
       // No elastic wave outruns light: a faster one is a slip of units,
       // and near the overflow of doubles the stable step cannot be found.
       const double c_light = 299792458;
-      if (!(dilatational_wave_speed() < c_light))
+      const double c_d     = dilatational_wave_speed();
+      if (!(c_d < c_light))
         {
           // With a shear wave below it, the Poisson's ratio is to blame.
-          const bool nu = std::sqrt(shear_modulus() / density) < c_light;
+          const bool blame_ratio =
+            std::sqrt(shear_modulus() / density) < c_light;
           std::ostringstream msg;
-          if (nu)
+          if (blame_ratio)
             msg << std::setprecision(15) << poissons_ratio
                 << std::setprecision(6)
                 << ", so close to 0.5 (with Young's modulus " << youngs_modulus
@@ -92,12 +94,12 @@ namespace perideal
           else
             msg << youngs_modulus << " Pa with Material/Density = " << density
                 << " kg/m^3 (Poisson's ratio " << poissons_ratio << ")";
-          msg << " gives a dilatational wave speed of "
-              << dilatational_wave_speed()
+          msg << " gives a dilatational wave speed of " << c_d
               << " m/s, which is not below the speed of light (" << c_light
-              << " m/s)" << (nu ? "" : ": check the units (Pa, kg/m^3)");
-          throw InputError(nu ? "Material/Poisson's ratio" :
-                                "Material/Young's modulus",
+              << " m/s)"
+              << (blame_ratio ? "" : ": check the units (Pa, kg/m^3)");
+          throw InputError(blame_ratio ? "Material/Poisson's ratio" :
+                                         "Material/Young's modulus",
                            msg.str());
         }
     }

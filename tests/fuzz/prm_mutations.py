@@ -66,11 +66,12 @@ def declared_parameters(exe):
     return paths, names
 
 
-def shorten(text):
-    """End time = 2 time steps (the scene's own Time step, or 1e-7)."""
+def shorten(text, steps=2):
+    """End time = @p steps time steps (the scene's own Time step, or 5e-8
+    s each)."""
     step = re.search(r"^\s*set\s+Time step\s*=\s*(\S+)", text, re.M)
     dt = float(step.group(1)) if step and float(step.group(1)) > 0 else 5e-8
-    end = "%.17g" % (2 * dt)
+    end = "%.17g" % (steps * dt)
     text, n = re.subn(r"^(\s*set\s+End time\s*=\s*)\S+", r"\g<1>" + end, text,
                       flags=re.M)
     if n == 0:

@@ -17,11 +17,11 @@ import re
 import shutil
 import subprocess
 
-NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?![\w.])")
+# The numbers, the shortened end time and the scenes left out (weight 0)
+# of the fuzz test.
+from prm_mutations import NUMBER, WEIGHTS, shorten
+
 FACTORS = [1e-3, 0.1, 0.5, 2, 10, 1e3, -1]
-# Left out as in prm_mutations.py: the long bars, the paper-rate coupled
-# bar and default.prm (a copy of coupled_notched_bar.prm).
-LEFT_OUT = ("long", "paper_rate", "default")
 
 
 def mutant(rng, scenes, steps, directory):
@@ -36,11 +36,7 @@ def mutant(rng, scenes, steps, directory):
     m = rng.choice(list(NUMBER.finditer(value)))
     new = "%.6g" % (float(m.group(0)) * rng.choice(FACTORS))
     lines[i] = name + "=" + value[:m.start()] + new + value[m.end():]
-    text = "\n".join(lines)
-    step = re.search(r"^\s*set\s+Time step\s*=\s*(\S+)", text, re.M)
-    dt = float(step.group(1)) if step and float(step.group(1)) > 0 else 5e-8
-    text = re.sub(r"^(\s*set\s+End time\s*=\s*)\S+",
-                  r"\g<1>%.17g" % (steps * dt), text, flags=re.M)
+    text = shorten("\n".join(lines), steps)
     text = re.sub(r"^(\s*set\s+Directory\s*=\s*).*$",
                   r"\g<1>" + directory + "/out", text, flags=re.M)
     return text, "%s: line %d: %s" % (os.path.basename(path), i + 1,
@@ -60,7 +56,7 @@ def main():
     args = parser.parse_args()
     rng = random.Random(args.seed)
     scenes = [p for p in sorted(glob.glob(args.prm_dir + "/*.prm"))
-              if not any(k in os.path.basename(p) for k in LEFT_OUT)]
+              if WEIGHTS.get(os.path.basename(p), 4) > 0]
     launcher = args.launcher.split()
     failures = 0
     for c in range(args.cases):

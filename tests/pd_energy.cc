@@ -7,6 +7,13 @@
 // hypoelastic stress integration, which is of second order in the strain
 // (1e-3 here): the total must stay within 1e-6 of its initial value, while
 // energy moves between its kinetic and strain parts.
+//
+// The work of a prescribed motion: the same bar at rest, its end x = 0
+// pulled at 1 m/s (a velocity condition), 1000 steps. All the energy comes
+// from the end: kinetic plus strain energy minus the external work (the
+// reaction impulses times the end's mean velocity) must keep its initial
+// value (the end nodes' kinetic energy) to 1e-6 of the work. Counting the
+// impulse times the velocity after it alone stopped this run at step 2.
 
 #include <perideal/app/application.h>
 
@@ -47,4 +54,29 @@ main(int argc, char **argv)
   perideal_tests::check(drift < 1e-6,
                         "total energy conserved to 1e-6",
                         std::to_string(drift));
+
+  const int pulled_code = perideal_tests::run_scene_quietly(
+    file,
+    {{"Material/Model", "elastic"},
+     {"Simulation/End time", "5e-5"},
+     {"Initial conditions/Velocity", "0; 0; 0"},
+     {"Boundary condition 1/Type", "velocity"},
+     {"Boundary condition 1/Function", "-1; 0; 0"},
+     {"Output/Directory", "energy_pulled"},
+     {"Output/Interval", "1e-6"}});
+  const auto pulled = perideal_tests::read_csv("energy_pulled/statistics.csv");
+  const double work = pulled.back().at("external_work");
+  const double total0    = pulled.front().at("total_energy");
+  double       imbalance = 0;
+  for (const auto &r : pulled)
+    imbalance =
+      std::max(imbalance, std::abs(r.at("total_energy") - total0) / work);
+  std::cout << "pulled end: external work " << work
+            << " J; largest change of kinetic + strain - work, over the work, "
+            << imbalance << std::endl;
+  perideal_tests::check(pulled_code == 0 && pulled.size() == 51 && work > 0,
+                        "pulled end: the run completes, the end does work");
+  perideal_tests::check(imbalance < 1e-6,
+                        "pulled end: kinetic + strain energy - work conserved",
+                        std::to_string(imbalance));
 }

@@ -47,7 +47,7 @@ namespace perideal
       /** The sum of kinetic_energy() with its options fixed, in four
        * partial sums: one chain of additions would take the adder's
        * latency per component. */
-      template <bool body, bool prescribed>
+      template <bool body>
       double
       kinetic_sum(const StateView &s, const double dt)
       {
@@ -58,8 +58,9 @@ namespace perideal
           double       a = s.force[i] * s.inverse_mass[i];
           if (body)
             a += s.body_acceleration[i];
-          if (prescribed && s.prescribed[i])
-            a = 0; // the component is held: v^{n+1/2} = v^{n-1/2}
+          // A prescribed component too: the reaction's work over the
+          // coming step is counted when the condition acts (half of it
+          // through this term).
           return 0.5 * s.mass[i] * v * (v + dt * a);
         };
         for (unsigned int i = 0; i < n4; i += 4)
@@ -76,11 +77,8 @@ namespace perideal
     double
     kinetic_energy(const StateView &s, const double dt)
     {
-      if (s.body_acceleration)
-        return s.prescribed ? kinetic_sum<true, true>(s, dt) :
-                              kinetic_sum<true, false>(s, dt);
-      return s.prescribed ? kinetic_sum<false, true>(s, dt) :
-                            kinetic_sum<false, false>(s, dt);
+      return s.body_acceleration ? kinetic_sum<true>(s, dt) :
+                                   kinetic_sum<false>(s, dt);
     }
 
 

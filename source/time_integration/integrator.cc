@@ -75,7 +75,7 @@ namespace perideal
         region->local_external_work += kick_drift(region->state(), dt_kick, dt);
       for (Region *region : regions)
         region->local_external_work += apply_prescribed_motion(
-          region->prescribed_motion(), region->state(), time + dt, dt);
+          region->prescribed_motion(), region->state(), time + dt, dt, dt_kick);
       update_configuration();
       const StabilityReport report = check_stability(regions, comm);
       for (Region *region : regions)

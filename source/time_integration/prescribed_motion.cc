@@ -51,7 +51,8 @@ namespace perideal
     apply_prescribed_motion(const std::vector<PrescribedComponents> &conditions,
                             const StateView                         &state,
                             const double                             t,
-                            const double                             dt)
+                            const double                             dt,
+                            const double                             dt_kick)
     {
       double work = 0;
       for (const auto &c : conditions)
@@ -68,9 +69,14 @@ namespace perideal
               const double v_free = v;
               const double u_old  = u - dt * v_free;
               const double v_new  = c.is_displacement ? (g - u_old) / dt : g;
+              // v^{n-1/2}: the kick's acceleration as kick_drift() formed it.
+              double a = state.force[i] * state.inverse_mass[i];
+              if (state.body_acceleration)
+                a += state.body_acceleration[i];
+              const double v_old = v_free - dt_kick * a;
               // Work of the reaction impulse m (v_new - v_free) over the
-              // step's displacement dt v_new.
-              work += state.mass[i] * (v_new - v_free) * v_new;
+              // mean velocity of the step's two halves.
+              work += state.mass[i] * (v_new - v_free) * 0.5 * (v_old + v_new);
               v = v_new;
               u = c.is_displacement ? g : u_old + dt * v_new;
             }

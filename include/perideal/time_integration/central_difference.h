@@ -21,11 +21,12 @@ namespace perideal
 
     /**
      * Kinetic energy at the current step (this process's components),
-     * m v^{n-1/2} . v^{n+1/2} / 2 with v^{n+1/2} the velocity the next step
-     * of @p dt will compute from the current forces (a prescribed
-     * component keeps its velocity): with the strain energy it is the
-     * quantity the central difference conserves for a linear undamped
-     * body.
+     * m v^{n-1/2} . w^{n+1/2} / 2 with w^{n+1/2} = v^{n-1/2} + dt a^n the
+     * velocity the next step of @p dt will compute from the current
+     * forces, for a prescribed component too (before its condition resets
+     * it): with the strain energy and the external work of
+     * apply_prescribed_motion() it is the quantity the central difference
+     * conserves for a linear undamped body.
      */
     double
     kinetic_energy(const StateView &state, const double dt);

@@ -60,13 +60,21 @@ namespace perideal
      * condition sets u = g(t) and the step's velocity (g(t) - u^n) / dt, a
      * velocity condition the step's mean velocity g(t - dt/2) and the
      * displacement that goes with it. Returns the work of the reaction
-     * impulses m (v_new - v_free) over the step's displacement dt v_new.
+     * impulses J = m (v_new - v_free) of the kick of @p dt_kick, each
+     * times the mean of the component's velocity before the kick and
+     * after the condition, J (v^{n-1/2} + v^{n+1/2}) / 2: with the kinetic
+     * energy of kinetic_energy() the balance of a linear body is then
+     * exact, also where the reaction grows from step to step (the
+     * impulse times v^{n+1/2} alone misses half of the last step's
+     * reaction work, 50% of the work after two steps of a pull from
+     * rest).
      */
     double
     apply_prescribed_motion(const std::vector<PrescribedComponents> &conditions,
                             const StateView                         &state,
                             const double                             t,
-                            const double                             dt);
+                            const double                             dt,
+                            const double                             dt_kick);
   } // namespace TimeIntegration
 } // namespace perideal
 

@@ -13,6 +13,7 @@ Usage:
   scripts/mutation_check.py /tmp/mut [NAME ...]     (default: all)
 """
 import os
+import re
 import subprocess
 import sys
 
@@ -58,7 +59,109 @@ MUTATIONS = {
         "s.displacement[i] += dt * s.velocity[i];",
         "s.displacement[i] += 1.1 * dt * s.velocity[i];",
         "pd_velocity_gradient_bar|fem_dynamics|pd_momentum"),
+    "lame_lambda": (
+        "source/materials/material_parameters.cc",
+        "return youngs_modulus * poissons_ratio /",
+        "return 1.1 * youngs_modulus * poissons_ratio /",
+        "pd_velocity_gradient_bar|fem_bar|pd_stretch_rotate|fem_unit"),
+    "radial_return": (
+        "source/materials/von_mises_plasticity.cc",
+        "trial - (3. * mu * delta_gamma / q) * s;",
+        "trial - (3.3 * mu * delta_gamma / q) * s;",
+        "pd_plasticity|pd_stretch_rotate"),
+    "von_mises_stress": (
+        "include/perideal/materials/stress_measures.h",
+        "return std::sqrt(1.5 * (s * s));",
+        "return std::sqrt(1.65 * (s * s));",
+        "pd_plasticity|pd_stretch_rotate|fem_unit"),
+    "hardening": (
+        "source/materials/von_mises_plasticity.cc",
+        "yield_strength + hardening_modulus * state.equivalent_plastic_strain;",
+        "yield_strength + 1.1 * hardening_modulus * "
+        "state.equivalent_plastic_strain;",
+        "pd_plasticity"),
+    "stress_work": (
+        "source/pd/correspondence_model.cc",
+        "dt * dealii::determinant(F_mid) * 0.5 *",
+        "dt * dealii::determinant(F_mid) * 0.55 *",
+        "pd_energy|stability/below_critical"),
+    "kinetic_energy": (
+        "source/time_integration/central_difference.cc",
+        "return 0.5 * s.mass[i] * v * (v + dt * a);",
+        "return 0.55 * s.mass[i] * v * (v + dt * a);",
+        "pd_energy|fem_dynamics|stability/below_critical"),
+    "gaussian_influence": (
+        "source/pd/influence_function.cc",
+        "std::exp(-4. * r * r / (horizon * horizon))",
+        "std::exp(-4.4 * r * r / (horizon * horizon))",
+        "pd_influence_functions"),
+    "weibull": (
+        "source/damage/critical_value_distribution.cc",
+        "std::pow(-std::log(uniform(lo, hi, 0)), 1. / weibull_modulus);",
+        "std::pow(-std::log(uniform(lo, hi, 0)), 1.1 / weibull_modulus);",
+        "pd_critical_values"),
+    "normal_variation": (
+        "source/damage/critical_value_distribution.cc",
+        "mean * (1. + coefficient_of_variation * z)",
+        "mean * (1. + 1.1 * coefficient_of_variation * z)",
+        "pd_critical_values"),
+    "volumetric_strain": (
+        "source/damage/bond_failure.cc",
+        "return I1 + dealii::second_invariant(E)",
+        "return I1 + 1.1 * dealii::second_invariant(E)",
+        "pd_bond_failure_criteria"),
+    "bond_time_step": (
+        "source/pd/correspondence_model.cc",
+        "dt2 = std::min(dt2, 2. * density / sum);",
+        "dt2 = std::min(dt2, 2.42 * density / sum);",
+        "pd_energy|pd_velocity_gradient_bar|stability/|cli/"),
+    "mesh_time_step": (
+        "source/fem/fe_region.cc",
+        "2. / std::sqrt(omega2.upper()) :",
+        "2.2 / std::sqrt(omega2.upper()) :",
+        "fem_lanczos|fem_bar|fem_dynamics|stability/"),
+    "damage": (
+        "source/pd/correspondence_model.cc",
+        "return 1. - intact / all;",
+        "return 1.1 * (1. - intact / all);",
+        "pd_bond_pairs|pd_notch_voids|pd_damage_rigid_momentum|"
+        "pd_fragments_permanent|pd_notched_bar|pd_pristine_bar|"
+        "coupling_detached_fragments"),
+    "fe_stiffness_lambda": (
+        "source/fem/element_stiffness.cc",
+        "jxw * (lambda * ga[alpha] * gb[beta] +",
+        "jxw * (1.1 * lambda * ga[alpha] * gb[beta] +",
+        "fem_matrix_free|fem_bar|fem_unit|fem_dynamics"),
+    "green_strain": (
+        "source/fem/matrix_free_force.cc",
+        "e += H[0][i] * H[0][j] + H[1][i] * H[1][j] + H[2][i] * H[2][j];",
+        "e += 1.1 * (H[0][i] * H[0][j] + H[1][i] * H[1][j] + "
+        "H[2][i] * H[2][j]);",
+        "fem_matrix_free|fem_unit|fem_dynamics"),
+    "prescribed_work": (
+        "source/time_integration/prescribed_motion.cc",
+        "work += state.mass[i] * (v_new - v_free) * 0.5 * (v_old + v_new);",
+        "work += 1.1 * state.mass[i] * (v_new - v_free) * 0.5 * (v_old + v_new);",
+        "pd_energy|fem_dynamics|stability/|cli/"),
+    "body_force_work": (
+        "source/time_integration/central_difference.cc",
+        "work += s.mass[i] * s.body_acceleration[i] * dt * s.velocity[i];",
+        "work += 1.1 * s.mass[i] * s.body_acceleration[i] * dt * "
+        "s.velocity[i];",
+        "pd_body_force|pd_energy"),
+    "stretch_rate": (
+        "source/materials/flanagan_taylor.cc",
+        "V += dt * (L * V_half - V_half * Omega);",
+        "V += 1.1 * dt * (L * V_half - V_half * Omega);",
+        "pd_flanagan_taylor|pd_stretch_rotate"),
 }
+
+
+def test_regex(tests):
+    """ctest's regex for 'a|b|stability/c': a bare name is a unit test
+    (tests/NAME.*), a name with a slash a test of that family."""
+    return "^(%s)" % "|".join(
+        t if "/" in t else "tests/%s\\." % t for t in tests.split("|"))
 
 
 def main():
@@ -81,13 +184,14 @@ def main():
             subprocess.run(["cmake", "--build", "build", "-j2", "--target",
                             "perideal"], cwd=copy, env=env, check=True,
                            capture_output=True)
-            r = subprocess.run(["ctest", "-R", "^tests/(%s)\\." % tests, "-j2"],
+            r = subprocess.run(["ctest", "-R", test_regex(tests), "-j2"],
                                cwd=os.path.join(copy, "build"), env=env,
                                capture_output=True, text=True)
         finally:
             open(path, "w").write(text)
+        # "Test  #12:" where the selection holds a test #100 or higher.
         failed = [l.split()[3] for l in r.stdout.splitlines()
-                  if "Test #" in l and "Failed" in l]
+                  if re.search(r"Test +#", l) and "Failed" in l]
         print("%-18s %s" % (name, "caught by " + ", ".join(failed)
                             if failed else "NOT CAUGHT"))
         sys.stdout.flush()

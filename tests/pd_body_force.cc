@@ -2,6 +2,10 @@
 // "Body force" subsection): it translates rigidly, so the internal force
 // and the stress stay zero, and the modified central difference gives
 // exactly u^n = g dt^2 n (n + 1) / 2 at every node (sum of v^k = k g dt).
+// The work of a constant force is the force times the displacement: the
+// external work must be M g . u^n (M the body's mass, rho times the box's
+// volume), and the scheme's kinetic energy 1/2 M v^{n-1/2} v^{n+1/2}
+// equals it (no strain energy in a translation).
 
 
 #include <deal.II/base/mpi.h>
@@ -19,8 +23,12 @@ main(int argc, char **argv)
   ParameterHandler prm;
   perideal_tests::parse_from_string(prm, R"(
     subsection Geometry
+      set Box lower corner = 0, 0, 0
       set Box upper corner = 0.006, 0.004, 0.004
       set Subdivisions = 6, 4, 4
+    end
+    subsection Material
+      set Density = 2710
     end
     subsection Body force
       set Acceleration = 0; 0; -9.81e4
@@ -53,4 +61,16 @@ main(int argc, char **argv)
   // Relative to the stress of a 1e-3 strain state, as in pd_rigid_motion.
   perideal_tests::check(stress < 1e-10 * 200e9 * 1e-3,
                         "no stress in rigid translation");
+
+  const double mass    = 2710 * 0.006 * 0.004 * 0.004;
+  const double work    = problem.external_work();
+  const double kinetic = problem.kinetic_energy(dt);
+  const double exact   = mass * -9.81e4 * expected;
+  std::cout << "M g u " << exact << " J; external work and kinetic energy "
+            << "off by " << (work - exact) / exact << ", "
+            << (kinetic - exact) / exact << std::endl;
+  perideal_tests::check(std::abs(work - exact) < 1e-12 * exact,
+                        "external work = M g . u");
+  perideal_tests::check(std::abs(kinetic - exact) < 1e-12 * exact,
+                        "kinetic energy = external work");
 }

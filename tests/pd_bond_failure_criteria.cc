@@ -5,7 +5,9 @@
 // I1 + I2 + I3 = a; bond stretch |F n| - 1 = sqrt((1+e)^2 n_x^2 + n_y^2 +
 // n_z^2) - 1, largest (= e) for bonds along x. Just below the critical
 // value no bond breaks; just above, every bond breaks (strain criteria) or
-// exactly the bonds along x (stretch).
+// exactly the bonds along x (stretch). The volumetric strain again under
+// the isotropic stretch F = (1 + e) I, where I2 and I3 of E = a I count:
+// I1 + I2 + I3 = (1 + a)^3 - 1.
 //
 // "Bond strain = endpoint average with bond stretch": for the affine
 // stretch E_b = E, so the same thresholds hold. Its own closed form: the
@@ -37,7 +39,8 @@ namespace
             const double       e,
             unsigned long     &n_axial,
             const bool         with_stretch = false,
-            const double       gap          = 0)
+            const double       gap          = 0,
+            const bool         isotropic    = false)
   {
     ParameterHandler prm;
     perideal_tests::parse_from_string(prm, "");
@@ -70,7 +73,8 @@ namespace
     for (unsigned int i = 0; i < nodes.n_owned; ++i)
       {
         Point<3> y = nodes.reference_position[i];
-        y[0] *= 1 + e;
+        for (unsigned int d = 0; d < (isotropic ? 3 : 1); ++d)
+          y[d] *= 1 + e;
         if (gap > 0 && y[0] >= 0.003 - 1e-12)
           y[0] += gap;
         model.current_position[i] = y;
@@ -213,6 +217,33 @@ main()
                           std::to_string(below));
     perideal_tests::check(above > 0,
                           "volumetric strain: bonds break just above");
+  }
+  // Volumetric strain of the isotropic stretch F = (1 + e) I, E = a I:
+  // I1 + I2 + I3 = 3a + 3a^2 + a^3 = (1 + a)^3 - 1, where I2 and I3 count
+  // (a 10% error in I2 moves the threshold by 1e-3 of crit).
+  {
+    const double        crit = 0.03, a = std::cbrt(1 + crit) - 1;
+    const unsigned long below = broken_at("volumetric strain",
+                                          crit,
+                                          e_for(a * (1 - 1e-6)),
+                                          n_axial,
+                                          false,
+                                          0,
+                                          true);
+    const unsigned long above = broken_at("volumetric strain",
+                                          crit,
+                                          e_for(a * (1 + 1e-6)),
+                                          n_axial,
+                                          false,
+                                          0,
+                                          true);
+    perideal_tests::check(below == 0,
+                          "volumetric strain, isotropic: none broken just "
+                          "below",
+                          std::to_string(below));
+    perideal_tests::check(above > 0,
+                          "volumetric strain, isotropic: bonds break just "
+                          "above");
   }
   // Critical stretch: only the bonds along x exceed s_c at e = s_c (1 + 1e-6).
   {

@@ -114,7 +114,7 @@ MUTATIONS = {
         "source/pd/correspondence_model.cc",
         "dt2 = std::min(dt2, 2. * density / sum);",
         "dt2 = std::min(dt2, 2.42 * density / sum);",
-        "pd_energy|pd_velocity_gradient_bar|stability/|cli/"),
+        "pd_stable_step|pd_energy|pd_velocity_gradient_bar|stability/"),
     "mesh_time_step": (
         "source/fem/fe_region.cc",
         "2. / std::sqrt(omega2.upper()) :",
@@ -124,7 +124,8 @@ MUTATIONS = {
         "source/pd/correspondence_model.cc",
         "return 1. - intact / all;",
         "return 1.1 * (1. - intact / all);",
-        "pd_bond_pairs|pd_notch_voids|pd_damage_rigid_momentum|"
+        "pd_damage_fraction|pd_bond_pairs|pd_notch_voids|"
+        "pd_damage_rigid_momentum|"
         "pd_fragments_permanent|pd_notched_bar|pd_pristine_bar|"
         "coupling_detached_fragments"),
     "fe_stiffness_lambda": (

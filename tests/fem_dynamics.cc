@@ -21,7 +21,8 @@
 //   a linear body with constant loads the central difference conserves
 //   the discrete energy minus the load's work F . u, so kinetic plus
 //   strain energy must equal the external work (to 1e-6 relative here),
-//   and the work must be positive (the loads do stretch the bar).
+//   and the work must be positive (the loads do stretch the bar). The same
+//   with both loads ramped from zero.
 #include <perideal/time_integration/time_loop.h>
 
 #include <deal.II/base/conditional_ostream.h>
@@ -124,34 +125,45 @@ main(int argc, char **argv)
   check(energy_drift("St Venant-Kirchhoff") < 1e-3,
         "energy: St Venant-Kirchhoff, 20000 steps within 0.1%");
 
-  {
-    dealii::ParameterHandler prm;
-    read_parameters(prm,
-                    base + "subsection Finite elements\n"
-                           " subsection Traction 1\n set Boundary id = 1\n"
-                           "  set Function = 1e6; 0; 0\n end\n"
-                           " subsection Traction 2\n"
-                           "  set Region = plane 0,0,0, 1,0,0\n"
-                           "  set Function = -1e6; 0; 0\n end\nend\n");
-    perideal_tests::RunParameters run;
-    run.parse_parameters(prm);
-    dealii::TimerOutput        timer(MPI_COMM_WORLD,
-                              std::cout,
-                              dealii::TimerOutput::never,
-                              dealii::TimerOutput::wall_times);
-    perideal_tests::FEProblem  problem(prm, timer);
-    dealii::ConditionalOStream quiet(std::cout, false);
-    const double               dt = 0.5 * problem.stable_time_step(quiet);
-    problem.initialize(dt);
-    for (unsigned int step = 1; step <= 2000; ++step)
-      problem.advance((step - 1) * dt, dt);
-    const double energy = problem.kinetic_energy(dt) + problem.strain_energy();
-    const double work   = problem.external_work();
-    std::cout << "tractions: energy " << energy << " J, external work " << work
-              << " J" << std::endl;
-    check(work > 0 && std::abs(energy - work) < 1e-6 * work,
-          "tractions: energy equals the work of the tractions");
-  }
+  // Constant loads of 1 MPa, and loads ramped from zero (t / 3.1e-5 MPa): the
+  // work is the trapezoid 1/2 (f^n + f^{n+1}) . (u^{n+1} - u^n); the loads
+  // of the steps' starts alone fail the ramp.
+  for (const std::string ramp : {"", "t / 3.1e-5 * "})
+    {
+      const std::string name = ramp.empty() ? "tractions" : "ramped tractions";
+      dealii::ParameterHandler prm;
+      read_parameters(prm,
+                      base +
+                        "subsection Finite elements\n"
+                        " subsection Traction 1\n set Boundary id = 1\n"
+                        "  set Function = " +
+                        ramp +
+                        "1e6; 0; 0\n end\n"
+                        " subsection Traction 2\n"
+                        "  set Region = plane 0,0,0, 1,0,0\n"
+                        "  set Function = -" +
+                        ramp + "1e6; 0; 0\n end\nend\n");
+      perideal_tests::RunParameters run;
+      run.parse_parameters(prm);
+      dealii::TimerOutput        timer(MPI_COMM_WORLD,
+                                std::cout,
+                                dealii::TimerOutput::never,
+                                dealii::TimerOutput::wall_times);
+      perideal_tests::FEProblem  problem(prm, timer);
+      dealii::ConditionalOStream quiet(std::cout, false);
+      const double               dt = 0.5 * problem.stable_time_step(quiet);
+      problem.initialize(dt);
+      for (unsigned int step = 1; step <= 2000; ++step)
+        problem.advance((step - 1) * dt, dt);
+      const double energy =
+        problem.kinetic_energy(dt) + problem.strain_energy();
+      const double work = problem.external_work();
+      std::cout << name << ": energy " << energy << " J, external work " << work
+                << " J, relative difference " << (energy - work) / work
+                << std::endl;
+      check(work > 0 && std::abs(energy - work) < 1e-6 * work,
+            name + ": energy equals the work of the tractions");
+    }
 
   double     stable = 0;
   const auto above  = run_at(1.1, stable);

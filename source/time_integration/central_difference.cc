@@ -29,11 +29,20 @@ namespace perideal
             }
         },
         3072);
-      // Work of the body and applied forces over dt v^{n+1/2}.
+      // Work of the body force over dt v^{n+1/2}.
       double work = 0;
       if (s.body_acceleration)
         for (unsigned int i = 0; i < s.n; ++i)
           work += s.mass[i] * s.body_acceleration[i] * dt * s.velocity[i];
+      return work;
+    }
+
+
+
+    double
+    applied_force_work(const StateView &s, const double dt)
+    {
+      double work = 0;
       if (s.applied_force)
         for (unsigned int i = 0; i < s.n; ++i)
           work += s.applied_force[i] * dt * s.velocity[i];

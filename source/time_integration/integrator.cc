@@ -76,6 +76,11 @@ namespace perideal
       for (Region *region : regions)
         region->local_external_work += apply_prescribed_motion(
           region->prescribed_motion(), region->state(), time + dt, dt, dt_kick);
+      // The applied forces' work by the trapezoid: half with f^n now, half
+      // with f^{n+1} once the forces of t + dt are known.
+      for (Region *region : regions)
+        region->local_external_work +=
+          0.5 * applied_force_work(region->state(), dt);
       update_configuration();
       const StabilityReport report = check_stability(regions, comm);
       for (Region *region : regions)
@@ -88,6 +93,9 @@ namespace perideal
         region->compute_forces(time + dt);
       for (Link *link : links)
         link->transfer_forces();
+      for (Region *region : regions)
+        region->local_external_work +=
+          0.5 * applied_force_work(region->state(), dt);
       previous_dt = dt;
       kinetic_dt  = -1; // the state changed
       return report;

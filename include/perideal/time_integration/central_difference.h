@@ -13,11 +13,23 @@ namespace perideal
      * u^{n+1} = u^n + dt v^{n+1/2}, a = f / m + b. With a constant step
      * dt_kick = dt; when the last step is shortened to reach the end time,
      * dt_kick = (dt_previous + dt) / 2. Returns the work of the body force
-     * and of the applied forces over the step's displacement dt v^{n+1/2}
-     * (this process's components).
+     * over the step's displacement dt v^{n+1/2} (this process's
+     * components).
      */
     double
     kick_drift(const StateView &state, const double dt_kick, const double dt);
+
+    /**
+     * The applied forces' (tractions') f . dt v over the step's
+     * displacement (this process's components). The time loop takes half
+     * of it with the forces of the step's start and half with those of its
+     * end: the trapezoid 1/2 (f^n + f^{n+1}) . (u^{n+1} - u^n), with which
+     * the balance of a linear body is exact also under a load that grows
+     * (f^n alone stopped a Q2 bar under a traction ramped from zero as
+     * unstable at step 8).
+     */
+    double
+    applied_force_work(const StateView &state, const double dt);
 
     /**
      * Kinetic energy at the current step (this process's components),

@@ -21,10 +21,7 @@ namespace perideal
         [&](const unsigned int begin, const unsigned int end) {
           for (unsigned int i = begin; i < end; ++i)
             {
-              double a = s.force[i] * s.inverse_mass[i];
-              if (s.body_acceleration)
-                a += s.body_acceleration[i];
-              s.velocity[i] += dt_kick * a;
+              s.velocity[i] += dt_kick * s.acceleration(i);
               s.displacement[i] += dt * s.velocity[i];
             }
         },

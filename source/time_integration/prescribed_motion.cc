@@ -69,11 +69,8 @@ namespace perideal
               const double v_free = v;
               const double u_old  = u - dt * v_free;
               const double v_new  = c.is_displacement ? (g - u_old) / dt : g;
-              // v^{n-1/2}: the kick's acceleration as kick_drift() formed it.
-              double a = state.force[i] * state.inverse_mass[i];
-              if (state.body_acceleration)
-                a += state.body_acceleration[i];
-              const double v_old = v_free - dt_kick * a;
+              // v^{n-1/2}, before the kick of kick_drift().
+              const double v_old = v_free - dt_kick * state.acceleration(i);
               // Work of the reaction impulse m (v_new - v_free) over the
               // mean velocity of the step's two halves.
               work += state.mass[i] * (v_new - v_free) * 0.5 * (v_old + v_new);

@@ -43,6 +43,16 @@ namespace perideal
       unsigned int                       n_nodes         = 0;
       const std::array<unsigned int, 3> *node_components = nullptr;
 
+      /** a = f / m + b of component @p i: the kick's acceleration. */
+      double
+      acceleration(const unsigned int i) const
+      {
+        double a = force[i] * inverse_mass[i];
+        if (body_acceleration)
+          a += body_acceleration[i];
+        return a;
+      }
+
       /** Component @p c of node @p k. */
       unsigned int
       component(const unsigned int k, const unsigned int c) const

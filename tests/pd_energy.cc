@@ -14,6 +14,14 @@
 // reaction impulses times the end's mean velocity) must keep its initial
 // value (the end nodes' kinetic energy) to 1e-6 of the work. Counting the
 // impulse times the velocity after it alone stopped this run at step 2.
+//
+// The work of a body force at a held end: the same bar at rest, its end
+// x = 0 held (velocity 0), loaded along its axis by a body force that
+// grows, b = -1e9 t m/s^2 in x. The load's work is the trapezoid of its
+// values at the step's two ends over the displacement the step makes,
+// none at the held end: balance to 1e-6 of the work. The work of b^n
+// alone, or over the free velocity before the end is held, misses the
+// reaction's share.
 
 #include <perideal/app/application.h>
 
@@ -79,4 +87,34 @@ main(int argc, char **argv)
   perideal_tests::check(imbalance < 1e-6,
                         "pulled end: kinetic + strain energy - work conserved",
                         std::to_string(imbalance));
+
+  const int held_code = perideal_tests::run_scene_quietly(
+    file,
+    {{"Material/Model", "elastic"},
+     {"Simulation/End time", "5e-5"},
+     {"Initial conditions/Velocity", "0; 0; 0"},
+     {"Boundary condition 1/Type", "velocity"},
+     {"Boundary condition 1/Function", "0; 0; 0"},
+     {"Body force/Acceleration", "-1e9*t; 0; 0"},
+     {"Output/Directory", "energy_body_force"},
+     {"Output/Interval", "1e-6"}});
+  const auto held =
+    perideal_tests::read_csv("energy_body_force/statistics.csv");
+  const double held_work      = held.back().at("external_work");
+  double       held_imbalance = 0;
+  for (const auto &r : held)
+    held_imbalance = std::max(held_imbalance,
+                              std::abs(r.at("total_energy") -
+                                       held.front().at("total_energy")) /
+                                held_work);
+  std::cout << "body force, held end: external work " << held_work
+            << " J; largest change of kinetic + strain - work, over the work, "
+            << held_imbalance << std::endl;
+  perideal_tests::check(held_code == 0 && held.size() == 51 && held_work > 0,
+                        "body force, held end: the run completes, the load "
+                        "does work");
+  perideal_tests::check(held_imbalance < 1e-6,
+                        "body force, held end: kinetic + strain energy - work "
+                        "conserved",
+                        std::to_string(held_imbalance));
 }

@@ -10,7 +10,7 @@ namespace perideal
 {
   namespace TimeIntegration
   {
-    double
+    void
     kick_drift(const StateView &s, const double dt_kick, const double dt)
     {
       // v^{n+1/2} = v^{n-1/2} + dt_kick a^n, u^{n+1} = u^n + dt v^{n+1/2}
@@ -26,23 +26,20 @@ namespace perideal
             }
         },
         3072);
-      // Work of the body force over dt v^{n+1/2}.
-      double work = 0;
-      if (s.body_acceleration)
-        for (unsigned int i = 0; i < s.n; ++i)
-          work += s.mass[i] * s.body_acceleration[i] * dt * s.velocity[i];
-      return work;
     }
 
 
 
     double
-    applied_force_work(const StateView &s, const double dt)
+    external_load_work(const StateView &s, const double dt)
     {
       double work = 0;
       if (s.applied_force)
         for (unsigned int i = 0; i < s.n; ++i)
           work += s.applied_force[i] * dt * s.velocity[i];
+      if (s.body_acceleration)
+        for (unsigned int i = 0; i < s.n; ++i)
+          work += s.mass[i] * s.body_acceleration[i] * dt * s.velocity[i];
       return work;
     }
 

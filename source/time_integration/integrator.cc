@@ -37,6 +37,7 @@ namespace perideal
       for (Region *region : regions)
         {
           region->set_initial_conditions();
+          region->evaluate_body_force(0.);
           apply_initial_prescribed_motion(
             region->prescribed_motion(),
             region->state(),
@@ -56,8 +57,10 @@ namespace perideal
 
 
     void
-    Integrator::resume(const double dt)
+    Integrator::resume(const double time, const double dt)
     {
+      for (Region *region : regions)
+        region->evaluate_body_force(time);
       update_configuration();
       previous_dt = dt;
       kinetic_dt  = -1; // the state changed
@@ -70,17 +73,15 @@ namespace perideal
     {
       const double dt_kick = 0.5 * (previous_dt + dt);
       for (Region *region : regions)
-        region->evaluate_body_force(time);
-      for (Region *region : regions)
-        region->local_external_work += kick_drift(region->state(), dt_kick, dt);
+        kick_drift(region->state(), dt_kick, dt);
       for (Region *region : regions)
         region->local_external_work += apply_prescribed_motion(
           region->prescribed_motion(), region->state(), time + dt, dt, dt_kick);
-      // The applied forces' work by the trapezoid: half with f^n now, half
-      // with f^{n+1} once the forces of t + dt are known.
+      // The loads' work by the trapezoid: half with the tractions and body
+      // force of t now, half with those of t + dt once they are known.
       for (Region *region : regions)
         region->local_external_work +=
-          0.5 * applied_force_work(region->state(), dt);
+          0.5 * external_load_work(region->state(), dt);
       update_configuration();
       const StabilityReport report = check_stability(regions, comm);
       for (Region *region : regions)
@@ -93,9 +94,13 @@ namespace perideal
         region->compute_forces(time + dt);
       for (Link *link : links)
         link->transfer_forces();
+      // The state at t + dt is whole with its body force: the kinetic
+      // energy and the next kick use a^{n+1} = f^{n+1} / m + b^{n+1}.
+      for (Region *region : regions)
+        region->evaluate_body_force(time + dt);
       for (Region *region : regions)
         region->local_external_work +=
-          0.5 * applied_force_work(region->state(), dt);
+          0.5 * external_load_work(region->state(), dt);
       previous_dt = dt;
       kinetic_dt  = -1; // the state changed
       return report;

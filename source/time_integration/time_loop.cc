@@ -266,7 +266,7 @@ namespace perideal
       const bool resumed = observer.restore_checkpoint(state);
       if (resumed)
         {
-          integrator.resume(state.previous_dt);
+          integrator.resume(state.time, state.previous_dt);
           energy_check.set_history(state.energy);
           // A new end time: the steps from here are planned again.
           if (state.schedule_end != end_time)

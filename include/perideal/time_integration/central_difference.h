@@ -12,24 +12,24 @@ namespace perideal
      * velocities at the half steps: v^{n+1/2} = v^{n-1/2} + dt_kick a^n,
      * u^{n+1} = u^n + dt v^{n+1/2}, a = f / m + b. With a constant step
      * dt_kick = dt; when the last step is shortened to reach the end time,
-     * dt_kick = (dt_previous + dt) / 2. Returns the work of the body force
-     * over the step's displacement dt v^{n+1/2} (this process's
-     * components).
+     * dt_kick = (dt_previous + dt) / 2.
      */
-    double
+    void
     kick_drift(const StateView &state, const double dt_kick, const double dt);
 
     /**
-     * The applied forces' (tractions') f . dt v over the step's
-     * displacement (this process's components). The time loop takes half
-     * of it with the forces of the step's start and half with those of its
-     * end: the trapezoid 1/2 (f^n + f^{n+1}) . (u^{n+1} - u^n), with which
-     * the balance of a linear body is exact also under a load that grows
-     * (f^n alone stopped a Q2 bar under a traction ramped from zero as
-     * unstable at step 8).
+     * The external loads' (f_applied + m b) . dt v over the step's
+     * displacement (this process's components), tractions and body force
+     * alike, with v the step's velocity after the boundary conditions (a
+     * held component does not move). The time loop takes half of it with
+     * the loads of the step's start and half with those of its end: the
+     * trapezoid 1/2 (f^n + f^{n+1}) . (u^{n+1} - u^n), with which the
+     * balance of a linear body is exact also under a load that grows (f^n
+     * alone stopped a Q2 bar under a traction ramped from zero as unstable
+     * at step 8).
      */
     double
-    applied_force_work(const StateView &state, const double dt);
+    external_load_work(const StateView &state, const double dt);
 
     /**
      * Kinetic energy at the current step (this process's components),

@@ -35,17 +35,19 @@ namespace perideal
       void
       initialize(const double dt);
 
-      /** After a restart replaced the regions' state: the configuration
-       * of the loaded unknowns (ghosts, constraints, slaved nodes), with
-       * @p previous_dt the step that led to it. */
+      /** After a restart replaced the regions' state at @p time: the
+       * configuration of the loaded unknowns (ghosts, constraints, slaved
+       * nodes) and the body force of that time, with @p previous_dt the
+       * step that led to it. */
       void
-      resume(const double previous_dt);
+      resume(const double time, const double previous_dt);
 
       /**
        * Advance every region from @p time by @p dt. The kick uses the mean
        * of the previous step and @p dt, which is @p dt except when the
-       * last step is shortened. Returns the stability report of the state
-       * reached.
+       * last step is shortened. The body force of each region is that of
+       * @p time on entry and that of @p time + @p dt on return. Returns the
+       * stability report of the state reached.
        */
       StabilityReport
       advance(const double time, const double dt);

@@ -29,7 +29,7 @@ namespace perideal
        * nodes), which then also have inverse_mass 0. */
       const double *mass         = nullptr;
       const double *inverse_mass = nullptr;
-      /** Body force per unit mass at the start of the step [m/s^2], or
+      /** Body force per unit mass at the state's time [m/s^2], or
        * nullptr if the scene has none. */
       const double *body_acceleration = nullptr;
       /** The applied (traction) part of force, for the external work, or

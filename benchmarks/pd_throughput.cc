@@ -13,7 +13,9 @@
 //                       bond's own stretch; default: the scene's)
 //   --energy-check C    'on': every step evaluates the energy balance by
 //                       the energy check's route, as the time loop does
-//                       between output steps (default 'off')
+//                       between output steps: exact every
+//                       EnergyCheck::exact_interval steps, the estimate
+//                       between (default 'off')
 //
 // Prints directed bonds per second (each i->j entry counts once per step),
 // node-steps per second, the set-up time (nodes, families, ghosts, shape
@@ -167,11 +169,13 @@ main(int argc, char **argv)
   TimeIntegration::EnergyBalance balance;
   for (unsigned int n = 0; n < n_steps; ++n)
     {
+      const bool exact =
+        (n + 1) % TimeIntegration::EnergyCheck::exact_interval == 0;
       if (energy_check)
-        integrator.request_strain_energy();
+        integrator.request_strain_energy(exact);
       integrator.advance(n * dt, dt);
       if (energy_check)
-        balance = integrator.energy_balance(dt);
+        balance = integrator.energy_balance(dt, !exact);
     }
   MPI_Barrier(comm);
   const double seconds = clock.wall_time();

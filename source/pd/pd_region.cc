@@ -559,17 +559,34 @@ namespace perideal
 
 
     double
-    PeridynamicRegion::strain_energy() const
+    PeridynamicRegion::stress_work() const
     {
       const NodeSet &nodes = model->get_nodes();
       double         e     = 0;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         e += (coupled ? model->weight[i] : 1.) * nodes.volume[i] *
              model->strain_energy_density[i];
-      return dealii::Utilities::MPI::sum(
-        e + model->stabilization_energy(energy_current ? &stabilization_sums :
-                                                         nullptr),
-        comm);
+      return e;
+    }
+
+
+
+    double
+    PeridynamicRegion::strain_energy() const
+    {
+      latest_control_energy = model->stabilization_energy(
+        energy_current ? &stabilization_sums : nullptr);
+      return dealii::Utilities::MPI::sum(stress_work() + latest_control_energy,
+                                         comm);
+    }
+
+
+
+    double
+    PeridynamicRegion::strain_energy_estimate() const
+    {
+      return dealii::Utilities::MPI::sum(stress_work() + latest_control_energy,
+                                         comm);
     }
 
 

@@ -45,6 +45,23 @@ namespace perideal
 
 
 
+    bool
+    EnergyCheck::suspects(const EnergyBalance &estimate) const
+    {
+      const double total = estimate.total();
+      if (!std::isfinite(total))
+        return active();
+      if (!(lowest < std::numeric_limits<double>::max()))
+        return active(); // nothing recorded yet
+      const double s =
+        std::max(scale,
+                 std::abs(estimate.kinetic) + std::abs(estimate.strain) +
+                   std::abs(estimate.external_work));
+      return active() && (total - lowest) > 0.5 * tolerance * s;
+    }
+
+
+
     double
     EnergyCheck::relative_growth() const
     {

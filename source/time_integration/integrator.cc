@@ -124,7 +124,7 @@ namespace perideal
 
 
     EnergyBalance
-    Integrator::energy_balance(const double dt) const
+    Integrator::energy_balance(const double dt, const bool estimate) const
     {
       EnergyBalance balance;
       local_kinetic.resize(regions.size());
@@ -145,7 +145,8 @@ namespace perideal
       balance.kinetic       = global[0];
       balance.external_work = global[1];
       for (Region *region : regions)
-        balance.strain += region->strain_energy();
+        balance.strain +=
+          estimate ? region->strain_energy_estimate() : region->strain_energy();
       return balance;
     }
 
@@ -180,10 +181,10 @@ namespace perideal
 
 
     void
-    Integrator::request_strain_energy()
+    Integrator::request_strain_energy(const bool exact)
     {
       for (Region *region : regions)
-        region->request_strain_energy();
+        region->request_strain_energy(exact);
     }
 
 

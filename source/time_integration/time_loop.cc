@@ -321,9 +321,10 @@ namespace perideal
           output(0, 0., state.dt);
         }
 
-      double       last_checkpoint_wall = wall.wall_time();
-      const double time_at_start        = state.time;
-      for (unsigned int step = state.step + 1;; ++step)
+      double             last_checkpoint_wall = wall.wall_time();
+      const double       time_at_start        = state.time;
+      const unsigned int first_step           = state.step + 1;
+      for (unsigned int step = first_step;; ++step)
         {
           const unsigned int k       = step - state.step_base;
           const bool         last    = k == schedule.n_steps;
@@ -334,8 +335,10 @@ namespace perideal
           const double time_after = schedule.time(k, state.t_base, end_time);
           const bool   output_ahead =
             last || time_after >= state.next_output - 1e-9 * step_dt;
+          const bool exact_energy = output_ahead || step == first_step ||
+                                    step % EnergyCheck::exact_interval == 0;
           if (output_ahead || energy_check.active())
-            integrator.request_strain_energy();
+            integrator.request_strain_energy(exact_energy);
           // Bonds that cannot break (a coupling's overlap) are tested for
           // the output's figures and, for the warning, every few steps.
           if (output_ahead || step % complete_failure_check_interval == 0)
@@ -343,9 +346,12 @@ namespace perideal
           StabilityReport report = integrator.advance(state.time, step_dt);
           state.time             = time_after;
           const double time      = state.time;
-          const bool   energy_exceeded =
-            report.stable && energy_check.active() &&
-            energy_check.exceeded(integrator.energy_balance(step_dt));
+          bool         energy_exceeded = false;
+          if (report.stable && energy_check.active() &&
+              (exact_energy ||
+               energy_check.suspects(integrator.energy_balance(step_dt, true))))
+            energy_exceeded =
+              energy_check.exceeded(integrator.energy_balance(step_dt));
           summary.largest_energy_growth =
             std::max(summary.largest_energy_growth,
                      energy_check.relative_growth());

@@ -51,6 +51,21 @@ case "$case" in
     [[ $code -eq 2 ]] || fail "exit code $code, expected 2"
     n=$(stop_step)
     [[ -n "$n" && $n -le 20 ]] || fail "stopped at step '${n}', expected within 20 steps" ;;
+  above_critical_sparse_output)
+    # The same with tables only at the start and the end: the exact balance
+    # comes every EnergyCheck::exact_interval (5) steps, and the balance
+    # swings (276.6 J at step 3, 282.1 at step 4, -1236 at step 5, 3.2e5 at
+    # step 6). Step 6 is between exact balances: its estimate must raise the
+    # suspicion that the exact balance confirms (without it, the stop comes
+    # at step 10 or from the runaway-speed check).
+    dt=$(python3 -c "print(1.5 * $critical)")
+    scene "$bar" "$elastic" "Simulation/Time step=$dt" "Simulation/End time=$(python3 -c "print(2000 * $dt)")" \
+          "Output/Interval=1"
+    "$exe" scene.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 2 ]] || fail "exit code $code, expected 2"
+    grep -q "energy minus external work grew" stderr || fail "not stopped by the energy check"
+    n=$(stop_step)
+    [[ -n "$n" && $n -le 6 ]] || fail "stopped at step '${n}', expected by step 6" ;;
   below_critical)
     # 0.9 times the critical step: 2,000 steps without a stop.
     dt=$(python3 -c "print(0.9 * $critical)")

@@ -107,9 +107,12 @@ namespace perideal
        * changed since, else a pass over the cells. */
       double
       strain_energy() const override;
+      /** The strain energy rides on the force evaluation: exact at every
+       * step asked for (@p exact or not). */
       void
-      request_strain_energy() override
+      request_strain_energy(const bool exact = true) override
       {
+        (void)exact;
         energy_requested = true;
       }
       /** No bonds here; but in a coupling with a plastic material it warns

@@ -92,10 +92,20 @@ namespace perideal
       /** Stress work plus the energy of the zero-energy-mode control. */
       double
       strain_energy() const override;
+      /** This process's part of the stress work, sum V w (alpha V when
+       * coupled). */
+      double
+      stress_work() const;
+      /** The stress work of now plus the control energy of the latest
+       * strain_energy(): the control energy is the one part that needs a
+       * pass over the bonds (6% of a step where it rides on the force
+       * loop). */
+      double
+      strain_energy_estimate() const override;
       void
-      request_strain_energy() override
+      request_strain_energy(const bool exact = true) override
       {
-        energy_requested = true;
+        energy_requested = exact;
       }
       void
       request_complete_failure_check() override
@@ -236,6 +246,8 @@ namespace perideal
       std::vector<double> stabilization_sums;
       bool                energy_requested = false;
       bool                energy_current   = false;
+      /** This process's control energy at the latest strain_energy(). */
+      mutable double latest_control_energy = 0;
 
       /** Coupled: part of a Subdomain, with slaved[l] per local node. */
       const bool                coupled;

@@ -44,6 +44,18 @@ namespace perideal
     class EnergyCheck
     {
     public:
+      /** Steps between the exact balances besides the output steps and
+       * the first step. Between them the check watches an estimate whose
+       * strain energy has the control energy of the latest exact balance
+       * (Region::strain_energy_estimate(); on the notched bar that energy
+       * is at most 5% of the stress work); an estimate that looks like
+       * growth (suspects()) is confirmed by the exact balance, a pass of
+       * its own, before the run stops. The exact balance rides on the
+       * force loop and costs 6% of a peridynamic step; every fifth step,
+       * 1.5%. Growth in the control energy alone shows at the next exact
+       * balance, at most four steps late (doc/performance.md). */
+      static constexpr unsigned int exact_interval = 5;
+
       /** @p tolerance: the growth, as a fraction of the energy in play,
        * that counts as unstable; 0 switches the check off. The energy in
        * play is taken as at least @p minimum_scale [J]. */
@@ -61,6 +73,13 @@ namespace perideal
        * tolerance. */
       bool
       exceeded(const EnergyBalance &balance);
+
+      /** Whether @p estimate, a balance whose strain energy is partly that
+       * of an earlier step, may exceed the tolerance: its growth above the
+       * lowest recorded balance passes half the tolerance, or it is not
+       * finite. Records nothing: the exact balance of the step decides. */
+      bool
+      suspects(const EnergyBalance &estimate) const;
 
       /** Growth above the lowest balance, as a fraction of the energy in
        * play, at the latest step. */

@@ -60,9 +60,10 @@ namespace perideal
 
       /** Kinetic and strain energy and external work of all regions at
        * the current step for a next step of @p dt (collective; the strain
-       * energy as Region::strain_energy() gives it). */
+       * energy as Region::strain_energy() gives it, or with @p estimate as
+       * Region::strain_energy_estimate() does). */
       EnergyBalance
-      energy_balance(const double dt) const;
+      energy_balance(const double dt, const bool estimate = false) const;
 
       /** Components of all regions that no boundary condition prescribes
        * (collective): with none, the motion is imposed and cannot become
@@ -76,9 +77,10 @@ namespace perideal
 
       /** The step that advance() makes next ends at an output step, or
        * the energy check needs it: every region may evaluate its strain
-       * energy with the forces. */
+       * energy with the forces (with @p exact false, the estimate for the
+       * check's steps between its exact balances). */
       void
-      request_strain_energy();
+      request_strain_energy(const bool exact = true);
 
       /** The step that advance() makes next tests every bond of every
        * region (see Region::request_complete_failure_check()). */

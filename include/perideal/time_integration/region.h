@@ -192,13 +192,27 @@ namespace perideal
       virtual double
       strain_energy() const = 0;
 
+      /** The strain energy for the energy check between its exact
+       * balances (collective): strain_energy() where that costs no pass of
+       * its own; a region whose exact figure has a part that needs a pass
+       * over its bonds may take that part from its latest strain_energy().
+       */
+      virtual double
+      strain_energy_estimate() const
+      {
+        return strain_energy();
+      }
+
       /** The next compute_forces() is that of an output step or of a step
        * the energy check watches: a region may evaluate its strain energy
        * along with the forces there, for strain_energy() to return until
-       * the configuration changes. */
+       * the configuration changes. With @p exact false, only
+       * strain_energy_estimate() is asked for at that step. */
       virtual void
-      request_strain_energy()
-      {}
+      request_strain_energy(const bool exact = true)
+      {
+        (void)exact;
+      }
 
       /** The next break_bonds() tests every bond, also those that never
        * break (a coupling's overlap), for the figures of an output step;

@@ -23,6 +23,11 @@
 //   strain energy must equal the external work (to 1e-6 relative here),
 //   and the work must be positive (the loads do stretch the bar). The same
 //   with both loads ramped from zero.
+// - Body force: the same free bar under b = (t / 3.1e-5) 1e6 (x - 0.03) /
+//   0.03 m/s^2 in x, which grows and stretches the bar with no net force.
+//   Its work is the trapezoid of the step's two ends, and the kinetic
+//   energy takes the body force of its own time: energy equals work to
+//   1e-6 (the body force of the steps' starts alone fails).
 #include <perideal/time_integration/time_loop.h>
 
 #include <deal.II/base/conditional_ostream.h>
@@ -164,6 +169,33 @@ main(int argc, char **argv)
       check(work > 0 && std::abs(energy - work) < 1e-6 * work,
             name + ": energy equals the work of the tractions");
     }
+
+  {
+    dealii::ParameterHandler prm;
+    read_parameters(prm,
+                    base + "subsection Body force\n"
+                           " set Acceleration = t / 3.1e-5 * 1e6 * (x - 0.03) "
+                           "/ 0.03; 0; 0\nend\n");
+    perideal_tests::RunParameters run;
+    run.parse_parameters(prm);
+    dealii::TimerOutput        timer(MPI_COMM_WORLD,
+                              std::cout,
+                              dealii::TimerOutput::never,
+                              dealii::TimerOutput::wall_times);
+    perideal_tests::FEProblem  problem(prm, timer);
+    dealii::ConditionalOStream quiet(std::cout, false);
+    const double               dt = 0.5 * problem.stable_time_step(quiet);
+    problem.initialize(dt);
+    for (unsigned int step = 1; step <= 2000; ++step)
+      problem.advance((step - 1) * dt, dt);
+    const double energy = problem.kinetic_energy(dt) + problem.strain_energy();
+    const double work   = problem.external_work();
+    std::cout << "ramped body force: energy " << energy << " J, external work "
+              << work << " J, relative difference " << (energy - work) / work
+              << std::endl;
+    check(work > 0 && std::abs(energy - work) < 1e-6 * work,
+          "ramped body force: energy equals its work");
+  }
 
   double     stable = 0;
   const auto above  = run_at(1.1, stable);

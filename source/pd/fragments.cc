@@ -57,7 +57,8 @@ namespace perideal
       /**
        * The sets of @p sets (each node its own set on entry) joined across
        * every intact bond of the owned nodes, bonds with a @p permanent end
-       * left out (if @p permanent is given). On the threads: each range of
+       * left out (if @p permanent is given); a bond between two owned nodes
+       * once, from the smaller index. On the threads: each range of
        * owned nodes joins the bonds between its own nodes (their parents
        * stay inside the range, so the ranges touch disjoint entries), and
        * keeps the others (to another range or a ghost) for a join in turn
@@ -86,7 +87,10 @@ namespace perideal
                    ++b)
                 {
                   const unsigned int j = bonds.neighbor[b];
-                  if (!bonds.intact[b] || (permanent && permanent[j]))
+                  // An owned j < i joined this bond from its own family
+                  // (the status of a bond between owned nodes is that of
+                  // its reverse).
+                  if (j < i || !bonds.intact[b] || (permanent && permanent[j]))
                     continue;
                   if (j >= begin && j < end)
                     root = sets.join_to_root(root, j);

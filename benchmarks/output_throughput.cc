@@ -57,7 +57,7 @@ namespace
           patches[i].points_are_available = false;
           patches[i].data.reinit(n, 1);
           for (unsigned int c = 0; c < n; ++c)
-            patches[i].data(c, 0) = frame.values[i * n + c];
+            patches[i].data(c, 0) = frame.at(i, c);
         }
     }
 

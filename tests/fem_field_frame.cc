@@ -11,7 +11,8 @@
 //   the finite element space on any of these cells, the frame holds u and
 //   v at every point and the stress of grad u = A, written out here
 //   (linear: lambda tr(eps) I + 2 mu eps; St. Venant-Kirchhoff:
-//   F S F^T / det F), with its von Mises stress, to 1e-10 of its size;
+//   F S F^T / det F), with its von Mises stress, to 1e-6 of its size
+//   (the frame holds Float32 values, as written: 6e-8 of each value);
 // - for a quadratic displacement on the box mesh with p = 2 (grad u is
 //   exact in each cell and continuous, so its average over the cells
 //   around a point is exact) the stress at every point is that of
@@ -163,7 +164,6 @@ namespace
                const bool                                           svk,
                const double                                         shear)
   {
-    const unsigned int n_values    = frame.names.size();
     const unsigned int pairs[6][2] = {
       {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
     double error = 0, scale = 0;
@@ -171,11 +171,11 @@ namespace
       {
         const SymmetricTensor<2, 3> s =
           exact_stress(H(frame.geometry->points[i]), svk, shear);
-        const double *v = &frame.values[i * n_values];
         for (unsigned int k = 0; k < 6; ++k)
-          error =
-            std::max(error, std::abs(v[6 + k] - s[pairs[k][0]][pairs[k][1]]));
-        error = std::max(error, std::abs(v[12] - von_mises(s)));
+          error = std::max(error,
+                           std::abs(frame.at(i, 6 + k) -
+                                    s[pairs[k][0]][pairs[k][1]]));
+        error = std::max(error, std::abs(frame.at(i, 12) - von_mises(s)));
         scale = std::max(scale, von_mises(s));
       }
     return Utilities::MPI::max(error, MPI_COMM_WORLD) /
@@ -270,41 +270,47 @@ main(int argc, char **argv)
                               name + ": the points are the support points, "
                                      "the hexahedra fill the cells");
 
-        // u, v at the points; subdomain and alpha.
-        const unsigned int n_values = frame.names.size();
-        double             u_error = 0, v_error = 0, other_error = 0;
+        // u, v at the points; subdomain and alpha. Each to the rounding of
+        // a Float32 (2^-24 of the value) and a little: relative errors.
+        double u_error = 0, v_error = 0, other_error = 0;
         for (std::size_t i = 0; i < geometry.points.size(); ++i)
           {
             const Point<3> &X = geometry.points[i];
-            const double   *w = &frame.values[i * n_values];
             for (unsigned int c = 0; c < 3; ++c)
               {
-                u_error = std::max(u_error, std::abs(w[c] - (A * X + b)[c]));
-                v_error = std::max(v_error, std::abs(w[3 + c] - (B * X)[c]));
+                const double u_exact = (A * X + b)[c], v_exact = (B * X)[c];
+                // (an exact zero is held exactly: no division by it)
+                u_error = std::max(u_error,
+                                   std::abs(frame.at(i, c) - u_exact) /
+                                     std::max(std::abs(u_exact), 1e-30));
+                v_error = std::max(v_error,
+                                   std::abs(frame.at(i, 3 + c) - v_exact) /
+                                     std::max(std::abs(v_exact), 1e-30));
               }
-            other_error = std::max({other_error,
-                                    std::abs(w[13] - rank),
-                                    std::abs(w[14] - (1. - weight(X)))});
+            other_error =
+              std::max({other_error,
+                        std::abs(double(frame.at(i, 13)) - rank),
+                        std::abs(frame.at(i, 14) - (1. - weight(X)))});
           }
         const bool values_ok =
           frame.names.size() == 15 && frame.names[13] == "subdomain" &&
-          frame.names[14] == "alpha" &&
-          Utilities::MPI::max(u_error, MPI_COMM_WORLD) < 1e-14 &&
-          Utilities::MPI::max(v_error, MPI_COMM_WORLD) < 1e-10 &&
-          Utilities::MPI::max(other_error, MPI_COMM_WORLD) < 1e-14;
+          frame.names[14] == "alpha" && frame.n_points() == nodes.size() &&
+          Utilities::MPI::max(u_error, MPI_COMM_WORLD) < 1e-7 &&
+          Utilities::MPI::max(v_error, MPI_COMM_WORLD) < 1e-7 &&
+          Utilities::MPI::max(other_error, MPI_COMM_WORLD) < 1e-7;
         perideal_tests::check(values_ok,
                               name + ": u, v, subdomain and alpha at the "
                                      "points");
 
         const auto affine = [&](const Point<3> &) { return A; };
-        perideal_tests::check(stress_error(frame, affine, false, mu) < 1e-10,
+        perideal_tests::check(stress_error(frame, affine, false, mu) < 1e-6,
                               name + ": affine u, linear stress");
         const FEM::ElasticLaw svk(FEM::FEParameters::Law::st_venant_kirchhoff,
                                   lambda,
                                   mu);
         TimeIntegration::FieldFrame frame_svk;
         builder.build(svk, u, v, frame_svk);
-        perideal_tests::check(stress_error(frame_svk, affine, true, mu) < 1e-10,
+        perideal_tests::check(stress_error(frame_svk, affine, true, mu) < 1e-6,
                               name + ": affine u, St. Venant-Kirchhoff stress");
         if (!detection_checked)
           {
@@ -337,7 +343,7 @@ main(int argc, char **argv)
             // first frame may remain.
             builder.build(linear, u2, v, frame);
             perideal_tests::check(stress_error(frame, gradient, false, mu) <
-                                    1e-10,
+                                    1e-6,
                                   name + ": quadratic u, stress at the points");
           }
       }

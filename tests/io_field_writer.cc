@@ -15,6 +15,7 @@
 #include "tests.h"
 #include <hdf5.h>
 
+#include <algorithm>
 #include <limits>
 #include <regex>
 
@@ -38,8 +39,8 @@ namespace
   {
     TimeIntegration::FieldFrame f;
     f.geometry = g;
-    f.names    = {"damage"};
-    f.values.assign(g->points.size(), value);
+    f.set_columns({"damage"}, g->points.size());
+    std::fill(f.values.begin(), f.values.end(), value);
     return f;
   }
 

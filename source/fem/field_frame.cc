@@ -1,7 +1,6 @@
 #include <perideal/fem/field_frame.h>
 #include <perideal/materials/stress_measures.h>
 
-#include <deal.II/base/parallel.h>
 #include <deal.II/base/polynomial.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_tools.h>
@@ -155,86 +154,98 @@ namespace perideal
                              const VectorType            &v,
                              TimeIntegration::FieldFrame &frame) const
     {
-      frame.geometry = geometry;
-      frame.names    = {"displacement_x",
-                        "displacement_y",
-                        "displacement_z",
-                        "velocity_x",
-                        "velocity_y",
-                        "velocity_z",
-                        "stress_xx",
-                        "stress_yy",
-                        "stress_zz",
-                        "stress_xy",
-                        "stress_xz",
-                        "stress_yz",
-                        "von_mises",
-                        "subdomain"};
+      frame.geometry                 = geometry;
+      std::vector<std::string> names = {"displacement_x",
+                                        "displacement_y",
+                                        "displacement_z",
+                                        "velocity_x",
+                                        "velocity_y",
+                                        "velocity_z",
+                                        "stress_xx",
+                                        "stress_yy",
+                                        "stress_zz",
+                                        "stress_xy",
+                                        "stress_xz",
+                                        "stress_yz",
+                                        "von_mises",
+                                        "subdomain"};
       if (!alpha.empty())
-        frame.names.push_back("alpha");
-      const unsigned int n_values = frame.names.size();
-      const std::size_t  n        = geometry->points.size();
-      frame.values.resize(n * n_values); // every entry set below
+        names.push_back("alpha");
+      frame.set_columns(names, geometry->points.size());
 
+      switch (n_1d)
+        {
+          case 2:
+            fill<2>(law, u, v, frame);
+            break;
+          case 3:
+            fill<3>(law, u, v, frame);
+            break;
+          case 4:
+            fill<4>(law, u, v, frame);
+            break;
+          default:
+            fill<5>(law, u, v, frame);
+        }
+    }
+
+
+
+    template <unsigned int N>
+    void
+    FieldFrameBuilder::fill(const ElasticLaw            &law,
+                            const VectorType            &u,
+                            const VectorType            &v,
+                            TimeIntegration::FieldFrame &frame) const
+    {
       // Point by point: the values, and the stress averaged over the cells
       // around the point (in the order of the cells: the same sums on any
       // number of threads). The stress at a (cell, lattice point) entry
       // needs grad u there only, from the lattice lines through it.
-      const unsigned int n_lattice = n_1d * n_1d * n_1d;
-      dealii::parallel::apply_to_subranges(
-        std::size_t(0),
-        n,
-        [&](const std::size_t begin, const std::size_t end) {
-          for (std::size_t i = begin; i < end; ++i)
-            {
-              double *out = &frame.values[i * n_values];
-              // The point's dofs, as its first cell lists them.
-              const std::uint32_t *l =
-                &cell_dofs[std::size_t(point_entries[point_offset[i]]) * 3];
-              for (unsigned int c = 0; c < 3; ++c)
-                {
-                  out[c]     = u.local_element(l[c]);
-                  out[3 + c] = v.local_element(l[c]);
-                }
-              dealii::SymmetricTensor<2, 3> s;
-              double                        sum[6] = {0, 0, 0, 0, 0, 0};
-              for (std::uint32_t j = point_offset[i]; j < point_offset[i + 1];
-                   ++j)
-                {
-                  const std::uint32_t entry = point_entries[j];
-                  const unsigned int  cell  = entry / n_lattice;
-                  const unsigned int  q     = entry % n_lattice;
-                  const std::size_t   first = std::size_t(cell) * n_lattice;
-                  // grad u = (du/dxi) (dx/dxi)^-1
-                  const dealii::Tensor<2, 3> du = reference_derivative_at(
-                    q, [&](const unsigned int point, const unsigned int c) {
-                      return u.local_element(
-                        cell_dofs[(first + point) * 3 + c]);
-                    });
-                  const dealii::Tensor<2, 3> H =
-                    du * (cell_is_affine[cell] ?
-                            cell_inverse_jacobian[cell] :
-                            dealii::invert(jacobian_at(first, q)));
-                  const dealii::SymmetricTensor<2, 3> stress =
-                    law.cauchy_stress(H);
-                  for (unsigned int k = 0; k < 6; ++k)
-                    sum[k] += stress[Materials::symmetric_entries[k][0]]
-                                    [Materials::symmetric_entries[k][1]];
-                }
-              const double n_around = point_offset[i + 1] - point_offset[i];
-              for (unsigned int k = 0; k < 6; ++k)
-                {
-                  out[6 + k] = sum[k] / n_around;
-                  s[Materials::symmetric_entries[k][0]]
-                   [Materials::symmetric_entries[k][1]] = out[6 + k];
-                }
-              out[12] = Materials::von_mises_stress(s);
-              out[13] = rank;
-              if (!alpha.empty())
-                out[14] = alpha[i];
-            }
-        },
-        256);
+      constexpr unsigned int n_lattice = N * N * N;
+      frame.fill_rows([&](const std::size_t i, double *out) {
+        // The point's dofs, as its first cell lists them.
+        const std::uint32_t *l =
+          &cell_dofs[std::size_t(point_entries[point_offset[i]]) * 3];
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            out[c]     = u.local_element(l[c]);
+            out[3 + c] = v.local_element(l[c]);
+          }
+        dealii::SymmetricTensor<2, 3> s;
+        double                        sum[6] = {0, 0, 0, 0, 0, 0};
+        for (std::uint32_t j = point_offset[i]; j < point_offset[i + 1]; ++j)
+          {
+            const std::uint32_t entry = point_entries[j];
+            const unsigned int  cell  = entry / n_lattice;
+            const unsigned int  q     = entry % n_lattice;
+            const std::size_t   first = std::size_t(cell) * n_lattice;
+            // grad u = (du/dxi) (dx/dxi)^-1
+            const dealii::Tensor<2, 3> du = reference_derivative_at<N>(
+              q, [&](const unsigned int point, const unsigned int c) {
+                return u.local_element(cell_dofs[(first + point) * 3 + c]);
+              });
+            const dealii::Tensor<2, 3> H =
+              du * (cell_is_affine[cell] ?
+                      cell_inverse_jacobian[cell] :
+                      dealii::invert(jacobian_at<N>(first, q)));
+            const dealii::SymmetricTensor<2, 3> stress = law.cauchy_stress(H);
+            for (unsigned int k = 0; k < 6; ++k)
+              sum[k] += stress[Materials::symmetric_entries[k][0]]
+                              [Materials::symmetric_entries[k][1]];
+          }
+        const double n_around = point_offset[i + 1] - point_offset[i];
+        for (unsigned int k = 0; k < 6; ++k)
+          {
+            out[6 + k] = sum[k] / n_around;
+            s[Materials::symmetric_entries[k][0]]
+             [Materials::symmetric_entries[k][1]] = out[6 + k];
+          }
+        out[12] = Materials::von_mises_stress(s);
+        out[13] = rank;
+        if (!alpha.empty())
+          out[14] = alpha[i];
+      });
     }
   } // namespace FEM
 } // namespace perideal

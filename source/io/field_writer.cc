@@ -2,7 +2,6 @@
 #include <perideal/io/csv_file.h>
 #include <perideal/io/field_writer.h>
 
-#include <deal.II/base/parallel.h>
 #include <deal.II/base/thread_management.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/grid/reference_cell.h>
@@ -23,70 +22,8 @@ namespace perideal
   {
     namespace
     {
-      using CloudArray = internal::FieldArray;
+      using CloudArray = TimeIntegration::FieldArray;
       using Geometry   = TimeIntegration::FieldGeometry;
-
-      std::vector<CloudArray>
-      cloud_arrays(const std::vector<std::string> &names)
-      {
-        std::vector<CloudArray> arrays;
-        for (unsigned int c = 0; c < names.size(); ++c)
-          {
-            const std::string &n = names[c];
-            const std::string  base =
-              n.size() > 2 ? n.substr(0, n.size() - 2) : std::string();
-            if (c + 2 < names.size() && n.size() > 2 &&
-                n.substr(n.size() - 2) == "_x" && names[c + 1] == base + "_y" &&
-                names[c + 2] == base + "_z")
-              {
-                arrays.push_back({base, c, 3});
-                c += 2;
-              }
-            else
-              arrays.push_back({n, c, 1});
-          }
-        return arrays;
-      }
-
-      /** @p n points' values (n_values per point, point by point) as
-       * Float32 into @p out, array by array (each n x n_components, row
-       * major), in one pass on the threads. Block by block of points, and
-       * array by array within a block: the writes run along each array
-       * and the block's values stay in cache for the reads (the frame's
-       * megabytes do not). */
-      void
-      transpose_values(const std::size_t              n,
-                       const unsigned int             n_values,
-                       const double                  *values,
-                       const std::vector<CloudArray> &arrays,
-                       Base::HugePageVector<float>   &out)
-      {
-        constexpr std::size_t block = 256;
-        out.resize(n * n_values);
-        float *const result = out.data();
-        dealii::parallel::apply_to_subranges(
-          std::size_t(0),
-          (n + block - 1) / block,
-          [&](const std::size_t first_block, const std::size_t end_block) {
-            for (std::size_t k = first_block; k < end_block; ++k)
-              {
-                const std::size_t begin = k * block;
-                const std::size_t end   = std::min(n, begin + block);
-                for (const CloudArray &a : arrays)
-                  {
-                    const unsigned int m = a.n_components;
-                    float *const  to = result + n * a.first_column + begin * m;
-                    const double *from =
-                      values + begin * n_values + a.first_column;
-                    for (std::size_t i = 0; i < end - begin;
-                         ++i, from += n_values)
-                      for (unsigned int j = 0; j < m; ++j)
-                        to[i * m + j] = static_cast<float>(from[j]);
-                  }
-              }
-          },
-          16);
-      }
 
       /**
        * A digest (Base::fnv1a) of every process's @p geometry, in the
@@ -419,15 +356,12 @@ namespace perideal
     {
       if (!vtu && !hdf5)
         return;
+      AssertThrow(frame.n_points() == frame.geometry->points.size(),
+                  dealii::ExcMessage("a field frame's values do not match "
+                                     "its geometry"));
       const std::string stem =
         base_name + "-" + dealii::Utilities::int_to_string(n_frames, 5);
-      const std::vector<CloudArray> arrays = cloud_arrays(frame.names);
-      transpose_values(frame.geometry->points.size(),
-                       frame.names.size(),
-                       frame.values.data(),
-                       arrays,
-                       buffers.values);
-      write_parts(frame.geometry, arrays, buffers.values, time, stem);
+      write_parts(frame.geometry, frame.arrays, frame.values, time, stem);
       ++n_frames;
     }
 

@@ -728,18 +728,16 @@ namespace perideal
     void
     PeridynamicRegion::field_frame(TimeIntegration::FieldFrame &frame) const
     {
-      const NodeSet &nodes = model->get_nodes();
-      frame.names = {"displacement_x", "displacement_y", "displacement_z",
-                     "velocity_x",     "velocity_y",     "velocity_z",
-                     "stress_xx",      "stress_yy",      "stress_zz",
-                     "stress_xy",      "stress_xz",      "stress_yz",
-                     "von_mises",      "strain_xx",      "strain_yy",
-                     "strain_zz",      "strain_xy",      "strain_xz",
-                     "strain_yz",      "plastic_strain", "damage",
-                     "fragment"};
+      const NodeSet           &nodes = model->get_nodes();
+      std::vector<std::string> names = {
+        "displacement_x", "displacement_y", "displacement_z", "velocity_x",
+        "velocity_y",     "velocity_z",     "stress_xx",      "stress_yy",
+        "stress_zz",      "stress_xy",      "stress_xz",      "stress_yz",
+        "von_mises",      "strain_xx",      "strain_yy",      "strain_zz",
+        "strain_xy",      "strain_xz",      "strain_yz",      "plastic_strain",
+        "damage",         "fragment"};
       if (coupled)
-        frame.names.push_back("alpha");
-      const unsigned int n_values = frame.names.size();
+        names.push_back("alpha");
       // The nodes do not move in the reference configuration, but a
       // fragment's detachment or a restart may change them. A geometry is
       // not changed once it is in a frame (the writers keep it as written):
@@ -755,37 +753,28 @@ namespace perideal
           geometry->points.assign(owned_begin, owned_end);
           frame.geometry = geometry;
         }
-      frame.values.resize(nodes.n_owned * n_values); // every entry set below
-      // Node by node on the threads (the damage is a pass over each
-      // family).
-      dealii::parallel::apply_to_subranges(
-        0u,
-        nodes.n_owned,
-        [&](const unsigned int begin, const unsigned int end) {
-          for (unsigned int i = begin; i < end; ++i)
-            {
-              const TimeIntegration::ProbeSample s = sample(i);
-              double      *v = &frame.values[i * n_values];
-              unsigned int c = 0;
-              for (unsigned int d = 0; d < 3; ++d)
-                v[c++] = s.displacement[d];
-              for (unsigned int d = 0; d < 3; ++d)
-                v[c++] = s.velocity[d];
-              for (const auto &p : Materials::symmetric_entries)
-                v[c++] = s.stress[p[0]][p[1]];
-              v[c++] = s.von_mises;
-              for (const auto &p : Materials::symmetric_entries)
-                v[c++] = s.strain[p[0]][p[1]];
-              v[c++] = model->material_state[i].equivalent_plastic_strain;
-              v[c++] = s.damage;
-              v[c++] = i < fragments.fragment_of_node.size() ?
-                         fragments.fragment_of_node[i] :
-                         0;
-              if (coupled)
-                v[c++] = model->weight[i];
-            }
-        },
-        512);
+      frame.set_columns(names, nodes.n_owned);
+      // Node by node (the damage is a pass over each family).
+      frame.fill_rows([&](const unsigned int i, double *v) {
+        const TimeIntegration::ProbeSample s = sample(i);
+        unsigned int                       c = 0;
+        for (unsigned int d = 0; d < 3; ++d)
+          v[c++] = s.displacement[d];
+        for (unsigned int d = 0; d < 3; ++d)
+          v[c++] = s.velocity[d];
+        for (const auto &p : Materials::symmetric_entries)
+          v[c++] = s.stress[p[0]][p[1]];
+        v[c++] = s.von_mises;
+        for (const auto &p : Materials::symmetric_entries)
+          v[c++] = s.strain[p[0]][p[1]];
+        v[c++] = model->material_state[i].equivalent_plastic_strain;
+        v[c++] = s.damage;
+        v[c++] = i < fragments.fragment_of_node.size() ?
+                   fragments.fragment_of_node[i] :
+                   0;
+        if (coupled)
+          v[c++] = model->weight[i];
+      });
     }
 
 

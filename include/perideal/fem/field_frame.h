@@ -61,27 +61,37 @@ namespace perideal
             TimeIntegration::FieldFrame &frame) const;
 
     private:
+      /** The frame's values with @p N = n_1d known at compile time (the
+       * lattice's divisions and loops are then constants: a third of the
+       * time of a frame with them at run time). */
+      template <unsigned int N>
+      void
+      fill(const ElasticLaw            &law,
+           const VectorType            &u,
+           const VectorType            &v,
+           TimeIntegration::FieldFrame &frame) const;
+
       /** d(value_c)/d(xi_e) at lattice point @p q alone, as [c][e], of the
        * 3-component field whose component c at lattice point p is
-       * value(p, c), from the lattice lines through q. */
-      template <typename Value>
+       * value(p, c), from the lattice lines through q. @p N: n_1d, or 0
+       * for the run-time value. */
+      template <unsigned int N, typename Value>
       dealii::Tensor<2, 3>
       reference_derivative_at(const unsigned int q, const Value &value) const
       {
-        const unsigned int   strides[3] = {1, n_1d, n_1d * n_1d};
-        const unsigned int   index[3]   = {q % n_1d,
-                                           (q / n_1d) % n_1d,
-                                           q / (n_1d * n_1d)};
+        const unsigned int   n          = N > 0 ? N : n_1d;
+        const unsigned int   strides[3] = {1, n, n * n};
+        const unsigned int   index[3]   = {q % n, (q / n) % n, q / (n * n)};
         dealii::Tensor<2, 3> d;
         for (unsigned int e = 0; e < 3; ++e)
           {
             // The lattice line through q along direction e.
             const unsigned int start = q - index[e] * strides[e];
-            const double      *D     = &derivative[index[e] * n_1d];
+            const double      *D     = &derivative[index[e] * n];
             for (unsigned int c = 0; c < 3; ++c)
               {
                 double sum = 0;
-                for (unsigned int m = 0; m < n_1d; ++m)
+                for (unsigned int m = 0; m < n; ++m)
                   sum += D[m] * value(start + m * strides[e], c);
                 d[c][e] = sum;
               }
@@ -91,11 +101,12 @@ namespace perideal
 
       /** The Jacobian dx/dxi at lattice point @p q of the cell whose
        * lattice points start at cell_points[@p first] (the isoparametric
-       * map through the support points). */
+       * map through the support points; @p N as above). */
+      template <unsigned int N = 0>
       dealii::Tensor<2, 3>
       jacobian_at(const std::size_t first, const unsigned int q) const
       {
-        return reference_derivative_at(
+        return reference_derivative_at<N>(
           q, [&](const unsigned int point, const unsigned int c) {
             return geometry->points[cell_points[first + point]][c];
           });

@@ -2,7 +2,7 @@
 #define perideal_io_field_writer_h
 
 #include <perideal/base/huge_pages.h>
-#include <perideal/time_integration/region.h>
+#include <perideal/time_integration/field_frame.h>
 
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
@@ -20,24 +20,14 @@ namespace perideal
   {
     namespace internal
     {
-      /** A field: its name and its first column in a frame's values, one
-       * or three components. */
-      struct FieldArray
-      {
-        std::string  name;
-        unsigned int first_column = 0;
-        unsigned int n_components = 1;
-      };
-
       /** A frame's staging storage, kept from frame to frame: fresh pages
        * cost a fault each, a large part of writing a frame. */
       struct WriteBuffers
       {
-        Base::HugePageVector<float> values;
-        std::vector<float>          points;
-        std::vector<std::int32_t>   offsets;
-        std::vector<std::uint8_t>   types;
-        std::vector<std::uint32_t>  cells;
+        std::vector<float>         points;
+        std::vector<std::int32_t>  offsets;
+        std::vector<std::uint8_t>  types;
+        std::vector<std::uint32_t> cells;
       };
     } // namespace internal
 
@@ -95,7 +85,7 @@ namespace perideal
       void
       write_parts(
         const std::shared_ptr<const TimeIntegration::FieldGeometry> &geometry,
-        const std::vector<internal::FieldArray>                     &arrays,
+        const std::vector<TimeIntegration::FieldArray>              &arrays,
         const Base::HugePageVector<float>                           &values,
         const double                                                 time,
         const std::string                                           &stem);
@@ -105,7 +95,7 @@ namespace perideal
       void
       write_hdf5_part(
         const std::shared_ptr<const TimeIntegration::FieldGeometry> &geometry,
-        const std::vector<internal::FieldArray>                     &arrays,
+        const std::vector<TimeIntegration::FieldArray>              &arrays,
         const Base::HugePageVector<float>                           &values,
         const double                                                 time,
         const std::string                                           &stem);
@@ -120,10 +110,10 @@ namespace perideal
        * @p has_piece is false): the .pvtu record listing @p arrays and the
        * .pvd series, by rank 0 (collective). */
       void
-      publish_vtu(const std::string                       &stem,
-                  const double                             time,
-                  const bool                               has_piece,
-                  const std::vector<internal::FieldArray> &arrays);
+      publish_vtu(const std::string                              &stem,
+                  const double                                    time,
+                  const bool                                      has_piece,
+                  const std::vector<TimeIntegration::FieldArray> &arrays);
 
       /** Rewrite the XDMF series on rank 0 (temporary name, rename). */
       void

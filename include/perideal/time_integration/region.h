@@ -3,6 +3,7 @@
 
 #include <perideal/base/binary_archive.h>
 #include <perideal/base/huge_pages.h>
+#include <perideal/time_integration/field_frame.h>
 #include <perideal/time_integration/prescribed_motion.h>
 #include <perideal/time_integration/state_view.h>
 
@@ -44,42 +45,6 @@ namespace perideal
       /** Bonds that may not break (overlap, ghost layer) at their
        * criterion in the latest step. */
       unsigned long overlap_critical_bonds = 0;
-    };
-
-    /**
-     * Where the fields of a region live on this process: a cloud of nodes
-     * (peridynamics: one vertex cell per point) or hexahedra between the
-     * points (finite elements: 8 point indices per cell, in VTK order).
-     */
-    struct FieldGeometry
-    {
-      std::vector<dealii::Point<3>> points;
-      /** Empty for a cloud; else nodes_per_cell point indices per cell. */
-      std::vector<std::uint32_t> connectivity;
-      unsigned int               nodes_per_cell = 1;
-
-      std::uint64_t
-      n_cells() const
-      {
-        return nodes_per_cell == 1 ? points.size() :
-                                     connectivity.size() / nodes_per_cell;
-      }
-    };
-
-    /**
-     * The fields of a region at one output time on its geometry (shared:
-     * a mesh's points and cells are made once for all frames; a geometry
-     * is not changed once it is in a frame, so that writers may tell an
-     * unchanged one by its address). Names
-     * ending in _x, _y, _z in a row are the components of one vector.
-     */
-    struct FieldFrame
-    {
-      std::shared_ptr<const FieldGeometry> geometry;
-      std::vector<std::string>             names;
-      /** values[i * names.size() + c]: component c at point i (on huge
-       * pages: a frame is written in full at once). */
-      Base::HugePageVector<double> values;
     };
 
     /**

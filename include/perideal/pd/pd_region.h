@@ -92,10 +92,6 @@ namespace perideal
       /** Stress work plus the energy of the zero-energy-mode control. */
       double
       strain_energy() const override;
-      /** This process's part of the stress work, sum V w (alpha V when
-       * coupled). */
-      double
-      stress_work() const;
       /** The stress work of now plus the control energy of the latest
        * strain_energy(): the control energy is the one part that needs a
        * pass over the bonds (6% of a step where it rides on the force
@@ -180,6 +176,11 @@ namespace perideal
       /** @} */
 
     private:
+      /** This process's part of the stress work, sum V w (alpha V when
+       * coupled). */
+      double
+      stress_work() const;
+
       /**
        * The nodes of process @p rank from the node list of the whole body,
        * which every process builds from the scene's mesh (mesh files,

@@ -94,12 +94,22 @@ namespace perideal
                 cell_dofs.insert(cell_dofs.end(), local.begin(), local.end());
               }
 
-            // A parallelepiped: the same Jacobian at every lattice point.
-            const dealii::Tensor<2, 3> J0       = jacobian_at(first_point, 0);
-            bool                       constant = true;
-            for (unsigned int q = 1; q < n_lattice && constant; ++q)
-              constant =
-                (jacobian_at(first_point, q) - J0).norm() <= 1e-12 * J0.norm();
+            const dealii::Tensor<2, 3> J0 = jacobian_at(first_point, 0);
+            bool                       constant;
+            switch (n_1d)
+              {
+                case 2:
+                  constant = is_parallelepiped<2>(first_point, J0);
+                  break;
+                case 3:
+                  constant = is_parallelepiped<3>(first_point, J0);
+                  break;
+                case 4:
+                  constant = is_parallelepiped<4>(first_point, J0);
+                  break;
+                default:
+                  constant = is_parallelepiped<5>(first_point, J0);
+              }
             cell_is_affine.push_back(constant);
             cell_inverse_jacobian.push_back(constant ? dealii::invert(J0) :
                                                        dealii::Tensor<2, 3>());
@@ -144,6 +154,22 @@ namespace perideal
           for (std::size_t i = 0; i < points.size(); ++i)
             alpha[i] = 1. - weight(points[i]);
         }
+    }
+
+
+
+    template <unsigned int N>
+    bool
+    FieldFrameBuilder::is_parallelepiped(const std::size_t           first,
+                                         const dealii::Tensor<2, 3> &J0) const
+    {
+      // The same Jacobian at every lattice point (squared norms: no root
+      // per point).
+      const double limit = 1e-24 * J0.norm_square();
+      for (unsigned int q = 1; q < N * N * N; ++q)
+        if ((jacobian_at<N>(first, q) - J0).norm_square() > limit)
+          return false;
+      return true;
     }
 
 
@@ -203,6 +229,7 @@ namespace perideal
       // number of threads). The stress at a (cell, lattice point) entry
       // needs grad u there only, from the lattice lines through it.
       constexpr unsigned int n_lattice = N * N * N;
+      const bool linear = law.get_law() == FEParameters::Law::linear_elastic;
       frame.fill_rows([&](const std::size_t i, double *out) {
         // The point's dofs, as its first cell lists them.
         const std::uint32_t *l =
@@ -212,8 +239,10 @@ namespace perideal
             out[c]     = u.local_element(l[c]);
             out[3 + c] = v.local_element(l[c]);
           }
-        dealii::SymmetricTensor<2, 3> s;
-        double                        sum[6] = {0, 0, 0, 0, 0, 0};
+        // The linear law's stress is linear in grad u: the stress of the
+        // mean grad u is the mean stress, one evaluation per point.
+        dealii::Tensor<2, 3>          H_sum;
+        dealii::SymmetricTensor<2, 3> stress_sum;
         for (std::uint32_t j = point_offset[i]; j < point_offset[i + 1]; ++j)
           {
             const std::uint32_t entry = point_entries[j];
@@ -229,18 +258,17 @@ namespace perideal
               du * (cell_is_affine[cell] ?
                       cell_inverse_jacobian[cell] :
                       dealii::invert(jacobian_at<N>(first, q)));
-            const dealii::SymmetricTensor<2, 3> stress = law.cauchy_stress(H);
-            for (unsigned int k = 0; k < 6; ++k)
-              sum[k] += stress[Materials::symmetric_entries[k][0]]
-                              [Materials::symmetric_entries[k][1]];
+            if (linear)
+              H_sum += H;
+            else
+              stress_sum += law.cauchy_stress(H);
           }
         const double n_around = point_offset[i + 1] - point_offset[i];
+        const dealii::SymmetricTensor<2, 3> s =
+          linear ? law.cauchy_stress(H_sum / n_around) : stress_sum / n_around;
         for (unsigned int k = 0; k < 6; ++k)
-          {
-            out[6 + k] = sum[k] / n_around;
-            s[Materials::symmetric_entries[k][0]]
-             [Materials::symmetric_entries[k][1]] = out[6 + k];
-          }
+          out[6 + k] = s[Materials::symmetric_entries[k][0]]
+                        [Materials::symmetric_entries[k][1]];
         out[12] = Materials::von_mises_stress(s);
         out[13] = rank;
         if (!alpha.empty())

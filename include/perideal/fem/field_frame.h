@@ -71,6 +71,15 @@ namespace perideal
            const VectorType            &v,
            TimeIntegration::FieldFrame &frame) const;
 
+      /** Whether the cell whose lattice points start at
+       * cell_points[@p first] has the Jacobian @p J0 (its value at lattice
+       * point 0) at every lattice point, to 1e-12 of its norm (@p N =
+       * n_1d): a parallelepiped. */
+      template <unsigned int N>
+      bool
+      is_parallelepiped(const std::size_t           first,
+                        const dealii::Tensor<2, 3> &J0) const;
+
       /** d(value_c)/d(xi_e) at lattice point @p q alone, as [c][e], of the
        * 3-component field whose component c at lattice point p is
        * value(p, c), from the lattice lines through q. @p N: n_1d, or 0

@@ -119,6 +119,42 @@ namespace
 
 
 
+namespace
+{
+  /** The bar of @p base with the loads of @p loads, 2000 steps at half
+   * the stable step from rest: kinetic plus strain energy equal the
+   * external work to 1e-6 of it. */
+  void
+  check_energy_equals_work(const std::string &name,
+                           const std::string &loads,
+                           const std::string &claim)
+  {
+    dealii::ParameterHandler prm;
+    read_parameters(prm, base + loads);
+    perideal_tests::RunParameters run;
+    run.parse_parameters(prm);
+    dealii::TimerOutput        timer(MPI_COMM_WORLD,
+                              std::cout,
+                              dealii::TimerOutput::never,
+                              dealii::TimerOutput::wall_times);
+    perideal_tests::FEProblem  problem(prm, timer);
+    dealii::ConditionalOStream quiet(std::cout, false);
+    const double               dt = 0.5 * problem.stable_time_step(quiet);
+    problem.initialize(dt);
+    for (unsigned int step = 1; step <= 2000; ++step)
+      problem.advance((step - 1) * dt, dt);
+    const double energy = problem.kinetic_energy(dt) + problem.strain_energy();
+    const double work   = problem.external_work();
+    std::cout << name << ": energy " << energy << " J, external work " << work
+              << " J, relative difference " << (energy - work) / work
+              << std::endl;
+    check(work > 0 && std::abs(energy - work) < 1e-6 * work,
+          name + ": " + claim);
+  }
+} // namespace
+
+
+
 int
 main(int argc, char **argv)
 {
@@ -134,68 +170,23 @@ main(int argc, char **argv)
   // work is the trapezoid 1/2 (f^n + f^{n+1}) . (u^{n+1} - u^n); the loads
   // of the steps' starts alone fail the ramp.
   for (const std::string ramp : {"", "t / 3.1e-5 * "})
-    {
-      const std::string name = ramp.empty() ? "tractions" : "ramped tractions";
-      dealii::ParameterHandler prm;
-      read_parameters(prm,
-                      base +
-                        "subsection Finite elements\n"
-                        " subsection Traction 1\n set Boundary id = 1\n"
-                        "  set Function = " +
-                        ramp +
-                        "1e6; 0; 0\n end\n"
-                        " subsection Traction 2\n"
-                        "  set Region = plane 0,0,0, 1,0,0\n"
-                        "  set Function = -" +
-                        ramp + "1e6; 0; 0\n end\nend\n");
-      perideal_tests::RunParameters run;
-      run.parse_parameters(prm);
-      dealii::TimerOutput        timer(MPI_COMM_WORLD,
-                                std::cout,
-                                dealii::TimerOutput::never,
-                                dealii::TimerOutput::wall_times);
-      perideal_tests::FEProblem  problem(prm, timer);
-      dealii::ConditionalOStream quiet(std::cout, false);
-      const double               dt = 0.5 * problem.stable_time_step(quiet);
-      problem.initialize(dt);
-      for (unsigned int step = 1; step <= 2000; ++step)
-        problem.advance((step - 1) * dt, dt);
-      const double energy =
-        problem.kinetic_energy(dt) + problem.strain_energy();
-      const double work = problem.external_work();
-      std::cout << name << ": energy " << energy << " J, external work " << work
-                << " J, relative difference " << (energy - work) / work
-                << std::endl;
-      check(work > 0 && std::abs(energy - work) < 1e-6 * work,
-            name + ": energy equals the work of the tractions");
-    }
-
-  {
-    dealii::ParameterHandler prm;
-    read_parameters(prm,
-                    base + "subsection Body force\n"
-                           " set Acceleration = t / 3.1e-5 * 1e6 * (x - 0.03) "
-                           "/ 0.03; 0; 0\nend\n");
-    perideal_tests::RunParameters run;
-    run.parse_parameters(prm);
-    dealii::TimerOutput        timer(MPI_COMM_WORLD,
-                              std::cout,
-                              dealii::TimerOutput::never,
-                              dealii::TimerOutput::wall_times);
-    perideal_tests::FEProblem  problem(prm, timer);
-    dealii::ConditionalOStream quiet(std::cout, false);
-    const double               dt = 0.5 * problem.stable_time_step(quiet);
-    problem.initialize(dt);
-    for (unsigned int step = 1; step <= 2000; ++step)
-      problem.advance((step - 1) * dt, dt);
-    const double energy = problem.kinetic_energy(dt) + problem.strain_energy();
-    const double work   = problem.external_work();
-    std::cout << "ramped body force: energy " << energy << " J, external work "
-              << work << " J, relative difference " << (energy - work) / work
-              << std::endl;
-    check(work > 0 && std::abs(energy - work) < 1e-6 * work,
-          "ramped body force: energy equals its work");
-  }
+    check_energy_equals_work(ramp.empty() ? "tractions" : "ramped tractions",
+                             "subsection Finite elements\n"
+                             " subsection Traction 1\n set Boundary id = 1\n"
+                             "  set Function = " +
+                               ramp +
+                               "1e6; 0; 0\n end\n"
+                               " subsection Traction 2\n"
+                               "  set Region = plane 0,0,0, 1,0,0\n"
+                               "  set Function = -" +
+                               ramp + "1e6; 0; 0\n end\nend\n",
+                             "energy equals the work of the tractions");
+  // A body force that grows and stretches the bar (no net force).
+  check_energy_equals_work(
+    "ramped body force",
+    "subsection Body force\n"
+    " set Acceleration = t / 3.1e-5 * 1e6 * (x - 0.03) / 0.03; 0; 0\nend\n",
+    "energy equals its work");
 
   double     stable = 0;
   const auto above  = run_at(1.1, stable);

@@ -24,12 +24,12 @@ using namespace perideal;
 
 namespace
 {
-  void
-  ramped_body_force()
+  /** The free box of both cases (6 x 4 x 4 mm, 6 x 4 x 4 nodes, rho =
+   * 2710 kg/m^3) under the body force per unit mass @p acceleration. */
+  std::string
+  free_box(const std::string &acceleration)
   {
-    const double     c = -4.905e9; // m/s^3
-    ParameterHandler prm;
-    perideal_tests::parse_from_string(prm, R"(
+    return R"(
       subsection Geometry
         set Box lower corner = 0, 0, 0
         set Box upper corner = 0.006, 0.004, 0.004
@@ -39,12 +39,21 @@ namespace
         set Density = 2710
       end
       subsection Body force
-        set Acceleration = 0; 0; -4.905e9*t
+        set Acceleration = )" +
+           acceleration + R"(
       end
       subsection Output
         set Directory = out
         set Field formats = none
-      end)");
+      end)";
+  }
+
+  void
+  ramped_body_force()
+  {
+    const double     c = -4.905e9; // m/s^3
+    ParameterHandler prm;
+    perideal_tests::parse_from_string(prm, free_box("0; 0; -4.905e9*t"));
     perideal_tests::QuietProblem quiet_problem(prm);
     perideal_tests::PDProblem   &problem = *quiet_problem.problem;
     const double                 dt      = 1e-7;
@@ -89,22 +98,7 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   perideal_tests::initlog();
   ParameterHandler prm;
-  perideal_tests::parse_from_string(prm, R"(
-    subsection Geometry
-      set Box lower corner = 0, 0, 0
-      set Box upper corner = 0.006, 0.004, 0.004
-      set Subdivisions = 6, 4, 4
-    end
-    subsection Material
-      set Density = 2710
-    end
-    subsection Body force
-      set Acceleration = 0; 0; -9.81e4
-    end
-    subsection Output
-      set Directory = out
-      set Field formats = none
-    end)");
+  perideal_tests::parse_from_string(prm, free_box("0; 0; -9.81e4"));
   perideal_tests::QuietProblem quiet_problem(prm);
   perideal_tests::PDProblem   &problem = *quiet_problem.problem;
   const double                 dt      = 1e-7;

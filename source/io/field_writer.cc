@@ -268,7 +268,7 @@ namespace perideal
                   offset,
                   n,
                   a.n_components,
-                  &values[n * a.first_column]);
+                  values.data() + n * a.first_column);
         H5Pclose(dxpl);
         h5_check(H5Fclose(file), "H5Fclose");
       }

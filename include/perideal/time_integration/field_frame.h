@@ -94,7 +94,7 @@ namespace perideal
        * as doubles, to row[0 .. names.size()). On the threads, block by
        * block of points: a block's rows stay in cache while they go to
        * the fields one after the other (point by point, every field's
-       * array would be written at once: three times slower here).
+       * array would be written at once: about twice as slow here).
        */
       template <typename RowFunction>
       void
@@ -105,13 +105,6 @@ namespace perideal
       at(const std::size_t i, const unsigned int c) const
       {
         return values[column_start[c] + i * column_stride[c]];
-      }
-
-      /** The values of field @p a: n_points() x its components. */
-      const float *
-      array_data(const FieldArray &a) const
-      {
-        return values.data() + n * a.first_column;
       }
 
     private:

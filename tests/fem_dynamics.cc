@@ -35,6 +35,9 @@
 #include "fem_bar_common.h"
 #include "tests.h"
 
+#include <filesystem>
+#include <memory>
+
 using namespace perideal_tests;
 
 namespace
@@ -53,26 +56,40 @@ namespace
     " set Field formats = none\n set Progress interval = 0\n"
     " set Print timing summary = false\nend\n";
 
+  /** The bar of @p base with @p extra parameters: its run parameters and
+   * its problem, with a timer that prints nothing. */
+  struct Bar
+  {
+    explicit Bar(const std::string &extra)
+      : timer(MPI_COMM_WORLD,
+              std::cout,
+              dealii::TimerOutput::never,
+              dealii::TimerOutput::wall_times)
+      , quiet(std::cout, false)
+    {
+      read_parameters(prm, base + extra);
+      run.parse_parameters(prm);
+      std::filesystem::create_directories(run.output_directory);
+      problem = std::make_unique<perideal_tests::FEProblem>(prm, timer);
+    }
+
+    dealii::ParameterHandler                   prm;
+    perideal_tests::RunParameters              run;
+    dealii::TimerOutput                        timer;
+    dealii::ConditionalOStream                 quiet;
+    std::unique_ptr<perideal_tests::FEProblem> problem;
+  };
+
   double
   energy_drift(const std::string &law)
   {
-    dealii::ParameterHandler prm;
-    read_parameters(prm,
-                    base +
-                      "subsection Finite elements\n set Material law = " + law +
-                      "\nend\nsubsection Initial conditions\n"
-                      " set Displacement = 1e-5*cos(pi*x/0.06); 0; 0\n"
-                      " set Function constants = pi=3.141592653589793\nend\n");
-    perideal_tests::RunParameters run;
-    run.parse_parameters(prm);
-    std::filesystem::create_directories(run.output_directory);
-    dealii::TimerOutput        timer(MPI_COMM_WORLD,
-                              std::cout,
-                              dealii::TimerOutput::never,
-                              dealii::TimerOutput::wall_times);
-    perideal_tests::FEProblem  problem(prm, timer);
-    dealii::ConditionalOStream quiet(std::cout, false);
-    const double               dt = 0.9 * problem.stable_time_step(quiet);
+    Bar          bar("subsection Finite elements\n set Material law = " + law +
+            "\nend\n"
+                     "subsection Initial conditions\n"
+                     " set Displacement = 1e-5*cos(pi*x/0.06); 0; 0\n"
+                     " set Function constants = pi=3.141592653589793\nend\n");
+    auto        &problem = *bar.problem;
+    const double dt      = 0.9 * problem.stable_time_step(bar.quiet);
     problem.initialize(dt);
     const double e0    = problem.kinetic_energy(dt) + problem.strain_energy();
     double       drift = 0;
@@ -95,32 +112,17 @@ namespace
   perideal::TimeIntegration::RunSummary
   run_at(const double fraction, double &stable)
   {
-    dealii::ParameterHandler prm;
-    read_parameters(prm,
-                    base + "subsection Initial conditions\n"
-                           " set Velocity = sin(3e4*x + 1e4*y); "
-                           "cos(2e4*x*y + 3e4*z); sin(5e4*z*x)\nend\n");
-    perideal_tests::RunParameters run;
-    run.parse_parameters(prm);
-    std::filesystem::create_directories(run.output_directory);
-    dealii::TimerOutput        timer(MPI_COMM_WORLD,
-                              std::cout,
-                              dealii::TimerOutput::never,
-                              dealii::TimerOutput::wall_times);
-    perideal_tests::FEProblem  problem(prm, timer);
-    dealii::ConditionalOStream quiet(std::cout, false);
-    stable              = problem.stable_time_step(quiet);
+    Bar                            bar("subsection Initial conditions\n"
+                                       " set Velocity = sin(3e4*x + 1e4*y); cos(2e4*x*y + 3e4*z); "
+                                       "sin(5e4*z*x)\nend\n");
+    perideal_tests::RunParameters &run = bar.run;
+    stable              = bar.problem->stable_time_step(bar.quiet);
     run.time_step       = fraction * stable;
     run.end_time        = 3000 * run.time_step;
     run.output_interval = 100 * run.time_step;
-    return perideal_tests::run_time_loop(problem, run, quiet);
+    return perideal_tests::run_time_loop(*bar.problem, run, bar.quiet);
   }
-} // namespace
 
-
-
-namespace
-{
   /** The bar of @p base with the loads of @p loads, 2000 steps at half
    * the stable step from rest: kinetic plus strain energy equal the
    * external work to 1e-6 of it. */
@@ -129,17 +131,9 @@ namespace
                            const std::string &loads,
                            const std::string &claim)
   {
-    dealii::ParameterHandler prm;
-    read_parameters(prm, base + loads);
-    perideal_tests::RunParameters run;
-    run.parse_parameters(prm);
-    dealii::TimerOutput        timer(MPI_COMM_WORLD,
-                              std::cout,
-                              dealii::TimerOutput::never,
-                              dealii::TimerOutput::wall_times);
-    perideal_tests::FEProblem  problem(prm, timer);
-    dealii::ConditionalOStream quiet(std::cout, false);
-    const double               dt = 0.5 * problem.stable_time_step(quiet);
+    Bar          bar(loads);
+    auto        &problem = *bar.problem;
+    const double dt      = 0.5 * problem.stable_time_step(bar.quiet);
     problem.initialize(dt);
     for (unsigned int step = 1; step <= 2000; ++step)
       problem.advance((step - 1) * dt, dt);

@@ -94,22 +94,11 @@ namespace perideal
                 cell_dofs.insert(cell_dofs.end(), local.begin(), local.end());
               }
 
-            const dealii::Tensor<2, 3> J0 = jacobian_at(first_point, 0);
-            bool                       constant;
-            switch (n_1d)
-              {
-                case 2:
-                  constant = is_parallelepiped<2>(first_point, J0);
-                  break;
-                case 3:
-                  constant = is_parallelepiped<3>(first_point, J0);
-                  break;
-                case 4:
-                  constant = is_parallelepiped<4>(first_point, J0);
-                  break;
-                default:
-                  constant = is_parallelepiped<5>(first_point, J0);
-              }
+            const dealii::Tensor<2, 3> J0       = jacobian_at(first_point, 0);
+            bool                       constant = false;
+            with_lattice_size([&](const auto N) {
+              constant = is_parallelepiped<decltype(N)::value>(first_point, J0);
+            });
             cell_is_affine.push_back(constant);
             cell_inverse_jacobian.push_back(constant ? dealii::invert(J0) :
                                                        dealii::Tensor<2, 3>());
@@ -199,20 +188,8 @@ namespace perideal
         names.push_back("alpha");
       frame.set_columns(names, geometry->points.size());
 
-      switch (n_1d)
-        {
-          case 2:
-            fill<2>(law, u, v, frame);
-            break;
-          case 3:
-            fill<3>(law, u, v, frame);
-            break;
-          case 4:
-            fill<4>(law, u, v, frame);
-            break;
-          default:
-            fill<5>(law, u, v, frame);
-        }
+      with_lattice_size(
+        [&](const auto N) { fill<decltype(N)::value>(law, u, v, frame); });
     }
 
 

@@ -576,8 +576,7 @@ namespace perideal
     {
       latest_control_energy = model->stabilization_energy(
         energy_current ? &stabilization_sums : nullptr);
-      return dealii::Utilities::MPI::sum(stress_work() + latest_control_energy,
-                                         comm);
+      return strain_energy_estimate();
     }
 
 

@@ -110,9 +110,8 @@ namespace perideal
       /** The strain energy rides on the force evaluation: exact at every
        * step asked for (@p exact or not). */
       void
-      request_strain_energy(const bool exact = true) override
+      request_strain_energy(const bool /*exact*/ = true) override
       {
-        (void)exact;
         energy_requested = true;
       }
       /** No bonds here; but in a coupling with a plastic material it warns

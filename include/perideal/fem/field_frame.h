@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 namespace perideal
@@ -61,9 +62,31 @@ namespace perideal
             TimeIntegration::FieldFrame &frame) const;
 
     private:
+      /** @p f(std::integral_constant<unsigned int, N>()) with N = n_1d
+       * (2 to 5): the lattice size as a compile-time constant. */
+      template <typename Function>
+      void
+      with_lattice_size(const Function &f) const
+      {
+        switch (n_1d)
+          {
+            case 2:
+              f(std::integral_constant<unsigned int, 2>());
+              break;
+            case 3:
+              f(std::integral_constant<unsigned int, 3>());
+              break;
+            case 4:
+              f(std::integral_constant<unsigned int, 4>());
+              break;
+            default:
+              f(std::integral_constant<unsigned int, 5>());
+          }
+      }
+
       /** The frame's values with @p N = n_1d known at compile time (the
-       * lattice's divisions and loops are then constants: a third of the
-       * time of a frame with them at run time). */
+       * lattice's divisions and loops are then constants: a frame took a
+       * fifth less time than with them at run time). */
       template <unsigned int N>
       void
       fill(const ElasticLaw            &law,

@@ -14,8 +14,6 @@
 
 #include "tests.h"
 
-#include <random>
-
 using namespace dealii;
 using namespace perideal;
 
@@ -108,18 +106,11 @@ main(int argc, char **argv)
       end)");
     perideal_tests::QuietProblem quiet_problem(prm);
     perideal_tests::PDProblem   &problem = *quiet_problem.problem;
-    std::ostringstream           sink;
-    ConditionalOStream           quiet(sink, false);
-    const double                 dt = 0.5 * problem.stable_time_step(quiet);
-    problem.initialize(dt);
-    auto                            &model = problem.get_model();
-    const PD::NodeSet               &nodes = model.get_nodes();
-    std::mt19937                     rng(3);
-    std::normal_distribution<double> r(0., 2.);
-    for (unsigned int i = 0; i < nodes.n_owned; ++i)
-      for (unsigned int d = 0; d < 3; ++d)
-        model.velocity[i][d] = r(rng);
-    auto momentum = [&](double &scale) {
+    const double                 dt = quiet_problem.start_at_half_stable_step();
+    quiet_problem.set_random_velocities(3, 2.);
+    auto              &model    = problem.get_model();
+    const PD::NodeSet &nodes    = model.get_nodes();
+    auto               momentum = [&](double &scale) {
       Tensor<1, 3> p;
       scale = 0;
       for (unsigned int i = 0; i < nodes.n_owned; ++i)

@@ -6,12 +6,9 @@
 // sum m y x v (y^{n+1} x v^{n+1} = y^n x v^{n+1}, the invariant of the
 // scheme) are conserved up to round-off.
 
-
 #include <deal.II/base/mpi.h>
 
 #include "tests.h"
-
-#include <random>
 
 using namespace dealii;
 using namespace perideal;
@@ -40,18 +37,11 @@ main(int argc, char **argv)
   )");
   perideal_tests::QuietProblem quiet_problem(prm);
   perideal_tests::PDProblem   &problem = *quiet_problem.problem;
-  std::ostringstream           sink;
-  ConditionalOStream           quiet(sink, false);
-  const double                 dt = 0.5 * problem.stable_time_step(quiet);
-  problem.initialize(dt);
+  const double                 dt = quiet_problem.start_at_half_stable_step();
+  quiet_problem.set_random_velocities(7, 1.);
 
-  PD::CorrespondenceModel         &model = problem.get_model();
-  const PD::NodeSet               &nodes = model.get_nodes();
-  std::mt19937                     rng(7);
-  std::normal_distribution<double> r(0., 1.);
-  for (unsigned int i = 0; i < nodes.n_owned; ++i)
-    for (unsigned int d = 0; d < 3; ++d)
-      model.velocity[i][d] = r(rng);
+  PD::CorrespondenceModel &model = problem.get_model();
+  const PD::NodeSet       &nodes = model.get_nodes();
 
   auto momenta = [&](double &scale_p, double &scale_l) {
     Tensor<1, 3> p, l;

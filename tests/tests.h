@@ -231,6 +231,7 @@ namespace perideal_tests
 
 #include <iostream>
 #include <memory>
+#include <random>
 
 namespace perideal_tests
 {
@@ -326,6 +327,12 @@ namespace perideal_tests
     {
       return region->probe_samples();
     }
+    /** The region's field frame of the current step. */
+    void
+    field_frame(perideal::TimeIntegration::FieldFrame &frame) const
+    {
+      region->field_frame(frame);
+    }
     perideal::TimeIntegration::Integrator &
     integrator()
     {
@@ -399,6 +406,32 @@ namespace perideal_tests
     {
       run.parse_parameters(prm);
       problem = std::make_unique<PDProblem>(prm, timer, comm);
+    }
+
+    /** Initialise the problem at half its stable estimate (not printed);
+     * returns the step. */
+    double
+    start_at_half_stable_step()
+    {
+      std::ostringstream         sink;
+      dealii::ConditionalOStream quiet(sink, false);
+      const double               dt = 0.5 * problem->stable_time_step(quiet);
+      problem->initialize(dt);
+      return dt;
+    }
+
+    /** Velocities of independent normal components (mean 0, deviation
+     * @p sigma) at every owned node, from the generator seeded with
+     * @p seed. */
+    void
+    set_random_velocities(const unsigned int seed, const double sigma)
+    {
+      perideal::PD::CorrespondenceModel &model = problem->get_model();
+      std::mt19937                       rng(seed);
+      std::normal_distribution<double>   r(0., sigma);
+      for (unsigned int i = 0; i < model.get_nodes().n_owned; ++i)
+        for (unsigned int d = 0; d < 3; ++d)
+          model.velocity[i][d] = r(rng);
     }
 
     RunParameters              run;

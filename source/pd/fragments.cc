@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -54,6 +55,27 @@ namespace perideal
         std::vector<unsigned int> parent;
       };
 
+      /** The first bond from @p b on (before @p end) whose status byte is
+       * not 0, or @p end. */
+      inline unsigned int
+      next_intact(const std::uint8_t *intact,
+                  unsigned int        b,
+                  const unsigned int  end)
+      {
+        for (; b + 8 <= end; b += 8)
+          {
+            std::uint64_t word;
+            std::memcpy(&word, intact + b, 8);
+            if (word != 0)
+              break;
+          }
+        while (b < end && intact[b] == 0)
+          ++b;
+        return b;
+      }
+
+
+
       /**
        * The sets of @p sets (each node its own set on entry) joined across
        * every intact bond of the owned nodes, bonds with a @p permanent end
@@ -82,15 +104,21 @@ namespace perideal
             {
               if (permanent && permanent[i])
                 continue;
-              unsigned int root = sets.find(i);
-              for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1];
-                   ++b)
+              unsigned int       root = sets.find(i);
+              const unsigned int last = bonds.offset[i + 1];
+              for (unsigned int b = bonds.offset[i]; b < last; ++b)
                 {
+                  // Once bonds break, most status bytes are 0: eight at a
+                  // time are skipped, and the neighbour is read only for
+                  // an intact bond.
+                  b = next_intact(bonds.intact.data(), b, last);
+                  if (b == last)
+                    break;
                   const unsigned int j = bonds.neighbor[b];
                   // An owned j < i joined this bond from its own family
                   // (the status of a bond between owned nodes is that of
                   // its reverse).
-                  if (j < i || !bonds.intact[b] || (permanent && permanent[j]))
+                  if (j < i || (permanent && permanent[j]))
                     continue;
                   if (j >= begin && j < end)
                     root = sets.join_to_root(root, j);
@@ -212,17 +240,20 @@ namespace perideal
       // Sizes: owned nodes per label, counted through the roots (a root
       // carries its component's label; no search per node), summed on the
       // label's home process, which reports the components large enough
-      // to count to rank 0. On one process every label is at home.
+      // to count to rank 0.
       using LabelSize = std::pair<std::uint64_t, unsigned long>;
       std::vector<unsigned int> count(n_local, 0);
       for (unsigned int i = 0; i < n_owned; ++i)
         ++count[root[i]];
-      std::vector<LabelSize> home_size;
+      // On one process every label is at home, and only the components
+      // large enough to count are kept (at a fully broken lattice, one
+      // per node would be).
+      std::vector<LabelSize> counted;
       if (n_ranks == 1)
         {
           for (unsigned int l = 0; l < n_local; ++l)
-            if (count[l] > 0)
-              home_size.emplace_back(label[l], count[l]);
+            if (count[l] > minimum_size)
+              counted.emplace_back(label[l], count[l]);
         }
       else
         {
@@ -230,6 +261,7 @@ namespace perideal
           for (unsigned int l = 0; l < n_local; ++l)
             if (count[l] > 0)
               to_home[label[l] % n_ranks].emplace_back(label[l], count[l]);
+          std::vector<LabelSize> home_size;
           for (const auto &[rank, list] :
                dealii::Utilities::MPI::some_to_some(comm, to_home))
             home_size.insert(home_size.end(), list.begin(), list.end());
@@ -243,21 +275,22 @@ namespace perideal
             else
               home_size[n_labels++] = home_size[k];
           home_size.resize(n_labels);
+          std::vector<LabelSize> large;
+          for (const auto &[l, n] : home_size)
+            if (n > minimum_size)
+              large.emplace_back(l, n);
+          for (const auto &list :
+               dealii::Utilities::MPI::gather(comm, large, 0))
+            counted.insert(counted.end(), list.begin(), list.end());
         }
-      std::vector<LabelSize> large;
-      for (const auto &[l, n] : home_size)
-        if (n > minimum_size)
-          large.emplace_back(l, n);
-      std::vector<std::pair<std::uint64_t, unsigned long>> counted;
-      for (const auto &list : dealii::Utilities::MPI::gather(comm, large, 0))
-        counted.insert(counted.end(), list.begin(), list.end());
       std::sort(counted.begin(),
                 counted.end(),
                 [](const auto &a, const auto &b) {
                   return a.second != b.second ? a.second > b.second :
                                                 a.first < b.first;
                 });
-      counted = dealii::Utilities::MPI::broadcast(comm, counted, 0);
+      if (n_ranks > 1)
+        counted = dealii::Utilities::MPI::broadcast(comm, counted, 0);
 
       Fragments result;
       result.n_fragments = counted.size();

@@ -753,21 +753,40 @@ namespace perideal
           frame.geometry = geometry;
         }
       frame.set_columns(names, nodes.n_owned);
-      // Node by node (the damage is a pass over each family).
+      // The damage is a pass over each family: made again only when bonds
+      // broke since the last frame.
+      if (!frame_damage_known ||
+          broken_at_frame_damage != breaking.n_broken_bonds() ||
+          frame_damage.size() != nodes.n_owned)
+        {
+          frame_damage.resize(nodes.n_owned);
+          dealii::parallel::apply_to_subranges(
+            0u,
+            nodes.n_owned,
+            [&](const unsigned int begin, const unsigned int end) {
+              for (unsigned int i = begin; i < end; ++i)
+                frame_damage[i] = model->damage(i);
+            },
+            512);
+          broken_at_frame_damage = breaking.n_broken_bonds();
+          frame_damage_known     = true;
+        }
       frame.fill_rows([&](const unsigned int i, double *v) {
-        const TimeIntegration::ProbeSample s = sample(i);
-        unsigned int                       c = 0;
+        const dealii::SymmetricTensor<2, 3> &stress = model->cauchy_stress[i];
+        const dealii::SymmetricTensor<2, 3>  strain =
+          model->lagrangian_strain(i);
+        unsigned int c = 0;
         for (unsigned int d = 0; d < 3; ++d)
-          v[c++] = s.displacement[d];
+          v[c++] = model->displacement[i][d];
         for (unsigned int d = 0; d < 3; ++d)
-          v[c++] = s.velocity[d];
+          v[c++] = model->velocity[i][d];
         for (const auto &p : Materials::symmetric_entries)
-          v[c++] = s.stress[p[0]][p[1]];
-        v[c++] = s.von_mises;
+          v[c++] = stress[p[0]][p[1]];
+        v[c++] = Materials::von_mises_stress(stress);
         for (const auto &p : Materials::symmetric_entries)
-          v[c++] = s.strain[p[0]][p[1]];
+          v[c++] = strain[p[0]][p[1]];
         v[c++] = model->material_state[i].equivalent_plastic_strain;
-        v[c++] = s.damage;
+        v[c++] = frame_damage[i];
         v[c++] = i < fragments.fragment_of_node.size() ?
                    fragments.fragment_of_node[i] :
                    0;
@@ -990,10 +1009,11 @@ namespace perideal
       model->recompute_node_time_steps();
       breaking.recount(*model, comm);
       // Recompute the step ratio and the damage figures at their next call.
-      broken_at_ratio  = std::numeric_limits<unsigned long>::max();
-      damage_known     = false;
-      energy_current   = false;
-      energy_requested = false;
+      broken_at_ratio    = std::numeric_limits<unsigned long>::max();
+      damage_known       = false;
+      frame_damage_known = false;
+      energy_current     = false;
+      energy_requested   = false;
     }
   } // namespace PD
 } // namespace perideal

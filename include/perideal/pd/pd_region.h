@@ -237,6 +237,14 @@ namespace perideal
       unsigned long damaged_nodes    = 0;
       unsigned long broken_at_damage = 0;
       bool          damage_known     = false;
+      /** The damage of each owned node as the field frames write it, and
+       * the broken bonds (all processes) it was computed at. Bonds only
+       * break, so an unchanged count is an unchanged field: the frames
+       * pass over the families only when bonds broke since the last one.
+       * A cache of const data, hence mutable; load_state() drops it. */
+      mutable std::vector<float> frame_damage;
+      mutable unsigned long      broken_at_frame_damage = 0;
+      mutable bool               frame_damage_known     = false;
       /** Coupled: the components of the slaved nodes' bonds, which cannot
        * break, for the fragment search; dropped (empty) once a node is
        * detached, which breaks bonds of any kind. */

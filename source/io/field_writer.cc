@@ -166,6 +166,30 @@ namespace perideal
       }
 
       /**
+       * Let HDF5 keep the blocks of one open file on its free lists once
+       * the file is closed. Each open file has a metadata cache of about
+       * 0.5 MB, above HDF5's 64 kB limit per list: it went back to malloc
+       * at every close, and the first files each paid its first touch
+       * again (128 page faults, about 1.2 ms a file on this machine). The
+       * limits of the other lists stay HDF5's defaults.
+       */
+      void
+      keep_file_blocks()
+      {
+        static const bool done = [] {
+          h5_check(H5set_free_list_limits(2 << 20,   // regular, all lists
+                                          1 << 20,   // regular, per list
+                                          4 << 20,   // array, all lists
+                                          256 << 10, // array, per list
+                                          16 << 20,  // block, all lists
+                                          1 << 20),  // block, per list
+                   "H5set_free_list_limits");
+          return true;
+        }();
+        (void)done;
+      }
+
+      /**
        * The part of every process into one HDF5 file through MPI-IO
        * (collective): each process writes its rows of the arrays from
        * @p offset (points) on, and if @p with_geometry its rows of "nodes"
@@ -186,6 +210,7 @@ namespace perideal
                  const MPI_Comm                     comm,
                  std::vector<std::uint32_t>        &cells)
       {
+        keep_file_blocks();
         const hsize_t n    = geometry.points.size();
         const bool  serial = dealii::Utilities::MPI::n_mpi_processes(comm) == 1;
         const hid_t fapl   = h5_check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate");

@@ -19,12 +19,14 @@ namespace perideal
   {
     namespace
     {
-      /** Union-find with path halving; the root is the smallest index. */
+      /** Union-find with path halving; the root is the smallest index.
+       * The parents live in @p storage (kept by the caller). */
       struct DisjointSets
       {
-        explicit DisjointSets(const unsigned int n)
-          : parent(n)
+        DisjointSets(std::vector<unsigned int> &storage, const unsigned int n)
+          : parent(storage)
         {
+          parent.resize(n);
           std::iota(parent.begin(), parent.end(), 0u);
         }
         unsigned int
@@ -52,7 +54,7 @@ namespace perideal
         {
           join_to_root(find(a), b);
         }
-        std::vector<unsigned int> parent;
+        std::vector<unsigned int> &parent;
       };
 
       /** The first bond from @p b on (before @p end) whose status byte is
@@ -144,7 +146,8 @@ namespace perideal
     std::vector<unsigned int>
     fragment_labels(const BondFamilies &bonds, const unsigned int n_owned)
     {
-      DisjointSets sets(n_owned);
+      std::vector<unsigned int> parent;
+      DisjointSets              sets(parent, n_owned);
       for (unsigned int i = 0; i < n_owned; ++i)
         {
           unsigned int root = sets.find(i);
@@ -153,8 +156,8 @@ namespace perideal
               root = sets.join_to_root(root, bonds.neighbor[b]);
         }
       for (unsigned int i = 0; i < n_owned; ++i)
-        sets.parent[i] = sets.find(i);
-      return sets.parent;
+        parent[i] = sets.find(i);
+      return parent;
     }
 
 
@@ -165,7 +168,8 @@ namespace perideal
                          const std::vector<std::uint8_t> &permanent)
     {
       const unsigned int n_local = nodes.n_local(), n_owned = nodes.n_owned;
-      DisjointSets       sets(n_local);
+      std::vector<unsigned int> parent;
+      DisjointSets              sets(parent, n_local);
       for (unsigned int i = 0; i < n_owned; ++i)
         {
           unsigned int root = sets.find(i);
@@ -189,7 +193,8 @@ namespace perideal
                    const BondFamilies        &bonds,
                    const unsigned int         minimum_size,
                    const GhostExchange       *ghosts,
-                   const PermanentComponents *base)
+                   const PermanentComponents *base,
+                   FragmentWorkspace         *workspace)
     {
       const unsigned int n_local = nodes.n_local(), n_owned = nodes.n_owned;
       const MPI_Comm comm = ghosts ? ghosts->get_communicator() : MPI_COMM_SELF;
@@ -199,7 +204,9 @@ namespace perideal
       // Components of the local graph (owned nodes, their intact bonds,
       // ghosts as ends); they do not change below. A base adds those of
       // the permanent bonds.
-      DisjointSets sets(n_local);
+      FragmentWorkspace  own;
+      FragmentWorkspace &work = workspace ? *workspace : own;
+      DisjointSets       sets(work.parent, n_local);
       join_intact_bonds(sets,
                         bonds,
                         n_owned,
@@ -207,7 +214,8 @@ namespace perideal
       if (base)
         for (unsigned int l = 0; l < n_local; ++l)
           sets.join(l, base->root[l]);
-      std::vector<unsigned int> root(n_local);
+      std::vector<unsigned int> &root = work.root;
+      root.resize(n_local);
       for (unsigned int l = 0; l < n_local; ++l)
         root[l] = sets.find(l);
 
@@ -215,9 +223,10 @@ namespace perideal
       // takes the minimum over the local components, the exchange carries
       // owned labels to their ghost copies. At a fixed point a label is
       // the same across every intact bond, hence on the whole component.
-      std::vector<std::uint64_t> label(nodes.global_id.begin(),
-                                       nodes.global_id.begin() + n_local);
-      std::vector<std::uint64_t> lowest(n_local);
+      std::vector<std::uint64_t> &label = work.label;
+      label.assign(nodes.global_id.begin(), nodes.global_id.begin() + n_local);
+      std::vector<std::uint64_t> &lowest = work.lowest;
+      lowest.resize(n_local);
       for (;;)
         {
           std::fill(lowest.begin(),
@@ -242,7 +251,8 @@ namespace perideal
       // label's home process, which reports the components large enough
       // to count to rank 0.
       using LabelSize = std::pair<std::uint64_t, unsigned long>;
-      std::vector<unsigned int> count(n_local, 0);
+      std::vector<unsigned int> &count = work.count;
+      count.assign(n_local, 0);
       for (unsigned int i = 0; i < n_owned; ++i)
         ++count[root[i]];
       // On one process every label is at home, and only the components

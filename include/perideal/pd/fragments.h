@@ -63,6 +63,17 @@ namespace perideal
                          const std::vector<std::uint8_t> &permanent);
 
     /**
+     * The storage of find_fragments(), kept from search to search: a search
+     * then allocates nothing per node (at a million nodes 32 MB, whose
+     * first touch would cost more than the search).
+     */
+    struct FragmentWorkspace
+    {
+      std::vector<unsigned int>  parent, root, count;
+      std::vector<std::uint64_t> label, lowest;
+    };
+
+    /**
      * The fragments with more than @p minimum_size nodes, computed where
      * the nodes are: every component is labelled by the smallest global id
      * in it, found by alternating a union-find over each process's owned
@@ -71,14 +82,16 @@ namespace perideal
      * and messages scale with the nodes of a process, not of the body.
      * Collective over the processes of @p ghosts (nullptr: one process).
      * With @p base, the union-find starts from its components and passes
-     * over the bonds it holds (the same result, fewer bonds visited).
+     * over the bonds it holds (the same result, fewer bonds visited). With
+     * @p workspace, its storage is used (and kept for the next search).
      */
     Fragments
     find_fragments(const NodeSet             &nodes,
                    const BondFamilies        &bonds,
                    const unsigned int         minimum_size,
                    const GhostExchange       *ghosts,
-                   const PermanentComponents *base = nullptr);
+                   const PermanentComponents *base      = nullptr,
+                   FragmentWorkspace         *workspace = nullptr);
 
     /** Number of components with more than @p minimum_size nodes. */
     unsigned int

@@ -230,8 +230,9 @@ namespace perideal
        * component (empty until the first step). */
       std::vector<double> body_acceleration;
 
-      BondBreaking breaking;
-      Fragments    fragments;
+      BondBreaking      breaking;
+      Fragments         fragments;
+      FragmentWorkspace fragment_workspace;
       /** Damaged nodes (all processes) at the latest damage_statistics()
        * that searched, and the broken bonds then. */
       unsigned long damaged_nodes    = 0;

@@ -35,6 +35,7 @@
 #include "fem_test_mesh.h"
 #include "tests.h"
 
+#include <array>
 #include <functional>
 #include <iostream>
 #include <set>
@@ -164,17 +165,24 @@ namespace
                const bool                                           svk,
                const double                                         shear)
   {
-    const unsigned int pairs[6][2] = {
-      {0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+    // The columns by name: stress_ab holds sigma_ab.
+    std::vector<std::array<unsigned int, 3>> columns;
+    for (unsigned int c = 0; c < frame.names.size(); ++c)
+      {
+        const std::string &name = frame.names[c];
+        if (name.size() == 9 && name.compare(0, 7, "stress_") == 0)
+          columns.push_back({c,
+                             static_cast<unsigned int>(name[7] - 'x'),
+                             static_cast<unsigned int>(name[8] - 'x')});
+      }
+    AssertThrow(columns.size() == 6, ExcMessage("six stress columns"));
     double error = 0, scale = 0;
     for (std::size_t i = 0; i < frame.geometry->points.size(); ++i)
       {
         const SymmetricTensor<2, 3> s =
           exact_stress(H(frame.geometry->points[i]), svk, shear);
-        for (unsigned int k = 0; k < 6; ++k)
-          error = std::max(error,
-                           std::abs(frame.at(i, 6 + k) -
-                                    s[pairs[k][0]][pairs[k][1]]));
+        for (const auto &[c, a, b] : columns)
+          error = std::max(error, std::abs(frame.at(i, c) - s[a][b]));
         error = std::max(error, std::abs(frame.at(i, 12) - von_mises(s)));
         scale = std::max(scale, von_mises(s));
       }

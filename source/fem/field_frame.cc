@@ -177,11 +177,11 @@ namespace perideal
                                         "velocity_y",
                                         "velocity_z",
                                         "stress_xx",
-                                        "stress_yy",
-                                        "stress_zz",
                                         "stress_xy",
                                         "stress_xz",
+                                        "stress_yy",
                                         "stress_yz",
+                                        "stress_zz",
                                         "von_mises",
                                         "subdomain"};
       if (!alpha.empty())
@@ -244,8 +244,8 @@ namespace perideal
         const dealii::SymmetricTensor<2, 3> s =
           linear ? law.cauchy_stress(H_sum / n_around) : stress_sum / n_around;
         for (unsigned int k = 0; k < 6; ++k)
-          out[6 + k] = s[Materials::symmetric_entries[k][0]]
-                        [Materials::symmetric_entries[k][1]];
+          out[6 + k] = s[TimeIntegration::tensor_entries[k][0]]
+                        [TimeIntegration::tensor_entries[k][1]];
         out[12] = Materials::von_mises_stress(s);
         out[13] = rank;
         if (!alpha.empty())

@@ -103,7 +103,14 @@ namespace perideal
         data_array("UInt8", "types", 1, n_cells);
         xml << "      </Cells>\n      <PointData>\n";
         for (const CloudArray &a : arrays)
-          data_array("Float32", a.name, a.n_components, 4 * n * a.n_components);
+          if (a.n_components == 6)
+            for (const char *suffix : TimeIntegration::tensor_suffixes)
+              data_array("Float32", a.name + suffix, 1, 4 * n);
+          else
+            data_array("Float32",
+                       a.name,
+                       a.n_components,
+                       4 * n * a.n_components);
         xml << "      </PointData>\n"
             << "    </Piece>\n"
             << "  </UnstructuredGrid>\n"
@@ -146,7 +153,20 @@ namespace perideal
           block(buffers.types.data(), n_cells);
         }
         for (const CloudArray &a : arrays)
-          block(&values[n * a.first_column], 4 * n * a.n_components);
+          if (a.n_components == 6)
+            // A tensor's components as the scalars name_xx, name_xy, ...
+            // (ParaView reads six components in another order).
+            for (unsigned int k = 0; k < 6; ++k)
+              {
+                std::vector<float> &component = buffers.component;
+                component.resize(n);
+                const float *from = &values[n * a.first_column + k];
+                for (std::uint64_t i = 0; i < n; ++i)
+                  component[i] = from[6 * i];
+                block(component.data(), 4 * n);
+              }
+          else
+            block(&values[n * a.first_column], 4 * n * a.n_components);
         out << "\n  </AppendedData>\n</VTKFile>\n";
         out.close();
         if (!out)
@@ -342,7 +362,9 @@ namespace perideal
           {
             out << indent << "  <Attribute Name=\"" << a.name
                 << "\" AttributeType=\""
-                << (a.n_components == 3 ? "Vector" : "Scalar")
+                << (a.n_components == 6 ? "Tensor6" :
+                    a.n_components == 3 ? "Vector" :
+                                          "Scalar")
                 << "\" Center=\"Node\">\n";
             item(h5_name,
                  a.name,
@@ -547,12 +569,18 @@ namespace perideal
           << "  <PUnstructuredGrid GhostLevel=\"0\">\n"
           << "    <PPointData>\n";
       for (const CloudArray &a : arrays)
-        {
-          out << "      <PDataArray type=\"Float32\" Name=\"" << a.name << "\"";
-          if (a.n_components > 1)
-            out << " NumberOfComponents=\"" << a.n_components << "\"";
-          out << "/>\n";
-        }
+        if (a.n_components == 6)
+          for (const char *suffix : TimeIntegration::tensor_suffixes)
+            out << "      <PDataArray type=\"Float32\" Name=\"" << a.name
+                << suffix << "\"/>\n";
+        else
+          {
+            out << "      <PDataArray type=\"Float32\" Name=\"" << a.name
+                << "\"";
+            if (a.n_components > 1)
+              out << " NumberOfComponents=\"" << a.n_components << "\"";
+            out << "/>\n";
+          }
       out << "    </PPointData>\n"
           << "    <PPoints>\n"
           << "      <PDataArray type=\"Float32\" NumberOfComponents=\"3\"/>\n"

@@ -730,10 +730,10 @@ namespace perideal
       const NodeSet           &nodes = model->get_nodes();
       std::vector<std::string> names = {
         "displacement_x", "displacement_y", "displacement_z", "velocity_x",
-        "velocity_y",     "velocity_z",     "stress_xx",      "stress_yy",
-        "stress_zz",      "stress_xy",      "stress_xz",      "stress_yz",
-        "von_mises",      "strain_xx",      "strain_yy",      "strain_zz",
-        "strain_xy",      "strain_xz",      "strain_yz",      "plastic_strain",
+        "velocity_y",     "velocity_z",     "stress_xx",      "stress_xy",
+        "stress_xz",      "stress_yy",      "stress_yz",      "stress_zz",
+        "von_mises",      "strain_xx",      "strain_xy",      "strain_xz",
+        "strain_yy",      "strain_yz",      "strain_zz",      "plastic_strain",
         "damage",         "fragment"};
       if (coupled)
         names.push_back("alpha");
@@ -780,10 +780,10 @@ namespace perideal
           v[c++] = model->displacement[i][d];
         for (unsigned int d = 0; d < 3; ++d)
           v[c++] = model->velocity[i][d];
-        for (const auto &p : Materials::symmetric_entries)
+        for (const auto &p : TimeIntegration::tensor_entries)
           v[c++] = stress[p[0]][p[1]];
         v[c++] = Materials::von_mises_stress(stress);
-        for (const auto &p : Materials::symmetric_entries)
+        for (const auto &p : TimeIntegration::tensor_entries)
           v[c++] = strain[p[0]][p[1]];
         v[c++] = model->material_state[i].equivalent_plastic_strain;
         v[c++] = frame_damage[i];

@@ -20,9 +20,20 @@ namespace perideal
               const std::string &name = names[c];
               const std::string  base =
                 name.size() > 2 ? name.substr(0, name.size() - 2) : "";
-              if (c + 2 < names.size() && name.size() > 2 &&
-                  name.substr(name.size() - 2) == "_x" &&
-                  names[c + 1] == base + "_y" && names[c + 2] == base + "_z")
+              const std::string tensor_base =
+                name.size() > 3 ? name.substr(0, name.size() - 3) : "";
+              bool tensor = c + 5 < names.size() && !tensor_base.empty();
+              for (unsigned int k = 0; tensor && k < 6; ++k)
+                tensor = names[c + k] == tensor_base + tensor_suffixes[k];
+              if (tensor)
+                {
+                  arrays.push_back({tensor_base, c, 6});
+                  c += 5;
+                }
+              else if (c + 2 < names.size() && name.size() > 2 &&
+                       name.substr(name.size() - 2) == "_x" &&
+                       names[c + 1] == base + "_y" &&
+                       names[c + 2] == base + "_z")
                 {
                   arrays.push_back({base, c, 3});
                   c += 2;

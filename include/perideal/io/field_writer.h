@@ -1,6 +1,7 @@
 #ifndef perideal_io_field_writer_h
 #define perideal_io_field_writer_h
 
+#include <perideal/base/binary_archive.h>
 #include <perideal/base/huge_pages.h>
 #include <perideal/time_integration/field_frame.h>
 
@@ -28,6 +29,8 @@ namespace perideal
         std::vector<std::int32_t>  offsets;
         std::vector<std::uint8_t>  types;
         std::vector<std::uint32_t> cells;
+        /** One component of a tensor field (VTU pieces hold scalars). */
+        std::vector<float> component;
       };
     } // namespace internal
 

@@ -39,13 +39,23 @@ namespace perideal
     };
 
     /** One field of a frame: its name, its first column (see
-     * FieldFrame::names) and one or three components. */
+     * FieldFrame::names) and its components: 1 (a scalar), 3 (a vector)
+     * or 6 (a symmetric tensor, in the order of tensor_entries). */
     struct FieldArray
     {
       std::string  name;
       unsigned int first_column = 0;
       unsigned int n_components = 1;
     };
+
+    /** The entries (row, column) of a frame's symmetric tensor, in XDMF's
+     * Tensor6 order: xx, xy, xz, yy, yz, zz. */
+    constexpr unsigned int tensor_entries[6][2] =
+      {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+    /** The column names' endings of the components of a symmetric tensor,
+     * in the order of tensor_entries. */
+    constexpr const char *tensor_suffixes[6] =
+      {"_xx", "_xy", "_xz", "_yy", "_yz", "_zz"};
 
     /**
      * The fields of a region at one output time on its geometry (shared:
@@ -62,7 +72,8 @@ namespace perideal
     {
       std::shared_ptr<const FieldGeometry> geometry;
       /** One name per column. Names ending in _x, _y, _z in a row are the
-       * components of one vector field. */
+       * components of one vector field; names ending in the
+       * tensor_suffixes in a row those of one symmetric tensor. */
       std::vector<std::string> names;
       /** The fields the names make (set by set_columns()). */
       std::vector<FieldArray> arrays;

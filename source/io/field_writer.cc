@@ -25,6 +25,37 @@ namespace perideal
       using CloudArray = TimeIntegration::FieldArray;
       using Geometry   = TimeIntegration::FieldGeometry;
 
+      /** An array of a VTU piece: @p n_components values per point from
+       * the frame's values at start + i * stride. */
+      struct VtuArray
+      {
+        std::string  name;
+        unsigned int n_components;
+        std::size_t  start;
+        unsigned int stride;
+      };
+
+      /** The VTU arrays of a frame of @p n points: its fields as they are,
+       * but a symmetric tensor as its six components, the scalars
+       * name_xx, name_xy, ... (ParaView reads six components of a VTU
+       * array in another order). */
+      std::vector<VtuArray>
+      vtu_arrays(const std::vector<CloudArray> &arrays, const std::uint64_t n)
+      {
+        std::vector<VtuArray> result;
+        for (const CloudArray &a : arrays)
+          if (a.n_components == 6)
+            for (unsigned int k = 0; k < 6; ++k)
+              result.push_back({a.name + TimeIntegration::tensor_suffixes[k],
+                                1,
+                                n * a.first_column + k,
+                                6});
+          else
+            result.push_back(
+              {a.name, a.n_components, n * a.first_column, a.n_components});
+        return result;
+      }
+
       /**
        * A digest (Base::fnv1a) of every process's @p geometry, in the
        * order of the processes (collective): the same on every process,
@@ -102,15 +133,9 @@ namespace perideal
         data_array("Int32", "offsets", 1, 4 * n_cells);
         data_array("UInt8", "types", 1, n_cells);
         xml << "      </Cells>\n      <PointData>\n";
-        for (const CloudArray &a : arrays)
-          if (a.n_components == 6)
-            for (const char *suffix : TimeIntegration::tensor_suffixes)
-              data_array("Float32", a.name + suffix, 1, 4 * n);
-          else
-            data_array("Float32",
-                       a.name,
-                       a.n_components,
-                       4 * n * a.n_components);
+        const std::vector<VtuArray> point_data = vtu_arrays(arrays, n);
+        for (const VtuArray &a : point_data)
+          data_array("Float32", a.name, a.n_components, 4 * n * a.n_components);
         xml << "      </PointData>\n"
             << "    </Piece>\n"
             << "  </UnstructuredGrid>\n"
@@ -152,21 +177,18 @@ namespace perideal
           buffers.types.assign(n_cells, k == 1 ? 1 : 12);
           block(buffers.types.data(), n_cells);
         }
-        for (const CloudArray &a : arrays)
-          if (a.n_components == 6)
-            // A tensor's components as the scalars name_xx, name_xy, ...
-            // (ParaView reads six components in another order).
-            for (unsigned int k = 0; k < 6; ++k)
-              {
-                std::vector<float> &component = buffers.component;
-                component.resize(n);
-                const float *from = &values[n * a.first_column + k];
-                for (std::uint64_t i = 0; i < n; ++i)
-                  component[i] = from[6 * i];
-                block(component.data(), 4 * n);
-              }
+        for (const VtuArray &a : point_data)
+          if (a.stride == a.n_components)
+            block(values.data() + a.start, 4 * n * a.n_components);
           else
-            block(&values[n * a.first_column], 4 * n * a.n_components);
+            {
+              // A tensor component: gathered from its field's rows.
+              std::vector<float> &component = buffers.component;
+              component.resize(n);
+              for (std::uint64_t i = 0; i < n; ++i)
+                component[i] = values[a.start + i * a.stride];
+              block(component.data(), 4 * n);
+            }
         out << "\n  </AppendedData>\n</VTKFile>\n";
         out.close();
         if (!out)
@@ -568,19 +590,13 @@ namespace perideal
              "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
           << "  <PUnstructuredGrid GhostLevel=\"0\">\n"
           << "    <PPointData>\n";
-      for (const CloudArray &a : arrays)
-        if (a.n_components == 6)
-          for (const char *suffix : TimeIntegration::tensor_suffixes)
-            out << "      <PDataArray type=\"Float32\" Name=\"" << a.name
-                << suffix << "\"/>\n";
-        else
-          {
-            out << "      <PDataArray type=\"Float32\" Name=\"" << a.name
-                << "\"";
-            if (a.n_components > 1)
-              out << " NumberOfComponents=\"" << a.n_components << "\"";
-            out << "/>\n";
-          }
+      for (const VtuArray &a : vtu_arrays(arrays, 0))
+        {
+          out << "      <PDataArray type=\"Float32\" Name=\"" << a.name << "\"";
+          if (a.n_components > 1)
+            out << " NumberOfComponents=\"" << a.n_components << "\"";
+          out << "/>\n";
+        }
       out << "    </PPointData>\n"
           << "    <PPoints>\n"
           << "      <PDataArray type=\"Float32\" NumberOfComponents=\"3\"/>\n"

@@ -647,6 +647,14 @@ namespace perideal
     TimeIntegration::ProbeSample
     PeridynamicRegion::sample(const unsigned int i) const
     {
+      return sample(i, model->damage(i));
+    }
+
+
+
+    TimeIntegration::ProbeSample
+    PeridynamicRegion::sample(const unsigned int i, const double damage) const
+    {
       TimeIntegration::ProbeSample s;
       s.position     = model->get_nodes().reference_position[i];
       s.displacement = model->displacement[i];
@@ -654,7 +662,7 @@ namespace perideal
       s.stress       = model->cauchy_stress[i];
       s.strain       = model->lagrangian_strain(i);
       s.von_mises    = Materials::von_mises_stress(s.stress);
-      s.damage       = model->damage(i);
+      s.damage       = damage;
       return s;
     }
 
@@ -755,9 +763,8 @@ namespace perideal
       frame.set_columns(names, nodes.n_owned);
       // The damage is a pass over each family: made again only when bonds
       // broke since the last frame.
-      if (!frame_damage_known ||
-          broken_at_frame_damage != breaking.n_broken_bonds() ||
-          frame_damage.size() != nodes.n_owned)
+      if (frame_damage.size() != nodes.n_owned ||
+          broken_at_frame_damage != breaking.n_broken_bonds())
         {
           frame_damage.resize(nodes.n_owned);
           dealii::parallel::apply_to_subranges(
@@ -769,24 +776,21 @@ namespace perideal
             },
             512);
           broken_at_frame_damage = breaking.n_broken_bonds();
-          frame_damage_known     = true;
         }
       frame.fill_rows([&](const unsigned int i, double *v) {
-        const dealii::SymmetricTensor<2, 3> &stress = model->cauchy_stress[i];
-        const dealii::SymmetricTensor<2, 3>  strain =
-          model->lagrangian_strain(i);
-        unsigned int c = 0;
+        const TimeIntegration::ProbeSample s = sample(i, frame_damage[i]);
+        unsigned int                       c = 0;
         for (unsigned int d = 0; d < 3; ++d)
-          v[c++] = model->displacement[i][d];
+          v[c++] = s.displacement[d];
         for (unsigned int d = 0; d < 3; ++d)
-          v[c++] = model->velocity[i][d];
+          v[c++] = s.velocity[d];
         for (const auto &p : TimeIntegration::tensor_entries)
-          v[c++] = stress[p[0]][p[1]];
-        v[c++] = Materials::von_mises_stress(stress);
+          v[c++] = s.stress[p[0]][p[1]];
+        v[c++] = s.von_mises;
         for (const auto &p : TimeIntegration::tensor_entries)
-          v[c++] = strain[p[0]][p[1]];
+          v[c++] = s.strain[p[0]][p[1]];
         v[c++] = model->material_state[i].equivalent_plastic_strain;
-        v[c++] = frame_damage[i];
+        v[c++] = s.damage;
         v[c++] = i < fragments.fragment_of_node.size() ?
                    fragments.fragment_of_node[i] :
                    0;
@@ -1009,11 +1013,11 @@ namespace perideal
       model->recompute_node_time_steps();
       breaking.recount(*model, comm);
       // Recompute the step ratio and the damage figures at their next call.
-      broken_at_ratio    = std::numeric_limits<unsigned long>::max();
-      damage_known       = false;
-      frame_damage_known = false;
-      energy_current     = false;
-      energy_requested   = false;
+      broken_at_ratio = std::numeric_limits<unsigned long>::max();
+      damage_known    = false;
+      frame_damage.clear();
+      energy_current   = false;
+      energy_requested = false;
     }
   } // namespace PD
 } // namespace perideal

@@ -161,6 +161,10 @@ namespace perideal
       /** Probe sample of owned node @p i. */
       TimeIntegration::ProbeSample
       sample(const unsigned int i) const;
+      /** The same with its damage given (a field frame's, kept while no
+       * bond breaks). */
+      TimeIntegration::ProbeSample
+      sample(const unsigned int i, const double damage) const;
 
       /** @name Coupling */
       /** @{ */
@@ -242,10 +246,10 @@ namespace perideal
        * the broken bonds (all processes) it was computed at. Bonds only
        * break, so an unchanged count is an unchanged field: the frames
        * pass over the families only when bonds broke since the last one.
-       * A cache of const data, hence mutable; load_state() drops it. */
+       * Empty when unknown. A cache of const data, hence mutable;
+       * load_state() drops it. */
       mutable std::vector<float> frame_damage;
       mutable unsigned long      broken_at_frame_damage = 0;
-      mutable bool               frame_damage_known     = false;
       /** Coupled: the components of the slaved nodes' bonds, which cannot
        * break, for the fragment search; dropped (empty) once a node is
        * detached, which breaks bonds of any kind. */

@@ -41,6 +41,13 @@ add_test(NAME bad_input/empty_file
           $<TARGET_FILE:perideal> ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/empty/empty.prm
           "is empty"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# A binary file (the program itself): one line naming the file, not its
+# bytes.
+add_test(NAME bad_input/binary_file
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/check.sh
+          $<TARGET_FILE:perideal> $<TARGET_FILE:perideal>
+          "is not a text file: line 1 holds the control byte 0x02"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # DOS and old Mac line ends read as the shipped scenes do.
 add_test(NAME bad_input/crlf
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/crlf.sh
@@ -76,7 +83,7 @@ add_test(NAME fuzz/checker_catches_failures
 # Command line: help, unknown option, printed parameters, instability,
 # field series, and the field pieces of a run on two processes.
 foreach(_case help unknown_option print_parameters unstable fields parallel_fields
-        study study_parallel)
+        study study_parallel earlier_results checkpoints_file)
   add_test(NAME cli/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_CURRENT_SOURCE_DIR}/cli

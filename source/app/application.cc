@@ -6,6 +6,7 @@
 #include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/probe_points.h>
 #include <perideal/geometry/scene.h>
+#include <perideal/io/earlier_results.h>
 #include <perideal/io/output_parameters.h>
 #include <perideal/materials/material_parameters.h>
 #include <perideal/time_integration/stop_request.h>
@@ -25,6 +26,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -117,7 +119,28 @@ namespace perideal
         std::ostringstream raw;
         raw << in.rdbuf();
         const std::string text = raw.str();
-        std::string       lf;
+        // A binary file would reach deal.II's reader, whose message stops
+        // at the first NUL and prints the rest raw.
+        unsigned int line = 1;
+        for (const char c : text)
+          {
+            const auto byte = static_cast<unsigned char>(c);
+            if (byte < 0x20 && c != '\n' && c != '\r' && c != '\t' &&
+                c != '\f' && c != '\v')
+              {
+                std::ostringstream message;
+                message << "the parameter file '" << filename
+                        << "' is not a text file: line " << line
+                        << " holds the control byte 0x" << std::hex
+                        << std::setw(2) << std::setfill('0')
+                        << static_cast<unsigned int>(byte)
+                        << " (a parameter file has 'subsection', 'set', "
+                           "'end' and 'include' lines)";
+                throw std::runtime_error(message.str());
+              }
+            line += c == '\n';
+          }
+        std::string lf;
         lf.reserve(text.size());
         for (std::size_t i = 0; i < text.size(); ++i)
           if (text[i] != '\r')
@@ -535,11 +558,16 @@ namespace perideal
         // Only a fully checked input gets an output directory. Rank 0
         // makes it; its verdict reaches every process, none is left
         // waiting for one that failed.
-        std::string directory_error;
+        std::string  directory_error;
+        unsigned int n_removed = 0;
         if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
           try
             {
               std::filesystem::create_directories(output.directory);
+              // A run from the start leaves one run's results there, not
+              // the frames and checkpoints of a longer one before it.
+              if (options.restart.empty())
+                n_removed = IO::remove_earlier_results(output.directory);
               std::filesystem::copy_file(
                 filename,
                 output.directory + "/input.prm",
@@ -564,6 +592,9 @@ namespace perideal
                            "cannot create '" + output.directory +
                              "' or write into it: " + directory_error);
         pcout << "  output directory       " << output.directory << "\n";
+        if (n_removed > 0)
+          pcout << "  earlier results        " << n_removed
+                << " field files and checkpoints of an earlier run removed\n";
         simulation->open_output(output,
                                 loop.checkpoints_to_keep,
                                 options.restart.empty() ? nullptr : &restart);
@@ -579,7 +610,9 @@ namespace perideal
         result.wall_time       = wall.wall_time();
         if (!summary.stable)
           {
-            std::cerr << "perideal: " << summary.message << std::endl;
+            // The message is the same on every process.
+            if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+              std::cerr << "perideal: " << summary.message << std::endl;
             result.exit_code = 2;
             return result;
           }

@@ -41,6 +41,11 @@ namespace perideal
         if (access(path.c_str(), W_OK | X_OK) != 0)
           return "cannot create '" + directory + "': '" + path.string() +
                  "' is not writable";
+        const fs::path checkpoints = fs::path(directory) / "checkpoints";
+        if (fs::exists(checkpoints, ec) && !fs::is_directory(checkpoints, ec))
+          return "'" + checkpoints.string() +
+                 "' is not a directory: PeriDeal keeps its checkpoints "
+                 "there (remove it or choose another Output/Directory)";
         return "";
       }
     } // namespace

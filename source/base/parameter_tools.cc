@@ -5,6 +5,8 @@
 #include <deal.II/base/utilities.h>
 #include <deal.II/lac/vector.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -131,6 +133,25 @@ namespace perideal
             throw InputError(parameter,
                              "'" + entry + "' is not of the form name=value");
           const std::string name = dealii::Utilities::trim(entry.substr(0, eq));
+          // muparser's rules for a name; x, y, z and t are the variables.
+          const bool valid =
+            !name.empty() && (std::isalpha(name[0]) || name[0] == '_') &&
+            std::all_of(name.begin(), name.end(), [](const char c) {
+              return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+            });
+          if (!valid)
+            throw InputError(parameter,
+                             "'" + name +
+                               "' is not a constant's name (a letter or _, "
+                               "then letters, digits or _)");
+          if (name == "x" || name == "y" || name == "z" || name == "t")
+            throw InputError(parameter,
+                             "'" + name +
+                               "' is a variable of the functions (x, y, z, "
+                               "t), not a name for a constant");
+          if (constants.count(name) != 0)
+            throw InputError(parameter,
+                             "the constant '" + name + "' is given twice");
           const std::vector<double> value =
             parse_doubles(entry.substr(eq + 1), parameter, 1);
           constants[name] = value[0];
@@ -183,6 +204,18 @@ namespace perideal
                              "; constants from the matching 'constants' "
                              "entry): " +
                              dealii::Utilities::trim(info.str()));
+        }
+      catch (...)
+        {
+          // muparser's own error type (a constant it refuses, such as the
+          // name of one of its functions) is not a std::exception.
+          std::cerr.rdbuf(cerr_buffer);
+          throw InputError(parameter,
+                           "cannot evaluate '" + expression +
+                             "': muparser refused it or one of the "
+                             "constants from the matching 'constants' entry "
+                             "(a constant may not be named like a function, "
+                             "such as sin or exp)");
         }
       return function;
     }

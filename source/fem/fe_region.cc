@@ -747,7 +747,45 @@ namespace perideal
     void
     FiniteElementRegion::initialize_forces()
     {
+      Base::collectively(comm, [&]() { check_orientation(); });
       compute_forces(0);
+    }
+
+
+
+    void
+    FiniteElementRegion::check_orientation() const
+    {
+      // The laws would go on through an inverted configuration, the linear
+      // one without a sign of it: det F must be positive where the
+      // quadrature looks.
+      if (displacement.linfty_norm() == 0)
+        return;
+      const dealii::QGauss<3>                  quadrature(fe->degree + 1);
+      dealii::FEValues<3>                      fe_values(mapping,
+                                    *fe,
+                                    quadrature,
+                                    dealii::update_gradients |
+                                      dealii::update_quadrature_points);
+      std::vector<dealii::Tensor<2, 3>>        grad_u(quadrature.size());
+      const dealii::FEValuesExtractors::Vector u(0);
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            fe_values[u].get_function_gradients(displacement, grad_u);
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              if (dealii::determinant(dealii::unit_symmetric_tensor<3>() +
+                                      grad_u[q]) <= 0)
+                {
+                  std::ostringstream where;
+                  where << "the initial displacement inverts the material "
+                           "(det F <= 0) at ("
+                        << fe_values.quadrature_point(q) << ")";
+                  throw InputError("Initial conditions/Displacement",
+                                   where.str());
+                }
+          }
     }
 
 

@@ -2,6 +2,7 @@
 #include <perideal/base/parameter_tools.h>
 #include <perideal/geometry/boundary_conditions.h>
 
+#include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/lac/vector.h>
 
@@ -299,6 +300,43 @@ namespace perideal
 
 
     void
+    InitialConditionParameters::check_orientation(
+      const std::vector<dealii::Point<3>> &points,
+      const dealii::BoundingBox<3>        &box) const
+    {
+      // F = I + grad u by central differences of the function (smooth
+      // between the points; the regions check det F again at every node
+      // or quadrature point when the run starts).
+      const auto [lo, hi]      = box.get_boundary_points();
+      const double           h = 1e-6 * lo.distance(hi);
+      dealii::Vector<double> plus(3), minus(3);
+      for (const dealii::Point<3> &p : points)
+        {
+          dealii::Tensor<2, 3> F = dealii::unit_symmetric_tensor<3>();
+          for (unsigned int e = 0; e < 3; ++e)
+            {
+              dealii::Point<3> a = p, b = p;
+              a[e] += h;
+              b[e] -= h;
+              displacement->vector_value(a, plus);
+              displacement->vector_value(b, minus);
+              for (unsigned int c = 0; c < 3; ++c)
+                F[c][e] += (plus[c] - minus[c]) / (2 * h);
+            }
+          if (!(dealii::determinant(F) > 0))
+            {
+              std::ostringstream where;
+              where << "the initial displacement inverts the material at (" << p
+                    << "): det F = " << dealii::determinant(F)
+                    << " (F = I + grad u must have a positive determinant)";
+              throw InputError("Initial conditions/Displacement", where.str());
+            }
+        }
+    }
+
+
+
+    void
     InitialConditionParameters::check_values(
       const std::vector<dealii::Point<3>> &points,
       const ValueBounds                   &bounds) const
@@ -312,6 +350,7 @@ namespace perideal
                             "m",
                             "100 times the body's diagonal",
                             "Initial conditions/Displacement");
+      check_orientation(points, bounds.box);
       check_function_values(*velocity,
                             all,
                             points,

@@ -109,6 +109,14 @@ namespace perideal
         }
       notches = Base::parse_boxes(prm.get("Notches"), "Geometry/Notches");
       n_global_refinements = prm.get_integer("Global refinements");
+      if (mesh_source == "box")
+        for (unsigned int k = 0; k < notches.size(); ++k)
+          require(removes_a_cell(notches[k]),
+                  "Geometry/Notches",
+                  "notch " + std::to_string(k + 1) +
+                    " holds the centre of no cell of the box, so it would "
+                    "remove nothing (a notch removes the cells of the "
+                    "Subdivisions whose centre lies in it)");
       if (mesh_source == "file")
         {
           require(!mesh_file.empty(),
@@ -120,6 +128,29 @@ namespace perideal
                   "cannot open '" + mesh_file + "'");
         }
       prm.leave_subsection();
+    }
+
+
+
+    bool
+    Scene::removes_a_cell(const dealii::BoundingBox<3> &notch) const
+    {
+      // Along each axis, some cell centre lo + (i + 1/2) h within the
+      // notch's extent (as BoundingBox::point_inside(), to 1e-10).
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          const double h =
+            (upper_corner[d] - lower_corner[d]) / subdivisions[d];
+          const double slack =
+            1e-10 * (notch.upper_bound(d) - notch.lower_bound(d));
+          const double first = std::ceil(
+            (notch.lower_bound(d) - slack - lower_corner[d]) / h - 0.5);
+          const double last = std::floor(
+            (notch.upper_bound(d) + slack - lower_corner[d]) / h - 0.5);
+          if (std::max(first, 0.) > std::min(last, subdivisions[d] - 1.))
+            return false;
+        }
+      return true;
     }
 
 

@@ -57,6 +57,46 @@ case "$case" in
     grep -q 'file="pd_fields-00001.pvtu"' pd_fields.pvd || fail "PVD does not name the .pvtu records"
     [[ $(wc -l < statistics.csv) -eq 6 ]] || fail "statistics.csv should have a header and 5 rows"
     cd .. ;;
+  earlier_results)
+    # A run from the start into the directory of a longer run leaves one
+    # run's results: the earlier frames beyond its own and the checkpoints
+    # are removed, files of other names are kept, and a restart removes
+    # nothing.
+    sed 's/set Field interval = 1e-7/set Field interval = 1e-7\n  set Checkpoint interval = 2e-7/' \
+      "$prm_dir/fields.prm" >long.prm
+    "$exe" long.prm >stdout 2>stderr || fail "first run: exit code $?"
+    [[ -e fields/pd_fields-00002.h5 && -d fields/checkpoints/step_00000010 ]] ||
+      fail "the first run wrote no frame 2 or no checkpoint"
+    echo "mine" >fields/notes.txt
+    echo "mine" >fields/pd_fields-notes.txt
+    # End time 1e-7: frames 0 and 1 only.
+    sed 's/set End time  = 2e-7/set End time  = 1e-7/' "$prm_dir/fields.prm" >short.prm
+    "$exe" short.prm >stdout 2>stderr || fail "second run: exit code $?"
+    # 3 frames x (vtu, pvtu, h5), the .pvd and .xdmf records, 1 checkpoint.
+    grep -q "earlier results        12 field files and checkpoints" stdout ||
+      fail "the log does not count the 12 files and checkpoints removed"
+    [[ -e fields/pd_fields-00002.h5 || -e fields/pd_fields-00002.pvtu ||
+       -e fields/pd_fields-00002.0000.vtu ]] && fail "a frame of the earlier run is left"
+    ls fields/checkpoints | grep -q step_ && fail "a checkpoint of the earlier run is left"
+    [[ -s fields/pd_fields-00001.h5 && -s fields/notes.txt && -s fields/pd_fields-notes.txt ]] ||
+      fail "a frame of this run or a file of another name is missing"
+    [[ $(grep -c '<DataSet' fields/pd_fields.pvd) -eq 2 ]] || fail "PVD does not list 2 frames"
+    # A restart continues the directory: nothing is removed.
+    "$exe" long.prm >stdout 2>stderr || fail "third run: exit code $?"
+    sed 's/set End time  = 2e-7/set End time  = 3e-7/' long.prm >longer.prm
+    "$exe" --restart fields longer.prm >stdout 2>stderr || fail "restart: exit code $?"
+    grep -q "earlier results" stdout && fail "a restart removed files"
+    [[ -s fields/pd_fields-00002.h5 && -s fields/pd_fields-00003.h5 ]] ||
+      fail "the restart lost a frame or wrote none" ;;
+  checkpoints_file)
+    # Output/Directory/checkpoints is a file: refused before the run (a
+    # run stopped at its first checkpoint with a file-system error).
+    mkdir fields && echo "x" >fields/checkpoints
+    "$exe" "$prm_dir/fields.prm" >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] || fail "exit code $code, expected 1"
+    grep -q "parameter 'Output/Directory': 'fields/checkpoints' is not a directory" stderr ||
+      fail "the message does not name Output/Directory and the file"
+    [[ -e fields/probes.csv ]] && fail "the run started" ;;
   parallel_fields)
     # The same coupled run on one and on two processes: the pieces of the
     # two-process frames together hold what the one-process files hold,

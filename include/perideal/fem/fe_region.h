@@ -99,6 +99,11 @@ namespace perideal
       evaluate_body_force(const double t) override;
       void
       initialize_forces() override;
+
+      /** Throw (naming Initial conditions/Displacement) if the
+       * displacement inverts a cell at a quadrature point: det F <= 0. */
+      void
+      check_orientation() const;
       /** Samples at the points of "Probes" (collective; valid on every
        * rank). */
       std::vector<TimeIntegration::ProbeSample>

@@ -147,6 +147,16 @@ namespace perideal
       check_values(const std::vector<dealii::Point<3>> &points,
                    const ValueBounds                   &bounds) const;
 
+      /**
+       * Throw an InputError naming Initial conditions/Displacement if the
+       * displacement inverts the material at one of @p points: det F <= 0
+       * for F = I + grad u, grad u by central differences over a millionth
+       * of @p box's diagonal (the displacement must be finite there).
+       */
+      void
+      check_orientation(const std::vector<dealii::Point<3>> &points,
+                        const dealii::BoundingBox<3>        &box) const;
+
       /** u(x, y, z) at t = 0 [m]. */
       std::shared_ptr<dealii::FunctionParser<3>> displacement;
       /** v(x, y, z) at t = 0 [m/s]. */

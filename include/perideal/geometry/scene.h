@@ -133,6 +133,11 @@ namespace perideal
       extent() const;
 
     private:
+      /** Whether @p notch holds the centre of a cell of the box's
+       * Subdivisions (before any refinement). */
+      bool
+      removes_a_cell(const dealii::BoundingBox<3> &notch) const;
+
       /** Serial coarse mesh with the notches removed, before refinement. */
       void
       create_coarse_mesh(dealii::Triangulation<3> &tria) const;

@@ -1,0 +1,25 @@
+#ifndef perideal_io_earlier_results_h
+#define perideal_io_earlier_results_h
+
+#include <string>
+
+namespace perideal
+{
+  namespace IO
+  {
+    /**
+     * Remove from the output directory @p directory what an earlier run
+     * wrote there and a new run from the start would not overwrite: the
+     * field files of every series (`<region>_fields-NNNNN...`, their
+     * `.pvd` and `.xdmf` records, the `.tmp` names they pass through) and
+     * the checkpoints (`checkpoints/step_*`). The tables and the copy of
+     * the input are written anew. Only these names are touched, so a
+     * directory shared with other files keeps them. Returns the number
+     * of files and checkpoint folders removed.
+     */
+    unsigned int
+    remove_earlier_results(const std::string &directory);
+  } // namespace IO
+} // namespace perideal
+
+#endif

@@ -42,7 +42,9 @@ case "$case" in
     scene "$bar" "Simulation/Time step=1e-6" "Simulation/End time=8e-6"
     "$mpiexec" -n 2 "$exe" scene.prm >stdout 2>stderr; code=$?
     [[ $code -eq 2 ]] || fail "exit code $code on 2 processes, expected 2"
-    grep -q "energy minus external work grew" stderr || fail "not stopped by the energy check" ;;
+    grep -q "energy minus external work grew" stderr || fail "not stopped by the energy check"
+    [[ $(grep -c "unstable at step" stderr) -eq 1 ]] ||
+      fail "the message is not printed once (by rank 0)" ;;
   above_critical)
     # 1.5 times the critical step: stopped within 20 steps.
     dt=$(python3 -c "print(1.5 * $critical)")

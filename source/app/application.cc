@@ -408,6 +408,53 @@ namespace perideal
        * file may include itself, which would recurse without end.
        * @p chain holds the files being included, outermost first.
        */
+      /**
+       * Check the braces of every 'set' line of @p text (the file
+       * @p filename): a variant is {a|b|...} with two or more values.
+       * deal.II's array variants {{a|b}} and a variant of one value would
+       * reach the entry's conversion, whose message names neither the file
+       * nor the line. In a file that another includes (@p included) no
+       * value may have a brace: a study takes its variants from the file
+       * it is given.
+       */
+      void
+      check_variant_syntax(const std::string &text,
+                           const std::string &filename,
+                           const bool         included)
+      {
+        std::istringstream in(text);
+        std::string        line;
+        for (unsigned int n = 1; std::getline(in, line); ++n)
+          {
+            const std::string s = statement(line);
+            if (s.compare(0, 4, "set ") != 0 ||
+                s.find('{') == std::string::npos)
+              continue;
+            const std::string where =
+              "line " + std::to_string(n) + " of '" + filename + "': ";
+            const std::string value =
+              dealii::Utilities::trim(s.substr(s.find('=') + 1));
+            if (included)
+              throw std::runtime_error(
+                where + "'" + value +
+                "': a variant {a|b} in an included file; a parameter study "
+                "takes its variants from the file it is given");
+            if (value.find("{{") != std::string::npos)
+              throw std::runtime_error(
+                where + "'" + value +
+                "': array variants {{a|b}} are not supported; {a|b} runs "
+                "every combination of the variants");
+            const std::size_t open = value.find('{'), close = value.find('}');
+            if (close != std::string::npos && close > open &&
+                value.substr(open, close - open).find('|') == std::string::npos)
+              throw std::runtime_error(
+                where + "'" + value +
+                "': a variant needs two or more values, {a|b}");
+          }
+      }
+
+
+
       void
       check_includes(const std::string        &text,
                      const std::string        &filename,
@@ -442,7 +489,9 @@ namespace perideal
                                        "' includes itself (directly or "
                                        "through the files it includes)");
             chain.push_back(id);
-            check_includes(read_text(included), included, chain);
+            const std::string included_text = read_text(included);
+            check_variant_syntax(included_text, included, true);
+            check_includes(included_text, included, chain);
             chain.pop_back();
           }
       }
@@ -493,6 +542,7 @@ namespace perideal
             "(perideal --print-parameters prints them all)");
       }
       check_subsections(text, filename);
+      check_variant_syntax(text, filename, false);
       check_declared(prm, text, filename);
       std::error_code          ec;
       std::vector<std::string> chain = {
@@ -553,6 +603,21 @@ namespace perideal
           {
             restart = simulation->find_restart(options.restart, pcout);
             pcout << "  restart from           " << restart.folder << "\n";
+            // The tables are continued: without them there is nothing to
+            // continue, and no directory is made for it.
+            std::string missing;
+            if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+              for (const char *table : {"probes.csv", "statistics.csv"})
+                if (missing.empty() && !std::filesystem::is_regular_file(
+                                         output.directory + "/" + table))
+                  missing = table;
+            missing = dealii::Utilities::MPI::broadcast(comm, missing, 0);
+            if (!missing.empty())
+              throw InputError("Output/Directory",
+                               "'" + output.directory + "/" + missing +
+                                 "' is missing: a restart continues the "
+                                 "tables of the interrupted run; restart "
+                                 "with the Output/Directory it wrote");
           }
 
         // Only a fully checked input gets an output directory. Rank 0
@@ -781,6 +846,16 @@ namespace perideal
                                   << usage;
                       return 1;
                     }
+                  if ((arg == "--restart" && !options.restart.empty()) ||
+                      (arg == "--stop-after" &&
+                       options.stop_after_checkpoints > 0))
+                    {
+                      if (root)
+                        std::cerr << "perideal: error: " << arg
+                                  << " given twice\n\n"
+                                  << usage;
+                      return 1;
+                    }
                   if (arg == "--restart")
                     options.restart = value;
                   else
@@ -831,6 +906,15 @@ namespace perideal
               if (!varied.empty() && !options.restart.empty())
                 throw std::runtime_error(
                   "--restart resumes one run, not a parameter study");
+              if (!varied.empty() && options.stop_after_checkpoints > 0)
+                throw std::runtime_error(
+                  "--stop-after stops one run, not a parameter study");
+              if (std::find(varied.begin(), varied.end(), "Output/Directory") !=
+                  varied.end())
+                throw InputError("Output/Directory",
+                                 "a parameter study cannot vary it: its runs "
+                                 "go into run_NNN below the one directory "
+                                 "given");
               if (!varied.empty())
                 return run_parameter_study(filename, varied);
               read_parameter_file(prm, filename);

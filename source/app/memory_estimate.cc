@@ -306,9 +306,27 @@ namespace perideal
       const double available =
         dealii::Utilities::MPI::min(available_memory(on_machine), comm);
 
+      // In a coupling whose refined finite elements hold most of the
+      // estimate, their refinements are the entry to change (the bytes per
+      // DoF and cell of estimate_memory()).
+      prm.enter_subsection("Simulation");
+      const bool coupled = prm.get("Model") == "coupled";
+      prm.leave_subsection();
+      prm.enter_subsection("Coupling");
+      const bool fe_refined = prm.get_integer("FE refinements") > 0;
+      prm.leave_subsection();
+      const bool fe_refinements =
+        coupled && fe_refined &&
+        bytes_per_fe_dof * e.fe_dofs + bytes_per_fe_cell * e.fe_cells >
+          0.5 * e.bytes;
+      const std::string parameter =
+        fe_refinements ? "Coupling/FE refinements" : "Geometry/Subdivisions";
       const std::string hint =
-        "; use fewer Geometry/Subdivisions or Global refinements, a smaller "
-        "horizon, or more machines";
+        fe_refinements ?
+          "; use fewer Coupling/FE refinements, fewer Geometry/Subdivisions "
+          "or more machines" :
+          "; use fewer Geometry/Subdivisions or Global refinements, a "
+          "smaller horizon, or more machines";
       std::ostringstream msg;
       msg << "the scene needs an estimated " << e.summary();
       if (n_processes > 1)
@@ -317,7 +335,7 @@ namespace perideal
       // Memory first: it is the limit a too large scene meets on any
       // machine; the index limits matter only on very large ones.
       if (e.bytes_per_process > available)
-        throw InputError("Geometry/Subdivisions",
+        throw InputError(parameter,
                          msg.str() + ": more than the " +
                            format_bytes(available) +
                            " available to a process here (MemAvailable, "

@@ -1,6 +1,7 @@
 #include <perideal/app/application.h>
 #include <perideal/app/parameter_study.h>
 #include <perideal/base/input_error.h>
+#include <perideal/time_integration/stop_request.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -89,6 +90,31 @@ namespace perideal
         return out.str();
       }
 
+      /** Thrown by a run that a stop signal ended: the study ends. */
+      struct StudyStopped
+      {
+        unsigned int run;
+      };
+
+      /** Remove the run_NNN directories and study.csv of an earlier study
+       * in @p base (rank 0): the directory then holds this study alone.
+       * Returns the number of run directories removed. */
+      unsigned int
+      remove_earlier_study(const std::string &base)
+      {
+        namespace fs = std::filesystem;
+        static const std::regex run_directory("run_[0-9]{3,}");
+        unsigned int            n = 0;
+        std::error_code         ec;
+        for (const fs::directory_entry &entry :
+             fs::directory_iterator(base, ec))
+          if (entry.is_directory(ec) &&
+              std::regex_match(entry.path().filename().string(), run_directory))
+            n += fs::remove_all(entry.path(), ec) > 0;
+        fs::remove(fs::path(base) / "study.csv", ec);
+        return n;
+      }
+
       /** Runs one combination per call of MultipleParameterLoop::loop(). */
       class StudyRunner : public dealii::MultipleParameterLoop::UserClass
       {
@@ -124,7 +150,14 @@ namespace perideal
           // here (and stays set in prm until the next run resets it).
           prm.enter_subsection("Output");
           if (base.empty())
-            base = prm.get("Directory");
+            {
+              base = prm.get("Directory");
+              if (root)
+                if (const unsigned int n = remove_earlier_study(base); n > 0)
+                  std::cout << "study: removed the " << n
+                            << " run directories of an earlier study in "
+                            << base << "\n";
+            }
           const std::string directory = base + "/" + name.str();
           prm.set("Directory", directory);
           prm.leave_subsection();
@@ -150,6 +183,11 @@ namespace perideal
                 {
                   status  = "unstable";
                   message = result.summary.message;
+                }
+              else if (result.exit_code == 3)
+                {
+                  status  = "stopped";
+                  message = "stopped by a stop signal, after a checkpoint";
                 }
             }
           catch (const InputError &e)
@@ -192,6 +230,8 @@ namespace perideal
           rows.push_back(row.str());
           if (root)
             write_table();
+          if (status == "stopped")
+            throw StudyStopped{run_no};
         }
 
         int worst_exit_code = 0;
@@ -235,7 +275,22 @@ namespace perideal
       declare_all_parameters(prm);
       read_parameter_file(prm, filename);
       StudyRunner runner(filename, varied);
-      prm.loop(runner);
+      // SIGTERM and SIGINT end the running combination at a checkpoint,
+      // as in a single run, and then the study.
+      TimeIntegration::StopRequest::install();
+      try
+        {
+          prm.loop(runner);
+        }
+      catch (const StudyStopped &stopped)
+        {
+          if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+            std::cout << "study stopped: run " << stopped.run
+                      << " was stopped by a stop signal (after a "
+                         "checkpoint); study.csv holds the runs up to it"
+                      << std::endl;
+          return 3;
+        }
       return runner.worst_exit_code;
     }
   } // namespace App

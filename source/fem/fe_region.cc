@@ -456,6 +456,12 @@ namespace perideal
                     " contain no node of the finite element mesh");
           prescribed.push_back(std::move(components));
         }
+      {
+        std::vector<std::string> names;
+        for (const auto &bc : boundary.conditions)
+          names.push_back(bc.name);
+        TimeIntegration::check_no_overlap(prescribed, names, n_owned, comm);
+      }
       prescribed_component =
         TimeIntegration::prescribed_mask(prescribed, n_owned);
 
@@ -1043,7 +1049,8 @@ namespace perideal
           throw std::runtime_error(
             "the checkpoint was written by " +
             std::to_string(source.n_writers) +
-            " processes; a scene with finite elements resumes on as many "
+            (source.n_writers == 1 ? " process" : " processes") +
+            "; a scene with finite elements resumes on as many "
             "(the DoF numbering is that of the partition)");
         Base::ArchiveReader in = source.open(source.same_partition_writer);
         in.tag("fe");

@@ -46,7 +46,9 @@ namespace perideal
           prm.declare_entry("Components",
                             components,
                             MultipleSelection("x|y|z"),
-                            "Components that are prescribed.");
+                            "Components that are prescribed. A component "
+                            "of a node takes one condition: two conditions "
+                            "that set the same one are refused.");
           prm.declare_entry("Function",
                             BoundaryCondition::default_function,
                             Anything(),

@@ -40,6 +40,10 @@ namespace perideal
       write_vtu                 = formats.find("vtu") != std::string::npos;
       write_hdf5                = formats.find("hdf5") != std::string::npos;
       prm.leave_subsection();
+      require(formats.find("none") == std::string::npos ||
+                (!write_vtu && !write_hdf5),
+              "Output/Field formats",
+              "'" + formats + "': none excludes vtu and hdf5");
       require(!directory.empty(), "Output/Directory", "must not be empty");
     }
   } // namespace IO

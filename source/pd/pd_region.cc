@@ -151,6 +151,15 @@ namespace perideal
                     "' contains no node of the body");
           prescribed.push_back(std::move(components));
         }
+      {
+        std::vector<std::string> names;
+        for (const auto &bc : boundary.conditions)
+          names.push_back(bc.name);
+        TimeIntegration::check_no_overlap(prescribed,
+                                          names,
+                                          3 * node_set.n_owned,
+                                          comm);
+      }
       prescribed_component =
         TimeIntegration::prescribed_mask(prescribed, 3 * node_set.n_owned);
 

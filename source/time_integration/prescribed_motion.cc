@@ -1,9 +1,59 @@
+#include <perideal/base/input_error.h>
 #include <perideal/time_integration/prescribed_motion.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <limits>
+#include <sstream>
 
 namespace perideal
 {
   namespace TimeIntegration
   {
+    void
+    check_no_overlap(const std::vector<PrescribedComponents> &conditions,
+                     const std::vector<std::string>          &names,
+                     const unsigned int                       n,
+                     const MPI_Comm                           comm)
+    {
+      // The first overlap here as later * size + earlier, then the least
+      // of all processes.
+      const unsigned int        none = std::numeric_limits<unsigned int>::max();
+      std::vector<unsigned int> setter(n, none);
+      unsigned int              first     = none;
+      unsigned int              component = 0;
+      for (unsigned int k = 0; k < conditions.size() && first == none; ++k)
+        for (unsigned int e = 0; e < conditions[k].index.size(); ++e)
+          {
+            unsigned int &s = setter[conditions[k].index[e]];
+            if (s != none && s != k)
+              {
+                first     = k * conditions.size() + s;
+                component = conditions[k].component[e];
+                break;
+              }
+            s = k;
+          }
+      const unsigned int all = dealii::Utilities::MPI::min(first, comm);
+      if (all == none)
+        return;
+      const unsigned int later   = all / conditions.size(),
+                         earlier = all % conditions.size();
+      std::ostringstream message;
+      message << "sets a component of nodes that " << names[earlier]
+              << " sets too";
+      if (dealii::Utilities::MPI::min(first == all ? component : 3u, comm) < 3)
+        message << " (component "
+                << "xyz"[dealii::Utilities::MPI::min(
+                     first == all ? component : 3u, comm)]
+                << ")";
+      message << "; a component of a node takes one condition (the later "
+                 "one would win without a word)";
+      throw InputError(names[later] + "/Components", message.str());
+    }
+
+
+
     std::vector<std::uint8_t>
     prescribed_mask(const std::vector<PrescribedComponents> &conditions,
                     const unsigned int                       n)

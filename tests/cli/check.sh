@@ -57,6 +57,36 @@ case "$case" in
     grep -q 'file="pd_fields-00001.pvtu"' pd_fields.pvd || fail "PVD does not name the .pvtu records"
     [[ $(wc -l < statistics.csv) -eq 6 ]] || fail "statistics.csv should have a header and 5 rows"
     cd .. ;;
+  variant_in_include)
+    # A variant in an included file: refused naming that file and line
+    # (the study took no variant from it and the entry's conversion
+    # failed without naming either).
+    printf 'subsection Peridynamics\n  set Horizon factor = {2.015 | 3.015}\nend\n' >inc.prm
+    { echo "include inc.prm"; cat "$prm_dir/fields.prm"; } >main.prm
+    "$exe" main.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] || fail "exit code $code, expected 1"
+    grep -q "line 2 of 'inc.prm': '{2.015 | 3.015}': a variant {a|b} in an included file" stderr ||
+      fail "the message does not name the included file and line"
+    [[ -e fields ]] && fail "an output directory was made" ;;
+  restart_elsewhere)
+    # A restart into a directory without the interrupted run's tables:
+    # refused before a directory is made (input.prm and parameters.prm
+    # were left in it).
+    sed 's/set Field interval = 1e-7/set Field interval = 1e-7\n  set Checkpoint interval = 1e-7/' \
+      "$prm_dir/fields.prm" >long.prm
+    "$exe" long.prm >stdout 2>stderr || fail "first run: exit code $?"
+    sed 's/set Directory      = fields/set Directory      = elsewhere/; s/set End time  = 2e-7/set End time  = 3e-7/' \
+      long.prm >elsewhere.prm
+    "$exe" --restart fields elsewhere.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] || fail "exit code $code, expected 1"
+    grep -q "parameter 'Output/Directory': 'elsewhere/probes.csv' is missing" stderr ||
+      fail "the message does not name Output/Directory and the table"
+    [[ -e elsewhere ]] && fail "a directory was made for the refused restart" ;;
+  restart_twice)
+    # Two --restart options: refused (the last one won).
+    "$exe" --restart a --restart b "$prm_dir/fields.prm" >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] || fail "exit code $code, expected 1"
+    grep -q -- "--restart given twice" stderr || fail "the message does not say --restart is given twice" ;;
   earlier_results)
     # A run from the start into the directory of a longer run leaves one
     # run's results: the earlier frames beyond its own and the checkpoints
@@ -111,10 +141,19 @@ case "$case" in
   study|study_parallel)
     # A two-value study (study.prm: Time step = {2e-7 | 1.8e-6}): both runs
     # in their own directories, study.csv with a header and two rows, the
-    # second recorded as unstable (exit code 2, the study's too).
+    # second recorded as unstable (exit code 2, the study's too). It goes
+    # into the directory of an earlier study of three runs, whose run_003
+    # is removed; --stop-after is refused for a study.
     mpiexec="${4:-mpiexec}"
     run=("$exe"); [[ $case == study_parallel ]] && run=("$mpiexec" -n 2 "$exe")
+    "$exe" --stop-after 1 "$prm_dir/study.prm" >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] && grep -q -- "--stop-after stops one run, not a parameter study" stderr ||
+      fail "--stop-after with a study: exit code $code, expected 1 and a message"
+    [[ -e study ]] && fail "the refused study made its directory"
+    mkdir -p study/run_003 && echo "old" >study/run_003/statistics.csv && echo "old" >study/notes.txt
     "${run[@]}" "$prm_dir/study.prm" >stdout 2>stderr; code=$?
+    [[ -e study/run_003 ]] && fail "the earlier study's run_003 is left"
+    [[ -s study/notes.txt ]] || fail "a file of another name was removed"
     [[ $code -eq 2 ]] || fail "exit code $code, expected 2 (one run unstable)"
     [[ -f study/run_001/statistics.csv && -f study/run_002/statistics.csv ]] || fail "run directories missing"
     [[ $(wc -l < study/study.csv) -eq 3 ]] || fail "study.csv should have a header and 2 rows"

@@ -6,7 +6,10 @@
 #include <deal.II/base/function.h>
 #include <deal.II/base/point.h>
 
+#include <mpi.h>
+
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace perideal
@@ -36,6 +39,19 @@ namespace perideal
         point.push_back(x);
       }
     };
+
+    /**
+     * Throw an InputError naming the later condition's Components if two of
+     * @p conditions set the same one of the @p n unknowns (collective over
+     * @p comm: the first such pair over all processes); @p names are the
+     * conditions' subsections. The time integration would take the later
+     * condition's value without a word.
+     */
+    void
+    check_no_overlap(const std::vector<PrescribedComponents> &conditions,
+                     const std::vector<std::string>          &names,
+                     const unsigned int                       n,
+                     const MPI_Comm                           comm);
 
     /** 1 for every component of @p n that one of @p conditions sets. */
     std::vector<std::uint8_t>

@@ -1,6 +1,7 @@
 #include <perideal/app/application.h>
 #include <perideal/app/parameter_study.h>
 #include <perideal/base/input_error.h>
+#include <perideal/io/earlier_results.h>
 #include <perideal/time_integration/stop_request.h>
 
 #include <deal.II/base/mpi.h>
@@ -102,16 +103,10 @@ namespace perideal
       unsigned int
       remove_earlier_study(const std::string &base)
       {
-        namespace fs = std::filesystem;
         static const std::regex run_directory("run_[0-9]{3,}");
-        unsigned int            n = 0;
-        std::error_code         ec;
-        for (const fs::directory_entry &entry :
-             fs::directory_iterator(base, ec))
-          if (entry.is_directory(ec) &&
-              std::regex_match(entry.path().filename().string(), run_directory))
-            n += fs::remove_all(entry.path(), ec) > 0;
-        fs::remove(fs::path(base) / "study.csv", ec);
+        const unsigned int n = IO::remove_matching(base, run_directory, true);
+        std::error_code    ec;
+        std::filesystem::remove(std::filesystem::path(base) / "study.csv", ec);
         return n;
       }
 

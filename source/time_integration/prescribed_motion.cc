@@ -39,15 +39,14 @@ namespace perideal
         return;
       const unsigned int later   = all / conditions.size(),
                          earlier = all % conditions.size();
+      // The component, from the process that found the pair.
+      const unsigned int component_of_all =
+        dealii::Utilities::MPI::min(first == all ? component : 3u, comm);
       std::ostringstream message;
       message << "sets a component of nodes that " << names[earlier]
-              << " sets too";
-      if (dealii::Utilities::MPI::min(first == all ? component : 3u, comm) < 3)
-        message << " (component "
-                << "xyz"[dealii::Utilities::MPI::min(
-                     first == all ? component : 3u, comm)]
-                << ")";
-      message << "; a component of a node takes one condition (the later "
+              << " sets too (component "
+              << "xyz"[component_of_all]
+              << "); a component of a node takes one condition (the later "
                  "one would win without a word)";
       throw InputError(names[later] + "/Components", message.str());
     }

@@ -100,10 +100,6 @@ namespace perideal
       void
       initialize_forces() override;
 
-      /** Throw (naming Initial conditions/Displacement) if the
-       * displacement inverts a cell at a quadrature point: det F <= 0. */
-      void
-      check_orientation() const;
       /** Samples at the points of "Probes" (collective; valid on every
        * rank). */
       std::vector<TimeIntegration::ProbeSample>
@@ -188,6 +184,11 @@ namespace perideal
       /** @} */
 
     private:
+      /** Throw (naming Initial conditions/Displacement) if the
+       * displacement inverts a cell at a quadrature point: det F <= 0. */
+      void
+      check_orientation() const;
+
       void
       make_mesh(dealii::ParameterHandler &prm, const Subdomain *subdomain);
       /** Inverse of the lumped mass (0 on constrained dofs), checked. */

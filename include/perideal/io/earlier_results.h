@@ -1,6 +1,7 @@
 #ifndef perideal_io_earlier_results_h
 #define perideal_io_earlier_results_h
 
+#include <regex>
 #include <string>
 
 namespace perideal
@@ -19,6 +20,14 @@ namespace perideal
      */
     unsigned int
     remove_earlier_results(const std::string &directory);
+
+    /** Remove the entries of @p directory whose name matches @p name:
+     * regular files, or (@p directories) folders with their contents.
+     * Returns how many were removed; a missing directory holds none. */
+    unsigned int
+    remove_matching(const std::string &directory,
+                    const std::regex  &name,
+                    const bool         directories);
   } // namespace IO
 } // namespace perideal
 

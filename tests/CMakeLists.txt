@@ -109,7 +109,8 @@ endforeach()
 # Checkpoints and restarts: resumed runs identical to uninterrupted ones,
 # on 1 and 2 processes, after SIGTERM, from damaged checkpoints.
 foreach(_case notched_bar coupled_notched_bar notched_bar_parallel
-        coupled_notched_bar_parallel sigterm damaged_checkpoint changed_horizon)
+        coupled_notched_bar_parallel sigterm sigterm_setup damaged_checkpoint
+        changed_horizon)
   add_test(NAME restart/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_SOURCE_DIR}/prm

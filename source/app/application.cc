@@ -104,57 +104,66 @@ namespace perideal
 
 
 
+    std::string
+    read_parameter_text(const std::string &filename)
+    {
+      std::ifstream      in(filename, std::ios::binary);
+      std::ostringstream raw;
+      raw << in.rdbuf();
+      const std::string text = raw.str();
+      // A binary file would reach deal.II's reader, whose message stops
+      // at the first NUL and prints the rest raw.
+      unsigned int line = 1;
+      for (const char c : text)
+        {
+          const auto byte = static_cast<unsigned char>(c);
+          if (byte < 0x20 && c != '\n' && c != '\r' && c != '\t' && c != '\f' &&
+              c != '\v')
+            {
+              std::ostringstream message;
+              message << "the parameter file '" << filename
+                      << "' is not a text file: line " << line
+                      << " holds the control byte 0x" << std::hex
+                      << std::setw(2) << std::setfill('0')
+                      << static_cast<unsigned int>(byte)
+                      << " (a parameter file has 'subsection', 'set', "
+                         "'end' and 'include' lines)";
+              throw std::runtime_error(message.str());
+            }
+          line += c == '\n';
+        }
+      std::string lf;
+      lf.reserve(text.size());
+      for (std::size_t i = 0; i < text.size(); ++i)
+        if (text[i] != '\r')
+          lf += text[i];
+        else if (i + 1 == text.size() || text[i + 1] != '\n')
+          lf += '\n';
+      return lf;
+    }
+
+
+
     namespace
     {
-      /**
-       * The text of @p filename with DOS (CRLF) and old Mac (CR) line ends
-       * made LF: a file saved on Windows reads as the same file (deal.II
-       * would keep a CR before a continuation backslash's line end, and
-       * see a CR-only file as one line).
-       */
-      std::string
-      read_text(const std::string &filename)
-      {
-        std::ifstream      in(filename, std::ios::binary);
-        std::ostringstream raw;
-        raw << in.rdbuf();
-        const std::string text = raw.str();
-        // A binary file would reach deal.II's reader, whose message stops
-        // at the first NUL and prints the rest raw.
-        unsigned int line = 1;
-        for (const char c : text)
-          {
-            const auto byte = static_cast<unsigned char>(c);
-            if (byte < 0x20 && c != '\n' && c != '\r' && c != '\t' &&
-                c != '\f' && c != '\v')
-              {
-                std::ostringstream message;
-                message << "the parameter file '" << filename
-                        << "' is not a text file: line " << line
-                        << " holds the control byte 0x" << std::hex
-                        << std::setw(2) << std::setfill('0')
-                        << static_cast<unsigned int>(byte)
-                        << " (a parameter file has 'subsection', 'set', "
-                           "'end' and 'include' lines)";
-                throw std::runtime_error(message.str());
-              }
-            line += c == '\n';
-          }
-        std::string lf;
-        lf.reserve(text.size());
-        for (std::size_t i = 0; i < text.size(); ++i)
-          if (text[i] != '\r')
-            lf += text[i];
-          else if (i + 1 == text.size() || text[i + 1] != '\n')
-            lf += '\n';
-        return lf;
-      }
-
       /** A line without its comment and surrounding blanks. */
       std::string
       statement(const std::string &line)
       {
         return dealii::Utilities::trim(line.substr(0, line.find('#')));
+      }
+
+      /** Whether @p s (a statement()) is an include line; @p file gets
+       * the name it gives (empty if none). */
+      bool
+      is_include(const std::string &s, std::string &file)
+      {
+        if (s.compare(0, 8, "include ") != 0 &&
+            s.compare(0, 8, "INCLUDE ") != 0 && s != "include" &&
+            s != "INCLUDE")
+          return false;
+        file = dealii::Utilities::trim(s.substr(7));
+        return true;
       }
 
       /**
@@ -179,8 +188,7 @@ namespace perideal
                 ++n;
               }
             // An included file may close a subsection opened here.
-            if (s.compare(0, 8, "include ") == 0 ||
-                s.compare(0, 8, "INCLUDE ") == 0)
+            if (std::string file; is_include(s, file))
               return;
             if (s.compare(0, 11, "subsection ") == 0 ||
                 s.compare(0, 11, "SUBSECTION ") == 0)
@@ -325,9 +333,8 @@ namespace perideal
         for (unsigned int n = 1; std::getline(in, line); ++n)
           {
             const std::string s = statement(line);
-            if (s.compare(0, 8, "include ") == 0 ||
-                s.compare(0, 8, "INCLUDE ") == 0 ||
-                (!s.empty() && s.back() == '\\'))
+            if (std::string file;
+                is_include(s, file) || (!s.empty() && s.back() == '\\'))
               return;
             const std::string where =
               "line " + std::to_string(n) + " of '" + filename + "': ";
@@ -464,12 +471,9 @@ namespace perideal
         std::string        line;
         for (unsigned int n = 1; std::getline(in, line); ++n)
           {
-            const std::string s = statement(line);
-            if (s.compare(0, 8, "include ") != 0 &&
-                s.compare(0, 8, "INCLUDE ") != 0 && s != "include" &&
-                s != "INCLUDE")
+            std::string included;
+            if (!is_include(statement(line), included))
               continue;
-            const std::string included = dealii::Utilities::trim(s.substr(7));
             const std::string where =
               "line " + std::to_string(n) + " of '" + filename + "': ";
             if (included.empty())
@@ -489,13 +493,40 @@ namespace perideal
                                        "' includes itself (directly or "
                                        "through the files it includes)");
             chain.push_back(id);
-            const std::string included_text = read_text(included);
+            const std::string included_text = read_parameter_text(included);
             check_variant_syntax(included_text, included, true);
             check_includes(included_text, included, chain);
             chain.pop_back();
           }
       }
+
+
+
     } // namespace
+
+
+
+    std::string
+    expanded_parameter_text(const std::string &filename)
+    {
+      const std::string  text = read_parameter_text(filename);
+      std::istringstream in(text);
+      std::ostringstream out;
+      std::string        line;
+      while (std::getline(in, line))
+        {
+          std::string included;
+          if (!is_include(statement(line), included))
+            {
+              out << line << "\n";
+              continue;
+            }
+          out << "# " << line << "\n"
+              << expanded_parameter_text(included) << "# end of '" << included
+              << "'\n";
+        }
+      return out.str();
+    }
 
 
 
@@ -526,7 +557,7 @@ namespace perideal
                                    "': " + exception_text(e));
         }
 
-      const std::string text = read_text(filename);
+      const std::string text = read_parameter_text(filename);
       {
         // A file without a statement would run the defaults (a one-cell
         // box), which fail at a check that does not say why.
@@ -564,6 +595,33 @@ namespace perideal
 
     namespace
     {
+      /** The input of a run into its output directory: the text the
+       * options give, or a parameter file with its includes expanded
+       * (expanded_parameter_text()), an XML or JSON file as it is.
+       * Through a temporary name, as every output. */
+      void
+      write_input_copy(const std::string &filename,
+                       const RunOptions  &options,
+                       const std::string &copy)
+      {
+        const std::string extension =
+          std::filesystem::path(filename).extension().string();
+        {
+          std::ofstream out(copy + ".tmp", std::ios::binary);
+          if (!options.input_text.empty())
+            out << options.input_text;
+          else if (extension == ".xml" || extension == ".json")
+            out << std::ifstream(filename, std::ios::binary).rdbuf();
+          else
+            out << expanded_parameter_text(filename);
+          if (!out)
+            throw std::runtime_error("cannot write '" + copy + ".tmp'");
+        }
+        std::filesystem::rename(copy + ".tmp", copy);
+      }
+
+
+
       /** Header, simulation, output directory and time loop of run_scene(). */
       RunResult
       run_simulation(dealii::ParameterHandler                  &prm,
@@ -586,7 +644,8 @@ namespace perideal
               << dealii::MultithreadInfo::n_threads() << "\n"
               << "  model                  ";
         prm.enter_subsection("Simulation");
-        pcout << prm.get("Model") << "\n";
+        // Flushed: the set-up of a large scene takes a while.
+        pcout << prm.get("Model") << std::endl;
         prm.leave_subsection();
 
         check_output_directory(output.directory, comm);
@@ -598,6 +657,18 @@ namespace perideal
         pcout << simulation->size_summary();
         for (const std::string &w : simulation->warnings())
           pcout << "  warning: " << w << "\n";
+        // A stop signal during the set-up: nothing has been written yet,
+        // and nothing is (the time loop would first run a step and write a
+        // checkpoint).
+        if (dealii::Utilities::MPI::max(
+              TimeIntegration::StopRequest::pending() != 0 ? 1 : 0, comm) > 0)
+          {
+            pcout << "stopped: by a stop signal during the set-up, before "
+                     "any output (nothing written)"
+                  << std::endl;
+            result.exit_code = 3;
+            return result;
+          }
         IO::CheckpointRecord restart;
         if (!options.restart.empty())
           {
@@ -633,10 +704,9 @@ namespace perideal
               // the frames and checkpoints of a longer one before it.
               if (options.restart.empty())
                 n_removed = IO::remove_earlier_results(output.directory);
-              std::filesystem::copy_file(
-                filename,
-                output.directory + "/input.prm",
-                std::filesystem::copy_options::overwrite_existing);
+              write_input_copy(filename,
+                               options,
+                               output.directory + "/input.prm");
               std::ofstream all(output.directory + "/parameters.prm");
               prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
               if (!all)
@@ -677,7 +747,8 @@ namespace perideal
           {
             // The message is the same on every process.
             if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
-              std::cerr << "perideal: " << summary.message << std::endl;
+              std::cerr << "perideal: " << options.message_prefix
+                        << summary.message << std::endl;
             result.exit_code = 2;
             return result;
           }
@@ -900,6 +971,9 @@ namespace perideal
 
           try
             {
+              // SIGTERM and SIGINT from here on stop the run cleanly (at
+              // the end of the set-up or after a checkpoint).
+              TimeIntegration::StopRequest::install();
               // Variant entries {a|b} make a parameter study.
               const std::vector<std::string> varied =
                 find_variant_entries(filename);
@@ -918,7 +992,6 @@ namespace perideal
               if (!varied.empty())
                 return run_parameter_study(filename, varied);
               read_parameter_file(prm, filename);
-              TimeIntegration::StopRequest::install();
               return run_scene(prm, filename, options);
             }
           catch (const InputError &e)

@@ -8,10 +8,12 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -19,40 +21,105 @@ namespace perideal
 {
   namespace App
   {
+    namespace
+    {
+      /**
+       * Call @p visit(entry, name, value) for every `set` line of @p text
+       * whose value holds a variant {a|b} (not an array {{a|b}}), with
+       * the entry's path "A/B/Name"; what it returns replaces the line
+       * after its indentation (std::nullopt keeps the line). Returns the text
+       * with the replacements.
+       */
+      template <typename Visit>
+      std::string
+      visit_variant_lines(const std::string &text, const Visit &visit)
+      {
+        const std::regex subsection(R"(^\s*subsection\s+(.*\S)\s*$)");
+        const std::regex end(R"(^\s*end\s*$)");
+        const std::regex set(R"(^\s*set\s+([^=]*\S)\s*=\s*(.*)$)");
+        // {a|b}, not {{a|b}}.
+        const std::regex variant(R"((^|[^{])\{[^{}]*\|[^{}]*\}($|[^}]))");
+        std::vector<std::string> path;
+        std::istringstream       in(text);
+        std::ostringstream       out;
+        std::string              line;
+        while (std::getline(in, line))
+          {
+            std::string s = line;
+            if (const auto hash = s.find('#'); hash != std::string::npos)
+              s.erase(hash);
+            std::smatch                m;
+            std::optional<std::string> replacement;
+            if (std::regex_match(s, m, subsection))
+              path.push_back(m[1]);
+            else if (std::regex_match(s, end) && !path.empty())
+              path.pop_back();
+            else if (std::regex_match(s, m, set) &&
+                     std::regex_search(m[2].str(), variant))
+              {
+                std::string entry;
+                for (const std::string &p : path)
+                  entry += p + "/";
+                replacement = visit(entry + m[1].str(), m[1].str(), m[2].str());
+              }
+            if (replacement)
+              // Indented as the line it replaces.
+              out << line.substr(0, line.find_first_not_of(" \t"))
+                  << *replacement << "\n";
+            else
+              out << line << "\n";
+          }
+        return out.str();
+      }
+    } // namespace
+
+
+
     std::vector<std::string>
     find_variant_entries(const std::string &filename)
     {
-      std::ifstream in(filename);
-      if (!in)
-        throw std::runtime_error("cannot open the parameter file '" + filename +
-                                 "'");
-      const std::regex subsection(R"(^\s*subsection\s+(.*\S)\s*$)");
-      const std::regex end(R"(^\s*end\s*$)");
-      const std::regex set(R"(^\s*set\s+([^=]*\S)\s*=\s*(.*)$)");
-      // {a|b}, not {{a|b}}.
-      const std::regex         variant(R"((^|[^{])\{[^{}]*\|[^{}]*\}($|[^}]))");
-      std::vector<std::string> path, found;
-      std::string              line;
-      while (std::getline(in, line))
-        {
-          if (const auto hash = line.find('#'); hash != std::string::npos)
-            line.erase(hash);
-          std::smatch m;
-          if (std::regex_match(line, m, subsection))
-            path.push_back(m[1]);
-          else if (std::regex_match(line, end) && !path.empty())
-            path.pop_back();
-          else if (std::regex_match(line, m, set) &&
-                   std::regex_search(m[2].str(), variant))
-            {
-              std::string entry;
-              for (const std::string &p : path)
-                entry += p + "/";
-              found.push_back(entry + m[1].str());
-            }
-        }
+      {
+        std::ifstream in(filename);
+        if (!in)
+          throw std::runtime_error("cannot open the parameter file '" +
+                                   filename + "'");
+      }
+      std::vector<std::string> found;
+      visit_variant_lines(read_parameter_text(filename),
+                          [&](const std::string &entry,
+                              const std::string &,
+                              const std::string &) {
+                            found.push_back(entry);
+                            return std::optional<std::string>();
+                          });
       return found;
     }
+
+
+
+    namespace
+    {
+      /** @p text with the value of each variant entry of @p varied set to
+       * the run's one of @p values (the variant kept in a comment). */
+      std::string
+      with_study_values(const std::string              &text,
+                        const std::vector<std::string> &varied,
+                        const std::vector<std::string> &values)
+      {
+        return visit_variant_lines(
+          text,
+          [&](const std::string &entry,
+              const std::string &name,
+              const std::string &variant) -> std::optional<std::string> {
+            const auto k = std::find(varied.begin(), varied.end(), entry);
+            if (k == varied.end())
+              return std::nullopt;
+            return "set " + name + " = " + values[k - varied.begin()] +
+                   "  # this run's value of the study's " +
+                   dealii::Utilities::trim(variant);
+          });
+      }
+    } // namespace
 
 
 
@@ -173,7 +240,14 @@ namespace perideal
           std::string status = "done", message;
           try
             {
-              result = run_scene_with_result(prm, filename);
+              RunOptions options;
+              options.input_text =
+                with_study_values(expanded_parameter_text(filename),
+                                  varied,
+                                  values);
+              options.message_prefix =
+                "study run " + std::to_string(run_no) + ": ";
+              result = run_scene_with_result(prm, filename, options);
               if (result.exit_code == 2)
                 {
                   status  = "unstable";
@@ -182,7 +256,9 @@ namespace perideal
               else if (result.exit_code == 3)
                 {
                   status  = "stopped";
-                  message = "stopped by a stop signal, after a checkpoint";
+                  message = result.summary.stopped ?
+                              "stopped by a stop signal, after a checkpoint" :
+                              "stopped by a stop signal during the set-up";
                 }
             }
           catch (const InputError &e)
@@ -281,8 +357,8 @@ namespace perideal
         {
           if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
             std::cout << "study stopped: run " << stopped.run
-                      << " was stopped by a stop signal (after a "
-                         "checkpoint); study.csv holds the runs up to it"
+                      << " was stopped by a stop signal; study.csv holds "
+                         "the runs up to it"
                       << std::endl;
           return 3;
         }

@@ -276,6 +276,18 @@ namespace perideal
               state.schedule_end = end_time;
             }
           summary.largest_energy_growth = state.largest_energy_growth;
+          // A restart may change the intervals: the output and checkpoint
+          // times from here are the multiples of this run's ones (for
+          // unchanged intervals, the times the checkpoint holds).
+          const double tolerance     = state.time + 1e-9 * state.dt;
+          auto         next_multiple = [&](const double interval) {
+            return interval > 0 ?
+                             interval * (std::floor(tolerance / interval) + 1) :
+                             0.;
+          };
+          state.next_output = next_multiple(parameters.output_interval);
+          state.next_fields = next_multiple(parameters.field_output_interval);
+          state.next_checkpoint = next_multiple(parameters.checkpoint_interval);
         }
       Schedule schedule(end_time - state.t_base, state.dt);
       if (resumed && state.time >= end_time * (1 - 1e-12))

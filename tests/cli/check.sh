@@ -143,7 +143,8 @@ case "$case" in
     # in their own directories, study.csv with a header and two rows, the
     # second recorded as unstable (exit code 2, the study's too). It goes
     # into the directory of an earlier study of three runs, whose run_003
-    # is removed; --stop-after is refused for a study.
+    # is removed; --stop-after is refused for a study. The instability
+    # message names the run, and each run's input.prm holds its value.
     mpiexec="${4:-mpiexec}"
     run=("$exe"); [[ $case == study_parallel ]] && run=("$mpiexec" -n 2 "$exe")
     "$exe" --stop-after 1 "$prm_dir/study.prm" >stdout 2>stderr; code=$?
@@ -165,6 +166,13 @@ assert [r["status"] for r in rows] == ["done", "unstable"], [r["status"] for r i
 assert rows[0]["n_steps"] == "100" and float(rows[0]["node_steps"]) == 100 * float(rows[0]["n_nodes"]), rows[0]
 assert float(rows[0]["wall_time"]) > 0
 PY
+    # The instability message names the study's run, once.
+    [[ $(grep -c "^perideal: study run 2: unstable at step" stderr) -eq 1 ]] ||
+      fail "the instability message of run 2 is not prefixed 'study run 2:' once"
+    # Each run's input.prm holds its own value in place of the variant.
+    grep -q "^  set Time step = 2e-7  # this run's value of the study's {2e-7 | 1.8e-6}" study/run_001/input.prm &&
+      grep -q "^  set Time step = 1.8e-6  # " study/run_002/input.prm ||
+      fail "input.prm of the runs does not hold their values: $(grep 'Time step' study/run_00*/input.prm)"
     ;;
   *) fail "unknown case $case" ;;
 esac

@@ -139,6 +139,22 @@ case "$case" in
     run 1 --restart stop stop.prm; [[ $code -eq 0 ]] || fail "restart after SIGTERM: exit code $code"
     same full stop ;;
 
+  sigterm_setup)
+    # SIGTERM during the set-up of a larger bar (about 440,000 nodes, a
+    # set-up of a second or more): exit code 3 at the end of the set-up,
+    # before any output directory is made (the loop would first run a step
+    # and write a checkpoint).
+    scene setup "$notched" "Geometry/Subdivisions=300, 39, 39" "Simulation/End time=1e-7"
+    "$exe" setup.prm >stdout 2>stderr & pid=$!
+    # The header's last line is printed (and flushed) before the set-up.
+    for ((k = 0; k < 600; ++k)); do grep -q "^  model" stdout && break; sleep 0.02; done
+    grep -q "^  model" stdout || fail "no header line before the set-up"
+    kill -TERM $pid; wait $pid; code=$?
+    [[ $code -eq 3 ]] || fail "SIGTERM during the set-up: exit code $code, expected 3"
+    grep -q "stopped: by a stop signal during the set-up" stdout || fail "no stop message"
+    grep -q "peridynamic nodes" stdout || fail "the set-up did not end (the signal came too late to test this)"
+    [[ -e setup ]] && fail "an output directory was made" ;;
+
   damaged_checkpoint)
     scene full "$notched" "Output/Checkpoint interval=5e-6" "Output/Checkpoints to keep=5"
     run 1 full.prm; [[ $code -eq 0 ]] || fail "uninterrupted run: exit code $code"
@@ -214,7 +230,19 @@ case "$case" in
     scene a "$notched" "Output/Checkpoint interval=1e-5" "Simulation/End time=1.2e-5" "Output/Interval=5e-7"
     run 1 --restart a a.prm
     [[ $code -eq 0 ]] || fail "restart with a new end time and output interval: exit code $code"
-    tail -1 a/statistics.csv | grep -q "^240,1.2000" || fail "did not end at step 240, t = 12 us: $(tail -1 a/statistics.csv)" ;;
+    tail -1 a/statistics.csv | grep -q "^240,1.2000" || fail "did not end at step 240, t = 12 us: $(tail -1 a/statistics.csv)"
+    # The new interval's own times, 10.5, 11, 11.5 and 12 us (steps of
+    # 50 ns), not the old schedule's 10.25 + k 0.5 us.
+    after=$(awk -F, 'NR > 1 && $1 > 200 { printf "%s ", $1 }' a/statistics.csv)
+    [[ $after == "210 220 230 240 " ]] || fail "rows after the restart at steps $after, expected 210 220 230 240"
+    # input.prm holds the included file's text in place of the include
+    # line: it runs again from any directory.
+    grep -q "^include" a/input.prm && fail "input.prm keeps an include line"
+    grep -q "^# include $notched" a/input.prm || fail "input.prm does not name the included file"
+    grep -q "set Time step = 5e-8" a/input.prm || fail "input.prm lacks the included text"
+    mkdir elsewhere && cd elsewhere && sed 's/^\(  set Directory = \)a$/\1again/; s/set End time = 1.2e-5/set End time = 1e-7/' ../a/input.prm >again.prm
+    "$exe" again.prm >stdout 2>stderr || fail "input.prm does not run from another directory: exit code $?, $(cat stderr)"
+    cd .. ;;
 
   *) fail "unknown case $case" ;;
 esac

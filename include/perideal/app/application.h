@@ -18,6 +18,31 @@ namespace perideal
     declare_all_parameters(dealii::ParameterHandler &prm);
 
     /**
+     * The text of the parameter file @p filename with DOS (CRLF) and old
+     * Mac (CR) line ends made LF: a file saved on Windows reads as the same
+     * file (deal.II would keep a CR before a continuation backslash's line
+     * end, and see a CR-only file as one line). A file holding control
+     * bytes is refused with the line of the first: it is not a parameter
+     * file, and deal.II's message would stop at its first NUL.
+     */
+    std::string
+    read_parameter_text(const std::string &filename);
+
+    /**
+     * The text of the parameter file @p filename with each include line
+     * replaced by the text of the file it names (recursively, between a
+     * comment line holding the include line and one naming the file's
+     * end): the input.prm of a run then holds the whole input and runs
+     * again from any directory. deal.II reads an included file as if its
+     * text stood in place of the line (the file must close the
+     * subsections it opens), so the expansion reads the same. For a file
+     * whose includes read_parameter_file() has accepted (it refuses
+     * cycles and missing files).
+     */
+    std::string
+    expanded_parameter_text(const std::string &filename);
+
+    /**
      * Read @p filename into @p prm. Errors (unknown parameter, malformed
      * value, missing file) become an InputError that names the file and,
      * where deal.II reports it, the line.
@@ -44,6 +69,13 @@ namespace perideal
       /** Stop with exit code 3 after writing this many checkpoints; 0: no
        * limit. */
       unsigned int stop_after_checkpoints = 0;
+      /** The text kept as input.prm; empty: the parameter file with its
+       * includes expanded (expanded_parameter_text()). A parameter study
+       * gives the file with each variant replaced by the run's value. */
+      std::string input_text;
+      /** Put before the run's messages on the error stream ("study run
+       * 2: "); empty for a single run. */
+      std::string message_prefix;
     };
 
     int

@@ -59,7 +59,9 @@ namespace perideal
         "  --stop-after N       stop after writing N checkpoints (exit code 3)\n"
         "\n"
         "Exit codes: 0 done, 1 bad input, 2 unstable, 3 stopped after a\n"
-        "checkpoint (SIGTERM, SIGINT or --stop-after; resume with --restart).\n";
+        "checkpoint (SIGTERM, SIGINT or --stop-after; resume with --restart).\n"
+        "\n"
+        "Threads: every core, or DEAL_II_NUM_THREADS (at least 1) per process.\n";
 
       /** The additional information of a deal.II exception, trimmed. */
       std::string

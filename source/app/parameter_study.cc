@@ -30,37 +30,60 @@ namespace perideal
        * after its indentation (std::nullopt keeps the line). Returns the text
        * with the replacements.
        */
+      /** Whether @p value holds a variant {a|b} (not an array {{a|b}}). */
+      bool
+      has_variant(const std::string &value)
+      {
+        for (std::size_t open = value.find('{'); open != std::string::npos;
+             open             = value.find('{', open + 1))
+          {
+                        if (open > 0 && value[open - 1] == '{')
+              continue;
+            const std::size_t close = value.find_first_of("{}", open + 1);
+                        if (close == std::string::npos || value[close] != '}')
+              continue;
+            if (value.find('|', open) < close &&
+                (close + 1 == value.size() || value[close + 1] != '}'))
+              return true;
+          }
+        return false;
+      }
+
       template <typename Visit>
       std::string
       visit_variant_lines(const std::string &text, const Visit &visit)
       {
-        const std::regex subsection(R"(^\s*subsection\s+(.*\S)\s*$)");
-        const std::regex end(R"(^\s*end\s*$)");
-        const std::regex set(R"(^\s*set\s+([^=]*\S)\s*=\s*(.*)$)");
-        // {a|b}, not {{a|b}}.
-        const std::regex variant(R"((^|[^{])\{[^{}]*\|[^{}]*\}($|[^}]))");
+        // String searches, not std::regex: its matcher recurses per
+        // character and overflows the stack on a line of some 25 kB (a
+        // list of a thousand probe points).
         std::vector<std::string> path;
         std::istringstream       in(text);
         std::ostringstream       out;
         std::string              line;
         while (std::getline(in, line))
           {
-            std::string s = line;
-            if (const auto hash = s.find('#'); hash != std::string::npos)
-              s.erase(hash);
-            std::smatch                m;
+            const std::string s =
+              dealii::Utilities::trim(line.substr(0, line.find('#')));
             std::optional<std::string> replacement;
-            if (std::regex_match(s, m, subsection))
-              path.push_back(m[1]);
-            else if (std::regex_match(s, end) && !path.empty())
+            if (s.compare(0, 11, "subsection ") == 0)
+              path.push_back(dealii::Utilities::trim(s.substr(11)));
+            else if (s == "end" && !path.empty())
               path.pop_back();
-            else if (std::regex_match(s, m, set) &&
-                     std::regex_search(m[2].str(), variant))
+            else if (s.compare(0, 4, "set ") == 0 &&
+                     s.find('=') != std::string::npos)
               {
-                std::string entry;
-                for (const std::string &p : path)
-                  entry += p + "/";
-                replacement = visit(entry + m[1].str(), m[1].str(), m[2].str());
+                const std::size_t equal = s.find('=');
+                const std::string name =
+                  dealii::Utilities::trim(s.substr(4, equal - 4));
+                const std::string value =
+                  dealii::Utilities::trim(s.substr(equal + 1));
+                if (has_variant(value))
+                  {
+                    std::string entry;
+                    for (const std::string &p : path)
+                      entry += p + "/";
+                    replacement = visit(entry + name, name, value);
+                  }
               }
             if (replacement)
               // Indented as the line it replaces.

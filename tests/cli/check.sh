@@ -57,6 +57,29 @@ case "$case" in
     grep -q 'file="pd_fields-00001.pvtu"' pd_fields.pvd || fail "PVD does not name the .pvtu records"
     [[ $(wc -l < statistics.csv) -eq 6 ]] || fail "statistics.csv should have a header and 5 rows"
     cd .. ;;
+  long_line)
+    # A set line of some 30 kB (1,200 probe points) reads and runs:
+    # the search for variants had a recursive matcher that overflowed the
+    # stack on it (a segmentation fault, no message).
+    points=$(awk 'BEGIN { for (k = 0; k < 1200; ++k) printf "%s%.9f,0.002,0.002", (k ? "; " : ""), 0.0005 + k * 0.011 / 1200 }')
+    { cat "$prm_dir/fields.prm"; printf 'subsection Probes\n  set Points = %s\nend\n' "$points"; } >long.prm
+    [[ $(wc -c <long.prm) -gt 30000 ]] || fail "the test file is short"
+    "$exe" long.prm >stdout 2>stderr || fail "exit code $?"
+    [[ $(awk -F, 'NR > 1 && $1 == 0 { n++ } END { print n }' fields/probes.csv) -eq 1200 ]] ||
+      fail "probes.csv does not hold 1200 probes at t = 0" ;;
+  thread_variable)
+    # DEAL_II_NUM_THREADS must be a whole number from 1 to 100000: deal.II
+    # aborted with a backtrace (exit code 134) on 0 and on text, while its
+    # library loaded, and took -3 as no limit.
+    for value in 0 abc -3 ""; do
+      DEAL_II_NUM_THREADS="$value" "$exe" "$prm_dir/fields.prm" >stdout 2>stderr; code=$?
+      [[ $code -eq 1 ]] || fail "DEAL_II_NUM_THREADS='$value': exit code $code, expected 1"
+      [[ $(grep -c . stderr) -eq 1 ]] && grep -q "environment variable DEAL_II_NUM_THREADS = '$value'" stderr ||
+        fail "DEAL_II_NUM_THREADS='$value': not one line naming the variable"
+      [[ -e fields ]] && fail "DEAL_II_NUM_THREADS='$value': an output directory was made"
+    done
+    DEAL_II_NUM_THREADS=1 "$exe" "$prm_dir/fields.prm" >stdout 2>stderr || fail "DEAL_II_NUM_THREADS=1: exit code $?"
+    grep -q "threads per process    1" stdout || fail "DEAL_II_NUM_THREADS=1 does not give one thread" ;;
   variant_in_include)
     # A variant in an included file: refused naming that file and line
     # (the study took no variant from it and the entry's conversion

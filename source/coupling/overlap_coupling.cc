@@ -1,5 +1,6 @@
 #include <perideal/base/input_error.h>
 #include <perideal/coupling/overlap_coupling.h>
+#include <perideal/fem/lumped_mass.h>
 #include <perideal/geometry/probe_points.h>
 #include <perideal/materials/material_parameters.h>
 #include <perideal/pd/lattice_nodes.h>
@@ -10,6 +11,7 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/vector.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -18,6 +20,41 @@ namespace perideal
 {
   namespace Coupling
   {
+    namespace
+    {
+      /**
+       * The lumped mass that a slaved node of mass @p m gives the dofs of
+       * its cell, whose shape values there are @p N: the row sums N_k m of
+       * N^T m N where every N_k >= 0 (Q1 always), else the shares
+       * |N_k| / sum_j |N_j| of m (j over the dofs of k's component). Q2 and
+       * higher shape values are negative at some points of a cell, and the row
+       * sums then made masses negative where the finite elements' own weight is
+       * small (near the PD side of the overlap). Either way the dofs of a
+       * component get m. The forces keep the shape values themselves (virtual
+       * work).
+       */
+      void
+      lump_slaved_mass(const double                     *N,
+                       const std::vector<unsigned char> &component,
+                       const double                      m,
+                       dealii::Vector<double>           &cell_mass)
+      {
+        std::array<double, 3> sum      = {{0, 0, 0}};
+        bool                  negative = false;
+        const unsigned int    n        = cell_mass.size();
+        for (unsigned int k = 0; k < n; ++k)
+          {
+            sum[component[k]] += std::abs(N[k]);
+            negative = negative || N[k] < 0;
+          }
+        for (unsigned int k = 0; k < n; ++k)
+          cell_mass[k] =
+            negative ? std::abs(N[k]) / sum[component[k]] * m : N[k] * m;
+      }
+    } // namespace
+
+
+
     void
     OverlapCoupling::declare_parameters(dealii::ParameterHandler &prm)
     {
@@ -240,7 +277,6 @@ namespace perideal
               const unsigned int e = s * n_cell_dofs + k;
               shape_value[e]       = element.shape_value(k, unit);
               local_dof[e]         = partitioner->global_to_local(dofs[k]);
-              cell_mass[k]         = shape_value[e] * m;
               // What distribute_local_to_global() does with this entry.
               auto add = [&](const dealii::types::global_dof_index g,
                              const double                          factor) {
@@ -256,7 +292,11 @@ namespace perideal
                 add(dofs[k], shape_value[e]);
             }
           transfer_offset.push_back(transfer_dof.size());
-          constraints.distribute_local_to_global(cell_mass, dofs, extra_mass);
+          lump_slaved_mass(&shape_value[s * n_cell_dofs],
+                           component,
+                           m,
+                           cell_mass);
+          FEM::add_lumped_masses(constraints, cell_mass, dofs, extra_mass);
         }
       extra_mass.compress(dealii::VectorOperation::add);
       fe->add_lumped_mass(extra_mass);

@@ -7,6 +7,8 @@
 #include <deal.II/fe/fe_values.h>
 
 #include <algorithm>
+#include <cmath>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -14,6 +16,30 @@ namespace perideal
 {
   namespace FEM
   {
+    void
+    add_lumped_masses(const dealii::AffineConstraints<double> &constraints,
+                      const dealii::Vector<double>            &cell_mass,
+                      const std::vector<dealii::types::global_dof_index> &dofs,
+                      VectorType                                         &mass)
+    {
+      for (unsigned int i = 0; i < dofs.size(); ++i)
+        {
+          const auto *entries = constraints.get_constraint_entries(dofs[i]);
+          if (entries == nullptr)
+            {
+              mass(dofs[i]) += cell_mass[i];
+              continue;
+            }
+          double sum = 0;
+          for (const auto &entry : *entries)
+            sum += std::abs(entry.second);
+          for (const auto &entry : *entries)
+            mass(entry.first) += cell_mass[i] * (std::abs(entry.second) / sum);
+        }
+    }
+
+
+
     void
     compute_lumped_mass(const dealii::Mapping<3>                &mapping,
                         const dealii::DoFHandler<3>             &dof_handler,
@@ -33,6 +59,20 @@ namespace perideal
         quadrature,
         dealii::update_values | dealii::update_JxW_values |
           (weight ? dealii::update_quadrature_points : dealii::update_default));
+      // The GLL rule samples a coupling's weight only at the nodes, and
+      // gives a node where the finite elements' weight vanishes (at the
+      // inner edge of an overlap) no mass, though the cell's forces reach
+      // it: from Q2 on the cell's nodal masses are scaled by the cell's
+      // mean weight instead, by a Gauss rule (a positive mass wherever the
+      // cell has weight, the cell's weighted mass in total).
+      const bool mean_weight = weight && fe.degree >= 2;
+      std::unique_ptr<dealii::FEValues<3>> gauss;
+      if (mean_weight)
+        gauss = std::make_unique<dealii::FEValues<3>>(
+          mapping,
+          fe,
+          dealii::QGauss<3>(fe.degree + 1),
+          dealii::update_quadrature_points | dealii::update_JxW_values);
       const unsigned int n_dofs = fe.n_dofs_per_cell();
       std::vector<dealii::types::global_dof_index> dofs(n_dofs);
       dealii::Vector<double>                       cell_mass(n_dofs);
@@ -45,10 +85,24 @@ namespace perideal
         if (cell->is_locally_owned())
           {
             fe_values.reinit(cell);
-            cell_mass = 0;
+            cell_mass          = 0;
+            double cell_weight = 1;
+            if (mean_weight)
+              {
+                gauss->reinit(cell);
+                double integral = 0, volume = 0;
+                for (unsigned int q = 0; q < gauss->n_quadrature_points; ++q)
+                  {
+                    integral +=
+                      weight(gauss->quadrature_point(q)) * gauss->JxW(q);
+                    volume += gauss->JxW(q);
+                  }
+                cell_weight = integral / volume;
+              }
             for (unsigned int q = 0; q < quadrature.size(); ++q)
               {
                 const double rho =
+                  mean_weight ? density * cell_weight :
                   weight ? density * weight(fe_values.quadrature_point(q)) :
                            density;
                 for (unsigned int i = 0; i < n_dofs; ++i)
@@ -56,10 +110,7 @@ namespace perideal
                     rho * fe_values.shape_value(i, q) * fe_values.JxW(q);
               }
             cell->get_dof_indices(dofs);
-            // For a hanging node the row of the condensed mass C^T M C sums
-            // to the master's share (C's rows sum to one), which is what
-            // distributing the lumped entries gives.
-            constraints.distribute_local_to_global(cell_mass, dofs, mass);
+            add_lumped_masses(constraints, cell_mass, dofs, mass);
           }
       mass.compress(dealii::VectorOperation::add);
     }

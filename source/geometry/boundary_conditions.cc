@@ -127,9 +127,13 @@ namespace perideal
                         default_initial_function,
                         Anything(),
                         "u at t = 0 [m]: three expressions in x, y, z "
-                        "separated by ';'. Checked at set-up at nodes of "
-                        "the body: finite and at most 100 times the body's "
-                        "diagonal.");
+                        "separated by ';'. The body is displaced from its "
+                        "stress-free reference and carries the stress of "
+                        "that strain from the start (the finite elements' "
+                        "law; at a peridynamic node the rate form "
+                        "integrated along the pure stretch). Checked at "
+                        "set-up at nodes of the body: finite and at most "
+                        "100 times the body's diagonal.");
       prm.declare_entry("Velocity",
                         default_initial_function,
                         Anything(),

@@ -249,10 +249,45 @@ namespace perideal
           Materials::polar_decomposition(deformation_gradient[i],
                                          rotation[i],
                                          left_stretch[i]);
+          initial_stress(i);
           cauchy_stress[i] = dealii::symmetrize(
             rotation[i] * Tensor<2, 3>(material_state[i].stress) *
             dealii::transpose(rotation[i]));
           compute_force_operator(i);
+        }
+    }
+
+
+
+    void
+    CorrespondenceModel::initial_stress(const unsigned int i)
+    {
+      if (detached[i])
+        return;
+      const auto &X       = nodes.reference_position;
+      bool        at_rest = current_position[i] == X[i];
+      for (unsigned int b = bonds.offset[i]; at_rest && b < bonds.offset[i + 1];
+           ++b)
+        at_rest = current_position[bonds.neighbor[b]] == X[bonds.neighbor[b]];
+      if (at_rest)
+        return;
+      // F = V R = R U: U = R^T V R.
+      const Tensor<2, 3> &R = rotation[i];
+      const Tensor<2, 3>  U = dealii::transpose(R) * left_stretch[i] * R;
+      const Tensor<2, 3>  I = dealii::unit_symmetric_tensor<3>();
+      // Sixteen steps of the midpoint rule: for a strain e the error of
+      // the stress is some e^2 / 16^2 of it, below 1e-6 for e < 1.6%.
+      constexpr unsigned int n_steps = 16;
+      const double           ds      = 1. / n_steps;
+      for (unsigned int k = 0; k < n_steps; ++k)
+        {
+          const Tensor<2, 3>          U_mid = I + ((k + 0.5) * ds) * (U - I);
+          const SymmetricTensor<2, 3> d =
+            dealii::symmetrize((U - I) * dealii::invert(U_mid));
+          const SymmetricTensor<2, 3> s_old = material_state[i].stress;
+          material->update_stress(d, ds, material_state[i]);
+          strain_energy_density[i] += ds * dealii::determinant(U_mid) * 0.5 *
+                                      ((s_old + material_state[i].stress) * d);
         }
     }
 

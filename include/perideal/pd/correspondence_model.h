@@ -56,7 +56,8 @@ namespace perideal
       /**
        * F from the current (initial) displacement (throws an InputError
        * if it inverts the material), R and V from its polar
-       * decomposition, and the force operators of the current stress.
+       * decomposition, the stress of the initial displacement
+       * (initial_stress()), and the force operators of the stress.
        * Needs the shape tensors.
        */
       void
@@ -279,6 +280,21 @@ namespace perideal
        * flags. */
       std::vector<unsigned int> changed_families;
       std::vector<std::uint8_t> family_changed;
+
+      /**
+       * The stress of node i displaced from the stress-free reference to
+       * F = R U (its polar decomposition): the rate form integrated along
+       * the pure stretch U(s) = I + s (U - I), s from 0 to 1, whose rate
+       * of deformation is D = (U - I) U(s)^-1 (symmetric: U(s) and U are
+       * coaxial) and whose rotation stays I; the stress is then turned by
+       * R. A rigid rotation is stress free, and for small strains the
+       * stress is the linear law's C : eps of the finite elements. The
+       * stress work along the path is the node's strain energy. Nodes
+       * whose displacement and neighbours' displacements are zero keep
+       * the zero stress (to the bit: F = I only up to round-off).
+       */
+      void
+      initial_stress(const unsigned int i);
 
       /** B_i = P_i K_i^-1 - C_s (c/delta) F_i: with it the force of a
        * bond is mu w V_j [(B_i + B_j) xi + 2 C_s (c/delta) Y]. Blended,

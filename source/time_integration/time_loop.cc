@@ -449,11 +449,26 @@ namespace perideal
             {
               std::ostringstream msg;
               msg << "unstable at step " << step << ", t = " << time
-                  << " s: " << report.message
-                  << ". Likely cause: the time step dt = " << step_dt
-                  << " s is too large (stable estimate " << estimate
-                  << " s) or the loading is too violent. Output up to this "
-                     "step is kept.";
+                  << " s: " << report.message << ". Likely cause: ";
+              if (step_dt > estimate)
+                msg << "the time step dt = " << step_dt
+                    << " s is too large (stable estimate " << estimate
+                    << " s) or the loading is too violent";
+              else
+                // The estimates leave out what damps (it lowers the stable
+                // step) and the zero-energy control's stiffness.
+                msg << "not the time step as such (dt = " << step_dt
+                    << " s is within the stable estimate " << estimate
+                    << " s, which leaves out damping and the zero-energy "
+                       "control): a large Finite elements/Stiffness damping "
+                       "or Bulk viscosity, a large Peridynamics/"
+                       "Stabilization coefficient, or a too violent loading"
+                    << (parameters.energy_tolerance < 1e-6 ?
+                          "; or Simulation/Energy tolerance = " +
+                            Base::to_string(parameters.energy_tolerance) +
+                            " is below the balance's round-off" :
+                          std::string());
+              msg << ". Output up to this step is kept.";
               summary.stable  = false;
               summary.message = msg.str();
               break;

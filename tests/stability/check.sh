@@ -45,6 +45,16 @@ case "$case" in
     grep -q "energy minus external work grew" stderr || fail "not stopped by the energy check"
     [[ $(grep -c "unstable at step" stderr) -eq 1 ]] ||
       fail "the message is not printed once (by rank 0)" ;;
+  damping_cause)
+    # Unstable within the stable estimate: a stiffness damping of 1 ms on
+    # the FE bar (the estimate leaves damping out). The message must not
+    # blame the time step but name the damping; with dt above the estimate
+    # (large_step) it names the time step.
+    scene "$prm_dir/fem_velocity_gradient_bar.prm" "Finite elements/Stiffness damping=1e-3" "Simulation/End time=1e-6"
+    "$exe" scene.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 2 ]] || fail "exit code $code, expected 2"
+    grep -q "Likely cause: not the time step as such" stderr || fail "the time step is blamed"
+    grep -q "Finite elements/Stiffness damping" stderr || fail "the damping is not named" ;;
   above_critical)
     # 1.5 times the critical step: stopped within 20 steps.
     dt=$(python3 -c "print(1.5 * $critical)")

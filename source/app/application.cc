@@ -112,7 +112,11 @@ namespace perideal
       std::ifstream      in(filename, std::ios::binary);
       std::ostringstream raw;
       raw << in.rdbuf();
-      const std::string text = raw.str();
+      std::string text = raw.str();
+      // A UTF-8 byte-order mark (some Windows editors write one) is no
+      // part of the first line.
+      if (text.compare(0, 3, "\xEF\xBB\xBF") == 0)
+        text.erase(0, 3);
       // A binary file would reach deal.II's reader, whose message stops
       // at the first NUL and prints the rest raw.
       unsigned int line = 1;
@@ -495,6 +499,16 @@ namespace perideal
                                        "' includes itself (directly or "
                                        "through the files it includes)");
             chain.push_back(id);
+            {
+              // deal.II reads an included file itself, with the mark.
+              char          mark[3] = {};
+              std::ifstream raw(included, std::ios::binary);
+              if (raw.read(mark, 3) && std::string(mark, 3) == "\xEF\xBB\xBF")
+                throw std::runtime_error(
+                  where + "the included file '" + included +
+                  "' starts with a UTF-8 byte-order mark, which deal.II "
+                  "reads as part of its first line: save it without one");
+            }
             const std::string included_text = read_parameter_text(included);
             check_variant_syntax(included_text, included, true);
             check_includes(included_text, included, chain);
@@ -599,20 +613,26 @@ namespace perideal
     {
       /** The input of a run into its output directory: the text the
        * options give, or a parameter file with its includes expanded
-       * (expanded_parameter_text()), an XML or JSON file as it is.
+       * (expanded_parameter_text()), as input.prm; an XML or JSON file
+       * as it is, as input.xml or input.json.
        * Through a temporary name, as every output. */
       void
       write_input_copy(const std::string &filename,
                        const RunOptions  &options,
-                       const std::string &copy)
+                       const std::string &directory)
       {
         const std::string extension =
           std::filesystem::path(filename).extension().string();
+        // An XML or JSON input keeps its format and its extension.
+        const bool other_format = options.input_text.empty() &&
+                                  (extension == ".xml" || extension == ".json");
+        const std::string copy =
+          directory + "/input" + (other_format ? extension : ".prm");
         {
           std::ofstream out(copy + ".tmp", std::ios::binary);
           if (!options.input_text.empty())
             out << options.input_text;
-          else if (extension == ".xml" || extension == ".json")
+          else if (other_format)
             out << std::ifstream(filename, std::ios::binary).rdbuf();
           else
             out << expanded_parameter_text(filename);
@@ -706,9 +726,7 @@ namespace perideal
               // the frames and checkpoints of a longer one before it.
               if (options.restart.empty())
                 n_removed = IO::remove_earlier_results(output.directory);
-              write_input_copy(filename,
-                               options,
-                               output.directory + "/input.prm");
+              write_input_copy(filename, options, output.directory);
               std::ofstream all(output.directory + "/parameters.prm");
               prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
               if (!all)

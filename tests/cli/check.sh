@@ -80,6 +80,35 @@ case "$case" in
     done
     DEAL_II_NUM_THREADS=1 "$exe" "$prm_dir/fields.prm" >stdout 2>stderr || fail "DEAL_II_NUM_THREADS=1: exit code $?"
     grep -q "threads per process    1" stdout || fail "DEAL_II_NUM_THREADS=1 does not give one thread" ;;
+  json_input)
+    # A JSON parameter file (deal.II's format): its copy in the output
+    # directory is input.json, which runs again (it was input.prm, which
+    # the prm reader could not parse).
+    printf '{"Geometry": {"Box upper corner": "0.012, 0.004, 0.004", "Subdivisions": "6, 2, 2"}, "Simulation": {"End time": "1e-7", "Time step": "2e-8"}, "Output": {"Directory": "json", "Field formats": "none"}}\n' >p.json
+    "$exe" p.json >stdout 2>stderr || fail "exit code $?"
+    [[ -s json/input.json && ! -e json/input.prm ]] || fail "no input.json (or an input.prm) in the output directory"
+    cmp -s p.json json/input.json || fail "input.json is not the file as read"
+    mv json first && cp first/input.json again.json
+    "$exe" again.json >stdout 2>stderr || fail "the copy input.json does not run again: exit code $?"
+    cmp -s first/statistics.csv json/statistics.csv ||
+      cmp -s <(cut -d, -f11 --complement first/statistics.csv) <(cut -d, -f11 --complement json/statistics.csv) ||
+      fail "the copy gives other results" ;;
+  byte_order_mark)
+    # A UTF-8 byte-order mark before the first line (some Windows editors
+    # write one): the file reads as without it (it was refused as an
+    # unparseable line 1). In an included file, which deal.II reads
+    # itself, it is refused naming the file.
+    { printf '\xEF\xBB\xBF'; cat "$prm_dir/fields.prm"; } >bom.prm
+    "$exe" bom.prm >stdout 2>stderr || fail "a file with a byte-order mark: exit code $?"
+    mv fields bom && "$exe" "$prm_dir/fields.prm" >stdout 2>stderr || fail "fields.prm: exit code $?"
+    cmp -s bom/parameters.prm fields/parameters.prm || fail "the byte-order mark changed the parameters"
+    rm -rf fields
+    { printf '\xEF\xBB\xBF'; printf 'subsection Simulation\n  set End time = 1e-7\nend\n'; } >inc.prm
+    { echo "include inc.prm"; cat "$prm_dir/fields.prm"; } >main.prm
+    "$exe" main.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] || fail "an included file with a byte-order mark: exit code $code, expected 1"
+    grep -q "the included file 'inc.prm' starts with a UTF-8 byte-order mark" stderr || fail "no clear message"
+    [[ -e fields ]] && fail "an output directory was made" ;;
   variant_in_include)
     # A variant in an included file: refused naming that file and line
     # (the study took no variant from it and the entry's conversion

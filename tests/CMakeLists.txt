@@ -94,7 +94,8 @@ foreach(_case help unknown_option print_parameters unstable fields parallel_fiel
 endforeach()
 
 # Stability at the extremes: the energy check and the set-up warnings.
-foreach(_case large_step large_step_parallel damping_cause above_critical
+foreach(_case large_step large_step_parallel damping_cause fracture_margin
+        above_critical
         above_critical_sparse_output below_critical
         warning_horizon warning_poisson warning_poisson_fem warning_shape_tensor fixed_step_stop
         fracture_step_notched_bar_2.015 fracture_step_notched_bar_3.015

@@ -99,8 +99,9 @@ namespace perideal
         "The run stops as unstable (exit code 2) when kinetic plus strain "
         "energy minus external work grows above its lowest value so far by "
         "more than this fraction of the energy in play; checked every step. "
-        "Damage only lowers that balance, so breaking bonds never trips it. "
-        "0 switches the check off.");
+        "Breaking bonds moves the balance by less than 1% of the energy in "
+        "play in the runs measured (doc/studies), an instability by orders "
+        "of magnitude within a few steps. 0 switches the check off.");
       prm.declare_entry(
         "Fixed time step above the estimate",
         "warn",

@@ -55,6 +55,25 @@ case "$case" in
     [[ $code -eq 2 ]] || fail "exit code $code, expected 2"
     grep -q "Likely cause: not the time step as such" stderr || fail "the time step is blamed"
     grep -q "Finite elements/Stiffness damping" stderr || fail "the damping is not named" ;;
+  fracture_margin)
+    # The bar at rest pulled at its free end at 30 m/s (ramped over 0.2 us), bonds
+    # breaking at an equivalent strain of 6e-4: some 1,400 bonds at the
+    # pulled end break within five steps and the balance rises by 0.89% of
+    # the energy in play (doc/studies/README.md), which came within a
+    # tenth of the former default tolerance of 1%. The default must stay
+    # at least five times above it.
+    scene "$bar" "Boundary condition 2/Type=velocity" "Boundary condition 2/Region=plane 0.254,0,0, 1,0,0" \
+          "Boundary condition 2/Components=x" "Boundary condition 2/Function=30*min(t/2e-7,1); 0; 0" \
+          "Damage/Failure criteria=equivalent strain" "Damage/Bond strain=endpoint average" \
+          "Damage/Equivalent strain/Critical value=6e-4" "Initial conditions/Velocity=0; 0; 0" \
+          "Simulation/End time=1e-6"
+    "$exe" scene.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 0 ]] || fail "exit code $code, expected 0"
+    growth=$(sed -n 's/.*energy balance: largest growth \([0-9.e+-]*\) of the energy in play (Simulation\/Energy tolerance \([0-9.e+-]*\)).*/\1 \2/p' stdout)
+    [[ -n "$growth" ]] || fail "no energy balance line"
+    awk -v g="${growth% *}" -v t="${growth#* }" 'BEGIN { exit !(g > 1e-3 && 5 * g <= t) }' ||
+      fail "largest growth and tolerance '$growth': expected a growth above 1e-3 (bonds break) and a tolerance at least five times it"
+    [[ $(awk -F, 'END { print $9 }' out/statistics.csv) -gt 1000 ]] || fail "fewer than 1,000 bonds broke" ;;
   above_critical)
     # 1.5 times the critical step: stopped within 20 steps.
     dt=$(python3 -c "print(1.5 * $critical)")

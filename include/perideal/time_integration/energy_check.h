@@ -34,12 +34,18 @@ namespace perideal
      * The early warning for an unstable step. In a stable run the balance
      * EnergyBalance::total() keeps its initial value to round-off and the
      * time discretisation's O(dt^2) wobble (plastic work is part of the
-     * strain energy); a broken bond takes its share of the stored energy
-     * away, so damage only ever lowers it. An unstable step makes it grow
-     * without bound. The check therefore watches the growth above the
-     * lowest value so far, which damage cannot produce, against the energy
-     * in play (the largest |kinetic| + strain + |external work| so far,
-     * and at least a floor below which motion is round-off).
+     * strain energy). Steps at which bonds break move it by a little,
+     * up to 0.9% of the energy in play measured (a bar pulled apart at
+     * its loaded end within five steps; upwards, which a broken bond
+     * alone would not do: the forces of a node whose family changed
+     * follow its new F within a step that the old forces began, a
+     * mismatch not yet quantified). An unstable
+     * step makes it grow without bound, by orders of magnitude within a
+     * few steps. The check therefore watches the growth above the lowest
+     * value so far against the energy in play (the largest |kinetic| +
+     * strain + |external work| so far, and at least a floor below which
+     * motion is round-off), with a tolerance well above what fracture
+     * gives.
      */
     class EnergyCheck
     {

@@ -34,8 +34,9 @@ namespace perideal
       /** Fraction of the stable step used when Time step = 0. */
       double time_step_safety_factor = 0.5;
       /** Growth of the energy balance, as a fraction of the energy in
-       * play, that stops the run as unstable (EnergyCheck); 0: no check. */
-      double energy_tolerance = 0.01;
+       * play, that stops the run as unstable (EnergyCheck); 0: no check.
+       * The default is justified in doc/studies/README.md. */
+      double energy_tolerance = 0.05;
       /** With an input step: stop (true) or warn once (false) when broken
        * bonds lower the stable estimate below it. */
       bool stop_on_fixed_step_above_estimate = false;

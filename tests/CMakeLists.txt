@@ -97,7 +97,7 @@ endforeach()
 foreach(_case large_step large_step_parallel damping_cause fracture_margin
         above_critical
         above_critical_sparse_output below_critical
-        warning_horizon warning_poisson warning_poisson_fem warning_shape_tensor fixed_step_stop
+        warning_horizon warning_poisson warning_poisson_fem warning_shape_tensor warning_zone_slaved fixed_step_stop
         fracture_step_notched_bar_2.015 fracture_step_notched_bar_3.015
         fracture_step_notched_bar_4.015 fracture_step_notched_bar_low_rate_2.015
         fracture_step_notched_bar_low_rate_3.015 fracture_step_notched_bar_low_rate_4.015)

@@ -154,6 +154,23 @@ namespace perideal
         for (const std::string &w : region->warnings())
           if (std::find(all.begin(), all.end(), w) == all.end())
             all.push_back(w);
+      if (overlap)
+        {
+          // A zone no wider than its overlaps: every node follows the
+          // finite elements, and the peridynamics only costs.
+          const unsigned long n_owned = pd->get_model().get_nodes().n_owned;
+          const unsigned long n_all =
+            dealii::Utilities::MPI::sum(n_owned, comm);
+          const unsigned long n_free =
+            dealii::Utilities::MPI::sum(n_owned - pd->slaved_nodes().size(),
+                                        comm);
+          if (n_free == 0)
+            all.push_back("Coupling/PD zone: all " + std::to_string(n_all) +
+                          " peridynamic nodes are slaved to the finite "
+                          "elements (the zone is no wider than its "
+                          "overlaps), so none moves by its own forces: "
+                          "widen the zone or narrow Coupling/Overlap width");
+        }
       return all;
     }
 

@@ -23,7 +23,7 @@ fi
 # A shipped scene is within the method's comfortable range: none of the
 # set-up warnings, and the energy check ran without tripping (the run
 # completed).
-if grep -q "warning: \(Peridynamics/Horizon\|Material/Poisson's ratio\)" "$work/out.log"; then
+if grep -q "warning: \(Peridynamics/Horizon\|Material/Poisson's ratio\|Coupling/PD zone\)" "$work/out.log"; then
   echo "$name: FAILED: a set-up warning for a shipped scene:"
   grep "warning:" "$work/out.log"
   exit 1

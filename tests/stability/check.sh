@@ -121,6 +121,14 @@ case "$case" in
     "$exe" scene.prm >stdout 2>stderr || fail "exit code $?"
     [[ $(grep -c "warning: Material/Poisson's ratio = 0.499 is above 0.45" stdout) -eq 1 ]] ||
       fail "no single warning naming Material/Poisson's ratio" ;;
+  warning_zone_slaved)
+    # A PD zone of the coupled bar no wider than its overlaps (0.64 mm
+    # across, finite elements of 0.64 mm): all its nodes are slaved.
+    scene "$prm_dir/coupled_velocity_gradient_bar.prm" "Coupling/PD zone=84.66667e-3, -1, -1, 85.30808e-3, 1, 1" \
+          "Coupling/FE subdivisions=396, 2, 2" "Coupling/FE refinements=0" "Simulation/End time=1e-7"
+    "$exe" scene.prm >stdout 2>stderr || fail "exit code $?"
+    [[ $(grep -c "warning: Coupling/PD zone: all [0-9]* peridynamic nodes are slaved" stdout) -eq 1 ]] ||
+      fail "no single warning naming Coupling/PD zone" ;;
   warning_shape_tensor)
     # Cells ten times thinner than wide: two node layers 0.1 mm apart in a
     # family 1.4 mm wide, K nearly planar (condition number about 115).

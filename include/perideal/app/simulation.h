@@ -51,7 +51,9 @@ namespace perideal
       std::string
       size_summary() const;
 
-      /** The set-up warnings of all regions, each once. */
+      /** The set-up warnings of all regions, each once, and of a
+       * coupling whose PD zone has no node that is not slaved
+       * (collective). */
       std::vector<std::string>
       warnings() const;
 

@@ -52,6 +52,7 @@ namespace perideal
         prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
         parameters_text = all.str();
       }
+      refuse_entries_of_other_models(prm);
       std::vector<TimeIntegration::Link *> links;
       if (model_name == "fem")
         {
@@ -90,6 +91,45 @@ namespace perideal
         {
           const unsigned int r = overlap && overlap->probe_in_pd()[p] ? 1 : 0;
           probe_source.emplace_back(r, next[r]++);
+        }
+    }
+
+
+
+    void
+    Simulation::refuse_entries_of_other_models(
+      dealii::ParameterHandler &prm) const
+    {
+      // The finite elements do not break.
+      prm.enter_subsection("Damage");
+      const std::string criteria =
+        dealii::Utilities::trim(prm.get("Failure criteria"));
+      prm.leave_subsection();
+      if (model_name == "fem" && !criteria.empty())
+        throw InputError("Damage/Failure criteria",
+                         "the finite elements do not break (Simulation/Model "
+                         "= fem); bonds break with Model = pd or coupled");
+      // Tractions act on finite element faces only.
+      if (model_name == "pd")
+        {
+          prm.enter_subsection("Finite elements");
+          for (unsigned int c = 1; c <= FEM::FEParameters::max_tractions; ++c)
+            {
+              prm.enter_subsection("Traction " + std::to_string(c));
+              const bool set = prm.get_integer("Boundary id") >= 0 ||
+                               prm.get("Region") != "none";
+              prm.leave_subsection();
+              if (set)
+                {
+                  prm.leave_subsection();
+                  throw InputError(
+                    "Finite elements/Traction " + std::to_string(c),
+                    "tractions act on finite element faces; with "
+                    "Simulation/Model = pd load the body through a "
+                    "Boundary condition (velocity or displacement)");
+                }
+            }
+          prm.leave_subsection();
         }
     }
 

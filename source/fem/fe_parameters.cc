@@ -3,6 +3,8 @@
 #include <perideal/fem/fe_parameters.h>
 #include <perideal/geometry/boundary_conditions.h>
 
+#include <algorithm>
+#include <cctype>
 #include <string>
 
 namespace perideal
@@ -158,6 +160,17 @@ namespace perideal
           t.name              = name;
           t.boundary_id       = prm.get_integer("Boundary id");
           const std::string r = prm.get("Region");
+          std::string       f = prm.get("Function");
+          f.erase(std::remove_if(f.begin(),
+                                 f.end(),
+                                 [](const unsigned char c) {
+                                   return std::isspace(c);
+                                 }),
+                  f.end());
+          if (t.boundary_id < 0 && r == "none" && f != "0;0;0")
+            throw InputError(name + "/Region",
+                             "the traction has a Function but no faces: give "
+                             "a Boundary id or a Region");
           if (t.boundary_id >= 0 || r != "none")
             {
               if (t.boundary_id < 0)

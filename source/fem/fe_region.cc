@@ -243,7 +243,12 @@ namespace perideal
                                    return a == ' ' && b == ' ';
                                  }),
                      text.end());
+          // Errors of other parameters (notches that remove every cell)
+          // keep their name.
           const std::string prefix = "parameter 'Geometry/Mesh file': ";
+          if (text.compare(0, 11, "parameter '") == 0 &&
+              text.compare(0, prefix.size(), prefix) != 0)
+            throw;
           if (text.compare(0, prefix.size(), prefix) == 0)
             text = text.substr(prefix.size());
           // deal.II's generic I/O explanation says nothing about meshes.
@@ -267,14 +272,22 @@ namespace perideal
           }
       for (unsigned int r = 0; r < parameters.box_refinements; ++r)
         {
+          unsigned int n_flagged = 0;
           for (const auto &cell : triangulation.active_cell_iterators())
             if (cell->is_locally_owned())
               for (const auto &b : parameters.refinement_boxes)
                 if (b.point_inside(cell->center()))
                   {
                     cell->set_refine_flag();
+                    ++n_flagged;
                     break;
                   }
+          // Boxes beside the mesh would refine nothing without a word.
+          if (r == 0 && !parameters.refinement_boxes.empty() &&
+              dealii::Utilities::MPI::sum(n_flagged, comm) == 0)
+            throw InputError("Finite elements/Refinement boxes",
+                             "no box holds the centre of a cell of the mesh, "
+                             "so nothing would be refined");
           triangulation.execute_coarsening_and_refinement();
         }
 
@@ -469,6 +482,21 @@ namespace perideal
       for (const auto &t : parameters.tractions)
         if (t.boundary_id >= 0)
           check_id(t.boundary_id, t.name + "/Boundary id");
+        else
+          {
+            // A Region that holds no boundary face would load nothing.
+            unsigned int n_faces = 0;
+            for (const auto &cell : dof_handler.active_cell_iterators())
+              if (cell->is_locally_owned())
+                for (const unsigned int f : cell->face_indices())
+                  n_faces += cell->face(f)->at_boundary() &&
+                             t.region.contains(cell->face(f)->center());
+            if (dealii::Utilities::MPI::sum(n_faces, comm) == 0)
+              throw InputError(t.name + "/Region",
+                               "holds the centre of no boundary face of the "
+                               "finite element mesh, so the traction would "
+                               "load nothing");
+          }
     }
 
 

@@ -102,6 +102,10 @@ namespace perideal
               for (unsigned int d = 0; d < 3; ++d)
                 bc.components[d] =
                   comp.find(std::string(1, "xyz"[d])) != std::string::npos;
+              if (!bc.components[0] && !bc.components[1] && !bc.components[2])
+                throw InputError(section + "/Components",
+                                 "names no component, so the condition would "
+                                 "set nothing; list x, y and/or z");
               bc.function = Base::make_function(
                 prm.get("Function"),
                 Base::parse_constants(prm.get("Function constants"),

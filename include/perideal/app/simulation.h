@@ -131,6 +131,12 @@ namespace perideal
       }
 
     private:
+      /** Refuse entries that the chosen model would ignore: failure
+       * criteria of the finite elements alone, tractions of the
+       * peridynamics alone. */
+      void
+      refuse_entries_of_other_models(dealii::ParameterHandler &prm) const;
+
       /** Coupled: every boundary condition acts on one region at least. */
       void
       check_boundary_conditions(dealii::ParameterHandler &prm) const;

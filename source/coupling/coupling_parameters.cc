@@ -108,10 +108,15 @@ namespace perideal
               if (hi[d] - lo[d] <= tol)
                 {
                   std::ostringstream msg;
-                  msg << "the box " << Base::to_string({zone})
-                      << " lies outside the body, whose extent along axis " << d
-                      << " is [" << body.lower_bound(d) << ", "
-                      << body.upper_bound(d) << "] m";
+                  msg << "the box " << Base::to_string({zone});
+                  if (zone.upper_bound(d) - zone.lower_bound(d) <= tol)
+                    msg << " has no width along axis " << d
+                        << " (lower and upper corner " << zone.lower_bound(d)
+                        << " m)";
+                  else
+                    msg << " lies outside the body, whose extent along axis "
+                        << d << " is [" << body.lower_bound(d) << ", "
+                        << body.upper_bound(d) << "] m";
                   throw InputError("Coupling/PD zone", msg.str());
                 }
             }

@@ -55,7 +55,8 @@ namespace perideal
       if (material.model == "von Mises")
         require(material.yield_strength < 1e299,
                 "Material/Yield strength",
-                "must be set for the von Mises model");
+                "must be set for the von Mises model, below 1e299 Pa "
+                "(larger stands for no yield: Material/Model = elastic)");
 
       const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
       const unsigned int n_ranks =

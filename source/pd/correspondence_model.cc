@@ -81,6 +81,8 @@ namespace perideal
       const std::vector<dealii::BoundingBox<3>> &voids)
       : nodes(std::move(nodes_in))
       , horizon(pd.horizon_for_spacing(nodes.spacing))
+      , horizon_parameter(pd.horizon > 0 ? "Peridynamics/Horizon" :
+                                           "Peridynamics/Horizon factor")
       , density(mat.density)
       , micromodulus(18. * mat.bulk_modulus() / (M_PI * std::pow(horizon, 4)))
       , p_wave_modulus(mat.lame_lambda() + 2. * mat.shear_modulus())
@@ -229,7 +231,7 @@ namespace perideal
                    "bound). A family needs at least 3 non-coplanar bonds: "
                    "increase the horizon (delta = "
                 << horizon << " m, spacing " << nodes.spacing << " m).";
-            throw InputError("Peridynamics/Horizon factor", msg.str());
+            throw InputError(horizon_parameter, msg.str());
           }
       update_minimum_node_time_step();
     }

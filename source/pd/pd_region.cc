@@ -248,7 +248,9 @@ namespace perideal
           std::ostringstream msg;
           const bool         mine =
             dealii::Utilities::MPI::this_mpi_process(comm) == owner;
-          msg << "Peridynamics/Horizon factor: the shape tensor K of "
+          msg << (pd_parameters.horizon > 0 ? "Peridynamics/Horizon" :
+                                              "Peridynamics/Horizon factor")
+              << ": the shape tensor K of "
               << dealii::Utilities::MPI::broadcast(
                    comm,
                    mine ? describe_node(worst.second) : std::string(),

@@ -11,6 +11,7 @@
 #include <deal.II/base/tensor.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace perideal
@@ -305,8 +306,11 @@ namespace perideal
       NodeSet      nodes;
       BondFamilies bonds;
       double       horizon;
-      double       density;
-      double       micromodulus;
+      /** The parameter that set the horizon, for messages:
+       * Peridynamics/Horizon if given, else Peridynamics/Horizon factor. */
+      std::string horizon_parameter;
+      double      density;
+      double      micromodulus;
       /** lambda + 2 mu, the largest stiffness of the linear response. */
       double p_wave_modulus;
       /** node_time_step() of every owned node and their minimum. */

@@ -264,10 +264,15 @@ namespace perideal
           try
             {
               RunOptions options;
+              // The run's values and its own directory (a later set
+              // wins): the copy is the input of this run.
               options.input_text =
                 with_study_values(expanded_parameter_text(filename),
                                   varied,
-                                  values);
+                                  values) +
+                "\n# The directory of this run of the study:\nsubsection "
+                "Output\n  set Directory = " +
+                directory + "\nend\n";
               options.message_prefix =
                 "study run " + std::to_string(run_no) + ": ";
               result = run_scene_with_result(prm, filename, options);

@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -511,13 +512,16 @@ namespace perideal
           probe.point = p;
           // Of all locally owned cells that contain the point, the one with
           // the smallest CellId: the choice is the same on any partition,
-          // so the gradient (discontinuous across faces) is too.
-          bool           found = false;
-          dealii::CellId best_id;
+          // so the gradient (discontinuous across faces) is too. "Contain"
+          // to a millionth of the cell: a point on the surface computed
+          // with round-off (0.254000000001 for 0.254) is in the body.
+          constexpr double inside = 1e-6;
+          bool             found  = false;
+          dealii::CellId   best_id;
           for (const auto &cell : dof_handler.active_cell_iterators())
             if (cell->is_locally_owned())
               {
-                const double tol  = 1e-10 * cell->diameter();
+                const double tol  = inside * cell->diameter();
                 const auto   box  = cell->bounding_box();
                 bool         near = true;
                 for (unsigned int d = 0; d < 3; ++d)
@@ -530,7 +534,7 @@ namespace perideal
                     const Point<3> unit =
                       mapping.transform_real_to_unit_cell(cell, p);
                     if (dealii::GeometryInfo<3>::is_inside_unit_cell(unit,
-                                                                     1e-10) &&
+                                                                     inside) &&
                         (!found || cell->id() < best_id))
                       {
                         found      = true;
@@ -555,8 +559,9 @@ namespace perideal
           if (owner < 0)
             {
               std::ostringstream msg;
-              msg << "the point (" << p
-                  << ") lies outside the finite element mesh";
+              msg << "the point (" << std::setprecision(15) << p
+                  << ") lies outside the finite element mesh (by more "
+                     "than a millionth of a cell)";
               throw InputError("Probes/Points", msg.str());
             }
           probe.owner = static_cast<unsigned int>(owner) ==

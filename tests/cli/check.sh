@@ -109,6 +109,22 @@ case "$case" in
     [[ $code -eq 1 ]] || fail "an included file with a byte-order mark: exit code $code, expected 1"
     grep -q "the included file 'inc.prm' starts with a UTF-8 byte-order mark" stderr || fail "no clear message"
     [[ -e fields ]] && fail "an output directory was made" ;;
+  probe_roundoff)
+    # A finite element probe on the end face computed with round-off
+    # (x = 0.012000000001 for the face at 0.012, 1e-12 m outside) is in
+    # the body: it was refused as outside the mesh, and the message printed
+    # the point as (0.012 0.002 0.002), which looks inside. A point 1e-5 m
+    # out is still refused, printed in full.
+    { echo "subsection Simulation"; echo "  set Model = fem"; echo "end"
+      cat "$prm_dir/fields.prm"
+      printf 'subsection Probes\n  set Points = 0.012000000001, 0.002, 0.002\nend\n'; } >face.prm
+    "$exe" face.prm >stdout 2>stderr || fail "a probe 1e-12 m outside the face: exit code $?"
+    [[ $(awk -F, 'NR > 1 && $1 == 0' fields/probes.csv | wc -l) -eq 1 ]] || fail "no probe row at t = 0"
+    rm -rf fields
+    sed 's/0.012000000001/0.01201/' face.prm >out.prm
+    "$exe" out.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] || fail "a probe 1e-5 m outside: exit code $code, expected 1"
+    grep -q "the point (0.01201 0.002 0.002) lies outside the finite element mesh" stderr || fail "no clear message" ;;
   variant_in_include)
     # A variant in an included file: refused naming that file and line
     # (the study took no variant from it and the entry's conversion
@@ -225,6 +241,8 @@ PY
     grep -q "^  set Time step = 2e-7  # this run's value of the study's {2e-7 | 1.8e-6}" study/run_001/input.prm &&
       grep -q "^  set Time step = 1.8e-6  # " study/run_002/input.prm ||
       fail "input.prm of the runs does not hold their values: $(grep 'Time step' study/run_00*/input.prm)"
+    grep -q "^  set Directory = study/run_002$" study/run_002/input.prm ||
+      fail "input.prm of run 2 does not name its directory"
     ;;
   *) fail "unknown case $case" ;;
 esac

@@ -116,8 +116,9 @@ namespace perideal
           for (unsigned int c = 1; c <= FEM::FEParameters::max_tractions; ++c)
             {
               prm.enter_subsection("Traction " + std::to_string(c));
-              const bool set = prm.get_integer("Boundary id") >= 0 ||
-                               prm.get("Region") != "none";
+              const bool set =
+                prm.get_integer("Boundary id") >= 0 ||
+                prm.get("Region") != FEM::TractionCondition::default_region;
               prm.leave_subsection();
               if (set)
                 {

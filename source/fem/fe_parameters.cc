@@ -167,11 +167,14 @@ namespace perideal
                                    return std::isspace(c);
                                  }),
                   f.end());
-          if (t.boundary_id < 0 && r == "none" && f != "0;0;0")
+          std::string none = TractionCondition::default_function;
+          none.erase(std::remove(none.begin(), none.end(), ' '), none.end());
+          if (t.boundary_id < 0 && r == TractionCondition::default_region &&
+              f != none)
             throw InputError(name + "/Region",
                              "the traction has a Function but no faces: give "
                              "a Boundary id or a Region");
-          if (t.boundary_id >= 0 || r != "none")
+          if (t.boundary_id >= 0 || r != TractionCondition::default_region)
             {
               if (t.boundary_id < 0)
                 t.region =

@@ -491,7 +491,8 @@ namespace perideal
               if (cell->is_locally_owned())
                 for (const unsigned int f : cell->face_indices())
                   n_faces += cell->face(f)->at_boundary() &&
-                             t.region.contains(cell->face(f)->center());
+                             t.loads(cell->face(f)->boundary_id(),
+                                     cell->face(f)->center());
             if (dealii::Utilities::MPI::sum(n_faces, comm) == 0)
               throw InputError(t.name + "/Region",
                                "holds the centre of no boundary face of the "
@@ -871,12 +872,8 @@ namespace perideal
             if (cell->face(f)->at_boundary())
               for (const auto &tr : parameters.tractions)
                 {
-                  const bool on = tr.boundary_id >= 0 ?
-                                    cell->face(f)->boundary_id() ==
-                                      static_cast<dealii::types::boundary_id>(
-                                        tr.boundary_id) :
-                                    tr.region.contains(cell->face(f)->center());
-                  if (!on)
+                  if (!tr.loads(cell->face(f)->boundary_id(),
+                                cell->face(f)->center()))
                     continue;
                   fe_face.reinit(cell, f);
                   cell_f = 0;

@@ -32,6 +32,15 @@ namespace perideal
       static constexpr const char *default_function = "0; 0; 0";
       /** The subsection it came from, for messages. */
       std::string name;
+
+      /** Whether the traction loads the boundary face with id @p id and
+       * centre @p centre. */
+      bool
+      loads(const unsigned int id, const dealii::Point<3> &centre) const
+      {
+        return boundary_id >= 0 ? id == static_cast<unsigned int>(boundary_id) :
+                                  region.contains(centre);
+      }
     };
 
     /**

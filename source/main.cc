@@ -1,4 +1,5 @@
 #include <perideal/app/application.h>
+#include <perideal/time_integration/stop_request.h>
 
 #include <unistd.h>
 
@@ -55,9 +56,23 @@ namespace
     ::_exit(1);
   }
 
+  /**
+   * Before the libraries' initialisers and MPI's start (0.3 s on one
+   * process here): a SIGTERM or SIGINT from the first instant is a
+   * request to stop, acted on once the set-up can (exit code 3), not
+   * the default ending with 128 + signal.
+   */
+  void
+  preinit(int argc, char **argv, char **env)
+  {
+    perideal::TimeIntegration::StopRequest::install();
+    check_thread_variable(argc, argv, env);
+  }
+
   __attribute__((section(".preinit_array"),
-                 used)) void (*const thread_check)(int, char **, char **) =
-    &check_thread_variable;
+                 used)) void (*const preinit_entry)(int,
+                                                    char **,
+                                                    char **) = &preinit;
 } // namespace
 
 int

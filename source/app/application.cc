@@ -991,8 +991,9 @@ namespace perideal
 
           try
             {
-              // SIGTERM and SIGINT from here on stop the run cleanly (at
-              // the end of the set-up or after a checkpoint).
+              // Again: MPI_Init reset SIGTERM to its default. From here
+              // on SIGTERM and SIGINT stop the run cleanly (at the end of
+              // the set-up or after a checkpoint).
               TimeIntegration::StopRequest::install();
               // Variant entries {a|b} make a parameter study.
               const std::vector<std::string> varied =

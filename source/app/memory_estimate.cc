@@ -192,19 +192,27 @@ namespace perideal
                 f += fraction_within(zone, band, extent.box);
               e.pd_nodes = std::min(1., f) * extent.n_cells;
 
-              // Coarse FE cells, refined towards the zone.
+              // Coarse FE cells, refined as the lattice is (Global
+              // refinements); those in the zone removed, those within the
+              // band (and a cell) of it refined towards it.
               fe_coarse_cells = 1;
               for (const unsigned int n : coupling.fe_subdivisions)
                 fe_coarse_cells *= n;
-              double near = 0;
+              const double global =
+                std::pow(2., scene.get_global_refinements());
+              const double cell = extent.box.side_length(0) /
+                                  (global * coupling.fe_subdivisions[0]);
+              double zone_fraction = 0, near = 0;
               for (const auto &zone : coupling.pd_zone)
-                near += fraction_within(zone,
-                                        band + extent.box.side_length(0) /
-                                                 coupling.fe_subdivisions[0],
-                                        extent.box);
-              e.fe_cells = fe_coarse_cells *
-                           (1 + std::min(1., near) *
-                                  (std::pow(8., coupling.fe_refinements) - 1));
+                {
+                  zone_fraction += fraction_within(zone, 0, extent.box);
+                  near += fraction_within(zone, band + cell, extent.box);
+                }
+              zone_fraction = std::min(1., zone_fraction);
+              near          = std::max(0., std::min(1., near) - zone_fraction);
+              e.fe_cells    = fe_coarse_cells * std::pow(global, 3) *
+                           (1 - zone_fraction +
+                            near * (std::pow(8., coupling.fe_refinements) - 1));
             }
           // A full family: the lattice points within the horizon.
           const double family =

@@ -244,6 +244,30 @@ PY
     grep -q "^  set Directory = study/run_002$" study/run_002/input.prm ||
       fail "input.prm of run 2 does not name its directory"
     ;;
+  memory_estimate)
+    # The estimate printed before the set-up counts what the set-up makes,
+    # within a third: the peridynamic nodes and finite element DoFs of the
+    # coupled bar with 0, 1 and 2 global refinements (which refine the
+    # lattice and the finite element grid alike; the DoFs were counted a
+    # third of the actual with one refinement).
+    shipped="$prm_dir/../../prm/coupled_velocity_gradient_bar.prm"
+    for g in 0 1 2; do
+      sed "s|set Directory.*|set Directory = est|; s|set End time.*|set End time = 5e-8|; s|set Subdivisions     = 99, 6, 6|set Subdivisions = 99, 6, 6\n  set Global refinements = $g|" \
+        "$shipped" >est.prm
+      grep -q "Global refinements = $g" est.prm || fail "the shipped coupled bar's Subdivisions line changed"
+      "$exe" est.prm >stdout 2>stderr || fail "refinements $g: exit code $?"
+      python3 - stdout "$g" <<'PY' || fail "refinements $g: estimate and set-up disagree"
+import re, sys
+text = open(sys.argv[1]).read()
+est = re.search(r"memory estimate .*\((\d+) nodes, .* bonds, (\d+) FE DoFs\)", text)
+nodes = int(re.search(r"peridynamic nodes +(\d+)", text).group(1))
+dofs = int(re.search(r"(\d+) degrees of freedom", text).group(1))
+for name, e, a in (("nodes", int(est.group(1)), nodes), ("FE DoFs", int(est.group(2)), dofs)):
+    if abs(e / a - 1) > 1 / 3:
+        sys.exit("refinements %s: %s estimated %d, made %d" % (sys.argv[2], name, e, a))
+PY
+      rm -rf est
+    done ;;
   *) fail "unknown case $case" ;;
 esac
 echo "$case: OK"

@@ -13,7 +13,11 @@ namespace perideal
      */
     namespace StopRequest
     {
-      /** Install the handlers (the executable does, once). */
+      /** Install the handlers. The executable does before its libraries'
+       * initialisers run, and again after MPI_Init, which resets SIGTERM
+       * to its default action. A signal while the dynamic loader maps the
+       * libraries (the first 0.2 s of a process here) still ends the
+       * process with 128 + signal, before anything is written. */
       void
       install();
 

@@ -85,7 +85,8 @@ add_test(NAME fuzz/checker_catches_failures
 foreach(_case help unknown_option print_parameters unstable fields parallel_fields
         study study_parallel earlier_results checkpoints_file restart_twice
         variant_in_include restart_elsewhere long_line
-        thread_variable json_input byte_order_mark probe_roundoff memory_estimate)
+        thread_variable json_input byte_order_mark probe_roundoff memory_estimate
+        structured_input_errors)
   add_test(NAME cli/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_CURRENT_SOURCE_DIR}/cli

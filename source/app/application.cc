@@ -2,7 +2,9 @@
 #include <perideal/app/parameter_study.h>
 #include <perideal/app/setup_checks.h>
 #include <perideal/app/simulation.h>
+#include <perideal/app/structured_input.h>
 #include <perideal/base/input_error.h>
+#include <perideal/base/parameter_tools.h>
 #include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/probe_points.h>
 #include <perideal/geometry/scene.h>
@@ -63,30 +65,6 @@ namespace perideal
         "\n"
         "Threads: every core, or DEAL_II_NUM_THREADS (at least 1) per process.\n";
 
-      /** The additional information of a deal.II exception, trimmed. */
-      std::string
-      exception_text(const dealii::ExceptionBase &e)
-      {
-        std::ostringstream info;
-        e.print_info(info);
-        std::string text = dealii::Utilities::trim(info.str());
-        // deal.II indents continuation lines; keep the message compact.
-        std::string compact;
-        bool        space = false;
-        for (const char c : text)
-          {
-            if (c == '\n' || c == ' ' || c == '\t')
-              space = true;
-            else
-              {
-                if (space && !compact.empty())
-                  compact += ' ';
-                compact += c;
-                space = false;
-              }
-          }
-        return compact;
-      }
     } // namespace
 
 
@@ -265,7 +243,7 @@ namespace perideal
               }
             catch (const dealii::ExceptionBase &e)
               {
-                error = exception_text(e);
+                error = Base::exception_text(e);
               }
             for (unsigned int k = 0; k < path.size(); ++k)
               prm.leave_subsection();
@@ -558,19 +536,11 @@ namespace perideal
       }
       const std::string extension =
         std::filesystem::path(filename).extension().string();
-      try
+      // deal.II's own readers for its XML and JSON formats.
+      if (extension == ".xml" || extension == ".json")
         {
-          // deal.II's own readers for its XML and JSON formats.
-          if (extension == ".xml" || extension == ".json")
-            {
-              prm.parse_input(filename);
-              return;
-            }
-        }
-      catch (const dealii::ExceptionBase &e)
-        {
-          throw std::runtime_error("in the parameter file '" + filename +
-                                   "': " + exception_text(e));
+          read_structured_parameter_file(prm, filename);
+          return;
         }
 
       const std::string text = read_parameter_text(filename);
@@ -603,7 +573,7 @@ namespace perideal
       catch (const dealii::ExceptionBase &e)
         {
           throw std::runtime_error("in the parameter file '" + filename +
-                                   "': " + exception_text(e));
+                                   "': " + Base::exception_text(e));
         }
     }
 
@@ -1025,7 +995,7 @@ namespace perideal
           catch (const dealii::ExceptionBase &e)
             {
               if (root)
-                std::cerr << "perideal: error: " << exception_text(e)
+                std::cerr << "perideal: error: " << Base::exception_text(e)
                           << std::endl;
               return 1;
             }

@@ -17,6 +17,32 @@ namespace perideal
   namespace Base
   {
     std::string
+    exception_text(const dealii::ExceptionBase &e)
+    {
+      std::ostringstream info;
+      e.print_info(info);
+      std::string text = dealii::Utilities::trim(info.str());
+      // deal.II indents continuation lines; keep the message compact.
+      std::string compact;
+      bool        space = false;
+      for (const char c : text)
+        {
+          if (c == '\n' || c == ' ' || c == '\t')
+            space = true;
+          else
+            {
+              if (space && !compact.empty())
+                compact += ' ';
+              compact += c;
+              space = false;
+            }
+        }
+      return compact;
+    }
+
+
+
+    std::string
     to_string(const double value)
     {
       for (int digits = 6; digits < 17; ++digits)

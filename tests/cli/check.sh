@@ -93,6 +93,25 @@ case "$case" in
     cmp -s first/statistics.csv json/statistics.csv ||
       cmp -s <(cut -d, -f11 --complement first/statistics.csv) <(cut -d, -f11 --complement json/statistics.csv) ||
       fail "the copy gives other results" ;;
+  structured_input_errors)
+    # Errors in JSON and XML inputs name the entry by its path, and a file
+    # that does not parse names its line (deal.II's readers gave only the
+    # value and the pattern, or '<unspecified file>(3)').
+    expect() { # file, expected message
+      "$exe" "$1" >stdout 2>stderr; code=$?
+      [[ $code -eq 1 ]] || fail "$1: exit code $code, expected 1"
+      grep -qF "$2" stderr || fail "$1: the message is not '$2'"
+      [[ $(wc -l <stderr) -eq 1 ]] || fail "$1: more than one line"; }
+    printf '{"Simulation": {"End time": "1e-7"}, "Material": {"Young'"'"'s modulus": {"value": "7e10x", "documentation": "E"}}}\n' >value.json
+    expect value.json "in the parameter file 'value.json': parameter 'Material/Young's modulus' = '7e10x': The string <7e10x> does not match"
+    printf '{"Simulation": {"Modell": "pd"}}\n' >name.json
+    expect name.json "in the parameter file 'name.json': 'Simulation/Modell' is not a declared entry"
+    printf '{"Simulation": {"Model": "pd" \n' >cut.json
+    expect cut.json "in the parameter file 'cut.json', line "
+    printf '<?xml version="1.0"?>\n<ParameterHandler><Material><Young_27s_20modulus><value>abc</value></Young_27s_20modulus></Material></ParameterHandler>\n' >value.xml
+    expect value.xml "in the parameter file 'value.xml': parameter 'Material/Young's modulus' = 'abc': The string <abc> does not match"
+    printf '<?xml version="1.0"?>\n<ParameterHandler><Simulation><Model><value>pd</value></Model>\n' >cut.xml
+    expect cut.xml "in the parameter file 'cut.xml', line 3: unexpected end of data" ;;
   byte_order_mark)
     # A UTF-8 byte-order mark before the first line (some Windows editors
     # write one): the file reads as without it (it was refused as an

@@ -2,6 +2,7 @@
 #define perideal_base_parameter_tools_h
 
 #include <deal.II/base/bounding_box.h>
+#include <deal.II/base/exceptions.h>
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/point.h>
 
@@ -14,6 +15,11 @@ namespace perideal
 {
   namespace Base
   {
+    /** The additional information of a deal.II exception, trimmed and on
+     * one line. */
+    std::string
+    exception_text(const dealii::ExceptionBase &e);
+
     /**
      * A number as a parameter default: the shortest text that reads back
      * as the same double (1e-06, 0.5, 100), so that a default is written

@@ -86,7 +86,7 @@ foreach(_case help unknown_option print_parameters unstable fields parallel_fiel
         study study_parallel earlier_results checkpoints_file restart_twice
         variant_in_include restart_elsewhere long_line
         thread_variable json_input byte_order_mark probe_roundoff memory_estimate
-        structured_input_errors)
+        structured_input_errors mesh_files)
   add_test(NAME cli/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_CURRENT_SOURCE_DIR}/cli

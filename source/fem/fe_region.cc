@@ -257,7 +257,7 @@ namespace perideal
           if (io != std::string::npos)
             text = text.substr(0, io) +
                    "it does not parse in the format its extension names "
-                   "(.msh Gmsh, .inp Abaqus, .ucd, .vtk, ...)";
+                   "(.msh Gmsh, .inp UCD or Abaqus, .vtk, ...)";
           throw InputError("Geometry/Mesh file", text);
         }
 

@@ -12,15 +12,69 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
 #include <string>
+#include <type_traits>
 
 namespace perideal
 {
   namespace Geometry
   {
+    namespace
+    {
+      /**
+       * The GridIn format of @p file (open as @p in) from its extension,
+       * in any case. deal.II reads .inp as UCD; Abaqus writes .inp too,
+       * with keyword lines starting with '*' where UCD has numbers.
+       */
+      dealii::GridIn<3>::Format
+      mesh_file_format(const std::string &file, std::istream &in)
+      {
+        std::string extension = std::filesystem::path(file).extension();
+        if (!extension.empty())
+          extension.erase(0, 1);
+        std::transform(extension.begin(),
+                       extension.end(),
+                       extension.begin(),
+                       [](const unsigned char c) { return std::tolower(c); });
+        dealii::GridIn<3>::Format format = dealii::GridIn<3>::Default;
+        try
+          {
+            format = dealii::GridIn<3>::parse_format(extension);
+          }
+        catch (...)
+          {
+            throw InputError(
+              "Geometry/Mesh file",
+              "'" + file + "': " +
+                (extension.empty() ? "a file name without an extension" :
+                                     "the extension '." + extension + "'") +
+                " names no mesh format PeriDeal reads; allowed: .msh "
+                "(Gmsh), .inp or .ucd (UCD or Abaqus), .vtk, .vtu, .unv, "
+                ".dbmesh, .xda, .dat (Tecplot)");
+          }
+        if (format == dealii::GridIn<3>::ucd)
+          {
+            std::string line;
+            while (std::getline(in, line))
+              {
+                const std::string text = dealii::Utilities::trim(line);
+                if (text.empty() || text[0] == '#')
+                  continue;
+                if (text[0] == '*')
+                  format = dealii::GridIn<3>::abaqus;
+                break;
+              }
+          }
+        return format;
+      }
+    } // namespace
+
+
+
     void
     Scene::declare_parameters(dealii::ParameterHandler &prm)
     {
@@ -37,9 +91,12 @@ namespace perideal
       prm.declare_entry("Mesh file",
                         defaults.mesh_file,
                         Anything(),
-                        "Mesh file (.msh, .inp, .ucd, .vtk) when Mesh source "
-                        "= file; a relative path is taken from the directory "
-                        "the program runs in.");
+                        "Mesh file when Mesh source = file: .msh (Gmsh), "
+                        ".inp or .ucd (UCD, or Abaqus if its first line "
+                        "starts with '*'), .vtk, .vtu, .unv, .dbmesh, .xda, "
+                        ".dat (Tecplot), in any case. Finite elements need "
+                        "hexahedra. A relative path is taken from the "
+                        "directory the program runs in.");
       prm.declare_entry("Box lower corner",
                         Base::to_string(defaults.lower_corner),
                         Anything(),
@@ -123,9 +180,11 @@ namespace perideal
                   "Geometry/Mesh file",
                   "must name a file when Mesh source = file");
           std::ifstream in(mesh_file);
-          require(static_cast<bool>(in),
+          require(static_cast<bool>(in) &&
+                    !std::filesystem::is_directory(mesh_file),
                   "Geometry/Mesh file",
                   "cannot open '" + mesh_file + "'");
+          mesh_format = mesh_file_format(mesh_file, in);
         }
       prm.leave_subsection();
     }
@@ -184,7 +243,7 @@ namespace perideal
           dealii::GridIn<3> grid_in(full);
           try
             {
-              grid_in.read(mesh_file);
+              grid_in.read(mesh_file, mesh_format);
             }
           catch (const dealii::ExceptionBase &e)
             {
@@ -395,6 +454,15 @@ namespace perideal
     {
       dealii::Triangulation<3> coarse;
       create_coarse_mesh(coarse);
+      // p4est takes hexahedra only (and crashes on other cells).
+      if (std::is_same_v<TriangulationType,
+                         dealii::parallel::distributed::Triangulation<3>>)
+        require(coarse.all_reference_cells_are_hyper_cube(),
+                "Geometry/Mesh file",
+                "'" + mesh_file +
+                  "' holds tetrahedra, prisms or pyramids: the finite "
+                  "elements take hexahedral meshes only (peridynamics "
+                  "takes any cells)");
       tria.copy_triangulation(coarse);
       if (n_global_refinements > 0)
         tria.refine_global(n_global_refinements);

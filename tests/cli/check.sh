@@ -93,6 +93,66 @@ case "$case" in
     cmp -s first/statistics.csv json/statistics.csv ||
       cmp -s <(cut -d, -f11 --complement first/statistics.csv) <(cut -d, -f11 --complement json/statistics.csv) ||
       fail "the copy gives other results" ;;
+  mesh_files)
+    # Mesh files: the bar of fields.prm as UCD (.ucd) and as Abaqus
+    # (.INP: the extension in any case; deal.II read .inp as UCD only, so
+    # Abaqus files were refused, and .MSH was refused as '(none)') gives
+    # the box's probes. A tetrahedral mesh is refused for finite elements
+    # (p4est crashed on it), a file without extension names the formats.
+    python3 - <<'PY'
+nx, ny, nz, L, W = 6, 2, 2, 0.012, 0.004
+ids = {}
+with open("bar.ucd", "w") as ucd, open("bar.INP", "w") as inp:
+    pts = [(i, j, k) for k in range(nz + 1) for j in range(ny + 1) for i in range(nx + 1)]
+    for n, p in enumerate(pts, 1): ids[p] = n
+    hexes = []
+    for k in range(nz):
+        for j in range(ny):
+            for i in range(nx):
+                c = [(i, j, k), (i + 1, j, k), (i + 1, j + 1, k), (i, j + 1, k)]
+                hexes.append([ids[v] for v in c] + [ids[(a, b, k + 1)] for a, b, _ in c])
+    ucd.write("%d %d 0 0 0\n" % (len(pts), len(hexes)))
+    inp.write("*Heading\nbar\n*Node\n")
+    for n, (i, j, k) in enumerate(pts, 1):
+        x = (i * L / nx, j * W / ny, k * W / nz)
+        ucd.write("%d %r %r %r\n" % ((n,) + x))
+        inp.write("%d, %r, %r, %r\n" % ((n,) + x))
+    inp.write("*Element, type=C3D8, ELSET=bar\n")
+    for e, h in enumerate(hexes, 1):
+        ucd.write("%d 0 hex %s\n" % (e, " ".join(map(str, h))))
+        inp.write("%d, %s\n" % (e, ", ".join(map(str, h))))
+with open("tet.vtk", "w") as f:
+    f.write("# vtk DataFile Version 3.0\ntet\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+            "POINTS 4 double\n0 0 0\n0.01 0 0\n0 0.01 0\n0 0 0.01\n"
+            "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n")
+PY
+    probe='subsection Probes\n  set Points = 0.0105, 0.0027, 0.0013\nend\n'
+    model='subsection Simulation\n  set Model = fem\nend\n'
+    { printf "$model"; cat "$prm_dir/fields.prm"; printf "$probe"; } >box.prm
+    "$exe" box.prm >stdout 2>stderr || fail "the box: exit code $?"
+    mv fields box
+    for mesh in bar.ucd bar.INP; do
+      { cat box.prm; printf 'subsection Geometry\n  set Mesh source = file\n  set Mesh file = %s\nend\n' "$mesh"; } >mesh.prm
+      "$exe" mesh.prm >stdout 2>stderr || fail "$mesh: exit code $?"
+      python3 - box/probes.csv fields/probes.csv <<'PY' || fail "$mesh: other probes than the box"
+import csv, sys
+a, b = (list(csv.reader(open(f))) for f in sys.argv[1:])
+assert len(a) == len(b) > 2, (len(a), len(b))
+scale = max(abs(float(x)) for r in a[1:] for x in r[1:]) or 1
+worst = max(abs(float(x) - float(y)) for r, s in zip(a[1:], b[1:]) for x, y in zip(r[1:], s[1:]))
+assert worst < 1e-12 * scale, worst / scale
+PY
+      rm -rf fields
+    done
+    expect() { # prm, expected message
+      "$exe" "$1" >stdout 2>stderr; code=$?
+      [[ $code -eq 1 ]] || fail "$1: exit code $code, expected 1"
+      grep -qF "$2" stderr || fail "$1: the message is not '$2'"; }
+    sed 's/bar.INP/tet.vtk/' mesh.prm >tet.prm
+    expect tet.prm "parameter 'Geometry/Mesh file': 'tet.vtk' holds tetrahedra, prisms or pyramids: the finite elements take hexahedral meshes only"
+    cp bar.ucd noext && sed 's/bar.INP/noext/' mesh.prm >noext.prm
+    expect noext.prm "'noext': a file name without an extension names no mesh format PeriDeal reads; allowed: .msh (Gmsh)"
+    [[ -e fields ]] && fail "a refused mesh left an output directory" ;;
   structured_input_errors)
     # Errors in JSON and XML inputs name the entry by its path, and a file
     # that does not parse names its line (deal.II's readers gave only the

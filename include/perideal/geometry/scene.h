@@ -6,6 +6,7 @@
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
+#include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/tria.h>
 
 #include <string>
@@ -142,8 +143,11 @@ namespace perideal
       void
       create_coarse_mesh(dealii::Triangulation<3> &tria) const;
 
-      std::string               mesh_source = "box";
-      std::string               mesh_file;
+      std::string mesh_source = "box";
+      std::string mesh_file;
+      /** The reader of the mesh file: from its extension (any case), an
+       * .inp file whose first statement starts with '*' is Abaqus's. */
+      dealii::GridIn<3>::Format mesh_format  = dealii::GridIn<3>::Default;
       dealii::Point<3>          lower_corner = dealii::Point<3>(0, 0, 0);
       dealii::Point<3>          upper_corner = dealii::Point<3>(1, 1, 1);
       std::vector<unsigned int> subdivisions = {1, 1, 1};

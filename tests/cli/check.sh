@@ -150,6 +150,8 @@ PY
       grep -qF "$2" stderr || fail "$1: the message is not '$2'"; }
     sed 's/bar.INP/tet.vtk/' mesh.prm >tet.prm
     expect tet.prm "parameter 'Geometry/Mesh file': 'tet.vtk' holds tetrahedra, prisms or pyramids: the finite elements take hexahedral meshes only"
+    : >empty.msh && sed 's/bar.INP/empty.msh/' mesh.prm >empty.prm
+    expect empty.prm "parameter 'Geometry/Mesh file': cannot read 'empty.msh' as a mesh"
     cp bar.ucd noext && sed 's/bar.INP/noext/' mesh.prm >noext.prm
     expect noext.prm "'noext': a file name without an extension names no mesh format PeriDeal reads; allowed: .msh (Gmsh)"
     [[ -e fields ]] && fail "a refused mesh left an output directory" ;;

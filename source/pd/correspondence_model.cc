@@ -49,26 +49,23 @@ namespace perideal
 
 
       /**
-       * sum_j w |Y - F xi|^2 of a family from @p yy = sum_j w |Y|^2, its
-       * @p F = N K^-1 (N = sum_j w Y (x) xi) and @p Kinv: F minimises the
-       * sum, which with eta = Y - xi and H = F - I is sum w |eta|^2 -
-       * H : (H K), and sum w |eta|^2 = yy - 2 tr N + tr K with N = F K.
-       * yy is of the size of sum w |xi|^2, so the result keeps its
-       * round-off (about 1e-16 of the control energy at unit strain), far
-       * below what the energy check resolves. Out of line: inlined, it
-       * costs the bond loop its registers.
+       * sum_j w |Y - F xi|^2 of a family from @p ee = sum_j w |Y - xi|^2,
+       * its @p F = N K^-1 (N = sum_j w Y (x) xi) and @p Kinv: F minimises
+       * the sum, which with eta = Y - xi and H = F - I is
+       * sum w |eta|^2 - H : (H K). Both terms are of the size of the
+       * deformation, so the round-off is about 1e-16 of sum w |eta|^2 (a
+       * body at rest gives 0, not 1e-16 of sum w |xi|^2 as an expansion in
+       * Y would). The sum of squares is not negative, nor is the result.
+       * Out of line: inlined, it costs the bond loop its registers.
        */
       __attribute__((noinline)) double
-      control_family_sum(const double        yy,
+      control_family_sum(const double        ee,
                          const Tensor<2, 3> &F,
                          const Tensor<2, 3> &Kinv)
       {
-        const Tensor<2, 3> K  = dealii::invert(Kinv);
-        const Tensor<2, 3> N  = F * K;
-        const Tensor<2, 3> HK = N - K;
-        return (yy - 2. * dealii::trace(N) + dealii::trace(K)) -
-               dealii::scalar_product(F - dealii::unit_symmetric_tensor<3>(),
-                                      HK);
+        const Tensor<2, 3> K = dealii::invert(Kinv);
+        const Tensor<2, 3> H = F - dealii::unit_symmetric_tensor<3>();
+        return std::max(0., ee - dealii::scalar_product(H, H * K));
       }
     } // namespace
 
@@ -498,9 +495,9 @@ namespace perideal
               const Pair    bi0 = load_pair(Bi), bi1 = load_pair(Bi + 3),
                          bi2    = load_pair(Bi + 6);
               const double bi20 = Bi[2], bi21 = Bi[5], bi22 = Bi[8];
-              // sum_j w |Y|^2 for control_family_sum().
-              Pair   yy01 = {};
-              double yy2  = 0;
+              // sum_j w |Y - xi|^2 for control_family_sum().
+              Pair   ee01 = {};
+              double ee2  = 0;
               for (unsigned int b = off[i]; b < off[i + 1]; ++b)
                 {
                   const unsigned int j  = nb[b];
@@ -527,12 +524,14 @@ namespace perideal
                   f2 += w * g2;
                   if (with_energy)
                     {
-                      yy01 += splat(w) * (Y01 * Y01);
-                      yy2 += w * (Y2 * Y2);
+                      const Pair   e01 = Y01 - d01;
+                      const double e2  = Y2 - d2;
+                      ee01 += splat(w) * (e01 * e01);
+                      ee2 += w * (e2 * e2);
                     }
                 }
               if (with_energy)
-                family_sums[i] = control_family_sum((yy01[0] + yy01[1]) + yy2,
+                family_sums[i] = control_family_sum((ee01[0] + ee01[1]) + ee2,
                                                     deformation_gradient[i],
                                                     shape_tensor_inverse[i]);
               force_density[i][0] = f01[0];

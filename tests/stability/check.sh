@@ -159,6 +159,33 @@ PRM
     grep -q "broken bonds lowered the stable estimate to .* below the input Simulation/Time step" stderr ||
       fail "the message does not say why"
     grep -q "Fixed time step above the estimate = stop" stderr || fail "the message does not name the parameter" ;;
+  small_amplitude)
+    # The energies of a body at rest are zero, and at small amplitude they
+    # scale with the amplitude squared: the shipped elastic bar at its
+    # velocities times 1 and 1e-9, and at rest. The control energy was
+    # summed from |Y|^2, with a round-off of 1e-16 of sum w |xi|^2: the bar
+    # at rest started with a strain energy of about -1e-12 J, and at 1e-9
+    # times the velocities its strain energy was negative.
+    for s in 1 1e-9 0; do
+      scene "$bar" "$elastic" "Simulation/End time=2e-6" "Output/Interval=2.5e-7" \
+            "Initial conditions/Velocity=$s*394*x; $s*-130*(y - c); $s*-130*(z - c)"
+      "$exe" scene.prm >stdout 2>stderr || fail "velocities times $s: exit code $?"
+      mv out "out_$s"
+    done
+    python3 - out_1/statistics.csv out_1e-9/statistics.csv out_0/statistics.csv <<'PY' || fail "the energies do not scale"
+import csv, sys
+big, small, rest = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
+assert len(big) == len(small) == len(rest) > 5
+for r in rest:
+    assert 0 <= float(r["strain_energy"]) < 1e-20 and float(r["kinetic_energy"]) < 1e-20, r
+assert float(rest[0]["strain_energy"]) == 0, rest[0]
+for a, b in zip(big[1:], small[1:]):
+    for key in ("kinetic_energy", "strain_energy"):
+        ratio = float(b[key]) / (1e-18 * float(a[key]))
+        # 6.5e-4 measured: Y = y_j - y_i loses digits at strains of 1e-13.
+        assert abs(ratio - 1) < 2e-3, (a["time"], key, ratio)
+PY
+    ;;
   fracture_step_*)
     # fracture_step_SCENE_FACTOR: the notched bar (SCENE notched_bar, the
     # paper's rate, or notched_bar_low_rate, 0.35 L) at that horizon factor

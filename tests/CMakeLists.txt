@@ -86,7 +86,8 @@ foreach(_case help unknown_option print_parameters unstable fields parallel_fiel
         study study_parallel earlier_results checkpoints_file restart_twice
         variant_in_include restart_elsewhere long_line
         thread_variable json_input byte_order_mark probe_roundoff memory_estimate
-        structured_input_errors mesh_files)
+        structured_input_errors mesh_files empty_rank_fields study_refused_run
+        study_stop_resume output_write_fails)
   add_test(NAME cli/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_CURRENT_SOURCE_DIR}/cli
@@ -98,7 +99,7 @@ endforeach()
 foreach(_case large_step large_step_parallel damping_cause fracture_margin
         above_critical
         above_critical_sparse_output below_critical
-        warning_horizon warning_poisson warning_poisson_fem warning_shape_tensor warning_zone_slaved fixed_step_stop
+        warning_horizon warning_poisson warning_poisson_fem warning_shape_tensor warning_zone_slaved fixed_step_stop small_amplitude
         fracture_step_notched_bar_2.015 fracture_step_notched_bar_3.015
         fracture_step_notched_bar_4.015 fracture_step_notched_bar_low_rate_2.015
         fracture_step_notched_bar_low_rate_3.015 fracture_step_notched_bar_low_rate_4.015)
@@ -113,7 +114,7 @@ endforeach()
 # on 1 and 2 processes, after SIGTERM, from damaged checkpoints.
 foreach(_case notched_bar coupled_notched_bar notched_bar_parallel
         coupled_notched_bar_parallel sigterm sigterm_setup damaged_checkpoint
-        changed_horizon)
+        changed_horizon mesh_changed fields_deleted)
   add_test(NAME restart/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_SOURCE_DIR}/prm

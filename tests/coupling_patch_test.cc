@@ -42,7 +42,7 @@ using namespace perideal;
 
 namespace
 {
-  const double dx = 1e-3, delta_factor = 3.015, strain = 1e-3, dt = 1e-9;
+  const double dx = 1e-3, delta_factor = 3.015, strain = 1e-3, dt = 1e-8;
 
   struct Result
   {
@@ -60,9 +60,11 @@ namespace
                                   std::ceil(((m + 1) * delta_factor + 2) / 2));
     const unsigned int nx = 2 * x0 + 6;
     std::ostringstream text;
-    const std::string  rate = shear ? "1e6*y; 0; 0" : "1e6*x; 0; 0";
+    // G = strain / dt: 6.5 km/s at the far end, about the wave speed
+    // (the set-up refuses ten times it, where a run stops as a runaway).
+    const std::string rate = shear ? "1e5*y; 0; 0" : "1e5*x; 0; 0";
     text << "subsection Simulation\n set Model = coupled\n"
-         << " set End time = 1e-9\n set Time step = 1e-9\nend\n"
+         << " set End time = 1e-8\n set Time step = 1e-8\nend\n"
          << "subsection Geometry\n set Box lower corner = 0, 0, 0\n"
          << " set Box upper corner = " << nx * dx << ", " << 14 * dx << ", "
          << 14 * dx << "\n set Subdivisions = " << nx << ", 14, 14\nend\n"

@@ -9,6 +9,7 @@
 #include <perideal/geometry/probe_points.h>
 #include <perideal/geometry/scene.h>
 #include <perideal/io/earlier_results.h>
+#include <perideal/io/field_writer.h>
 #include <perideal/io/output_parameters.h>
 #include <perideal/materials/material_parameters.h>
 #include <perideal/time_integration/stop_request.h>
@@ -60,8 +61,9 @@ namespace perideal
         "                       may change only Output and Simulation/End time\n"
         "  --stop-after N       stop after writing N checkpoints (exit code 3)\n"
         "\n"
-        "Exit codes: 0 done, 1 bad input, 2 unstable, 3 stopped after a\n"
-        "checkpoint (SIGTERM, SIGINT or --stop-after; resume with --restart).\n"
+        "Exit codes: 0 done, 1 bad input or output that cannot be written\n"
+        "(a full disk), 2 unstable, 3 stopped after a checkpoint (SIGTERM,\n"
+        "SIGINT or --stop-after; resume with --restart).\n"
         "\n"
         "Threads: every core, or DEAL_II_NUM_THREADS (at least 1) per process.\n";
 
@@ -223,10 +225,20 @@ namespace perideal
               inner.erase(0, 1);
             if (!inner.empty() && inner.back() == '}')
               inner.pop_back();
-            for (const std::string &part :
-                 dealii::Utilities::split_string_list(inner, '|'))
-              values.push_back(value.substr(0, open) + part +
-                               value.substr(close + 1));
+            // Every alternative, an empty one too (split_string_list()
+            // drops a trailing empty one, deal.II's study does not).
+            std::size_t from = 0;
+            while (true)
+              {
+                const std::size_t bar = inner.find('|', from);
+                values.push_back(
+                  value.substr(0, open) +
+                  dealii::Utilities::trim(inner.substr(from, bar - from)) +
+                  value.substr(close + 1));
+                if (bar == std::string::npos)
+                  break;
+                from = bar + 1;
+              }
           }
         std::string entry;
         for (const std::string &p : path)
@@ -744,10 +756,18 @@ namespace perideal
           }
         if (summary.stopped)
           {
+            // A study's run resumes from its own copy of the input, which
+            // holds its values (the study file cannot be restarted).
+            const bool study_run = !options.input_text.empty();
             pcout << "stopped: at step " << summary.n_steps
                   << ", t = " << summary.time << " s, after a checkpoint, by "
                   << summary.stop_reason << "; resume with perideal --restart "
-                  << output.directory << " " << filename << std::endl;
+                  << output.directory << " "
+                  << (study_run ? output.directory + "/input.prm" : filename)
+                  << (study_run ? " (this run of the study; the study's "
+                                  "later runs were not started)" :
+                                  "")
+                  << std::endl;
             result.exit_code = 3;
             return result;
           }
@@ -1018,6 +1038,13 @@ namespace perideal
             {
               if (root)
                 std::cerr << "perideal: error: " << e.what() << std::endl;
+              // HDF5's shutdown in MPI_Finalize would crash on a file it
+              // failed to write: end here (the tables are flushed).
+              if (IO::hdf5_left_open())
+                {
+                  std::cout.flush();
+                  std::_Exit(1);
+                }
               return 1;
             }
         }

@@ -231,6 +231,11 @@ namespace perideal
         {
           std::ostringstream name;
           name << "run_" << std::setw(3) << std::setfill('0') << run_no;
+          // A run refused while a subsection was entered (an error in
+          // Geometry, say) leaves prm there: back to the top level, the one
+          // that holds Output.
+          while (!prm.subsection_path_exists({"Output"}))
+            prm.leave_subsection();
           // The study's directory is that of the file; each run's is set
           // here (and stays set in prm until the next run resets it).
           prm.enter_subsection("Output");

@@ -5,6 +5,7 @@
 #include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/scene.h>
 #include <perideal/materials/material_parameters.h>
+#include <perideal/time_integration/stability.h>
 #include <perideal/time_integration/time_loop.h>
 
 #include <unistd.h>
@@ -71,7 +72,10 @@ namespace perideal
       loop.parse_parameters(prm);
 
       Geometry::ValueBounds bounds;
-      bounds.speed = 100 * material.dilatational_wave_speed();
+      // The speed at which a running scene stops as a runaway: an input
+      // beyond it could only stop at its first step.
+      bounds.speed =
+        TimeIntegration::runaway_speed(material.dilatational_wave_speed());
       bounds.displacement =
         100 * extent.box.get_boundary_points().first.distance(
                 extent.box.get_boundary_points().second);

@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -17,6 +19,52 @@ namespace perideal
 {
   namespace App
   {
+    namespace
+    {
+      const std::string mesh_digest_mark = "# mesh file digest ";
+
+      /**
+       * A mesh file is part of the physics a checkpoint holds, though its
+       * name may stay: the line "# mesh file digest H" (FNV-1a of its
+       * bytes) for the checkpoint's parameters, or nothing for a box. A
+       * comment, so that the parameter comparison passes it by.
+       */
+      std::string
+      mesh_digest_line(dealii::ParameterHandler &prm)
+      {
+        prm.enter_subsection("Geometry");
+        const bool        from_file = prm.get("Mesh source") == "file";
+        const std::string file      = prm.get("Mesh file");
+        prm.leave_subsection();
+        if (!from_file)
+          return "";
+        std::ifstream in(file, std::ios::binary);
+        std::uint64_t hash = 14695981039346656037ull;
+        char          block[1 << 16];
+        while (in.read(block, sizeof(block)) || in.gcount() > 0)
+          for (std::streamsize k = 0; k < in.gcount(); ++k)
+            {
+              hash ^= static_cast<unsigned char>(block[k]);
+              hash *= 1099511628211ull;
+            }
+        std::ostringstream line;
+        line << mesh_digest_mark << std::hex << hash << "\n";
+        return line.str();
+      }
+
+      /** The digest line of @p parameters, or "". */
+      std::string
+      mesh_digest_of(const std::string &parameters)
+      {
+        const std::size_t at = parameters.find(mesh_digest_mark);
+        return at == std::string::npos ?
+                 std::string() :
+                 parameters.substr(at, parameters.find('\n', at) - at);
+      }
+    } // namespace
+
+
+
     void
     Simulation::declare_parameters(dealii::ParameterHandler &prm)
     {
@@ -50,7 +98,7 @@ namespace perideal
       {
         std::ostringstream all;
         prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
-        parameters_text = all.str();
+        parameters_text = all.str() + mesh_digest_line(prm);
       }
       refuse_entries_of_other_models(prm);
       std::vector<TimeIntegration::Link *> links;
@@ -312,6 +360,14 @@ namespace perideal
                       r.folder +
                       "; a restart keeps every parameter but those of Output "
                       "and Simulation/End time";
+            else if (!mesh_digest_of(r.parameters).empty() &&
+                     mesh_digest_of(r.parameters) !=
+                       mesh_digest_of(parameters_text))
+              error = "parameter 'Geometry/Mesh file': the file's content "
+                      "has changed since the checkpoint " +
+                      r.folder +
+                      " was written; a restart needs the mesh it was "
+                      "written with";
           }
         catch (const std::exception &e)
           {

@@ -137,6 +137,7 @@ namespace perideal
         for (std::size_t e = 0; e < cell_points.size(); ++e)
           point_entries[next[cell_points[e]]++] = e;
       }
+      with_alpha = static_cast<bool>(weight);
       if (weight)
         {
           alpha.resize(points.size());
@@ -184,7 +185,9 @@ namespace perideal
                                         "stress_zz",
                                         "von_mises",
                                         "subdomain"};
-      if (!alpha.empty())
+      // Every process declares the same columns: the HDF5 datasets are
+      // created collectively.
+      if (with_alpha)
         names.push_back("alpha");
       frame.set_columns(names, geometry->points.size());
 
@@ -248,7 +251,7 @@ namespace perideal
                         [TimeIntegration::tensor_entries[k][1]];
         out[12] = Materials::von_mises_stress(s);
         out[13] = rank;
-        if (!alpha.empty())
+        if (with_alpha)
           out[14] = alpha[i];
       });
     }

@@ -56,8 +56,9 @@ namespace perideal
                             "position) and t, separated by ';'. Checked at "
                             "set-up over [0, End time] at nodes of the "
                             "region: every prescribed component must be "
-                            "finite, a velocity at most 100 times the "
-                            "dilatational wave speed and a displacement at "
+                            "finite, a velocity at most 10 times the "
+                            "dilatational wave speed (where a run stops as a "
+                            "runaway) and a displacement at "
                             "most 100 times the body's diagonal.");
           prm.declare_entry("Function constants",
                             "",
@@ -143,9 +144,10 @@ namespace perideal
                         Anything(),
                         "v at t = 0 [m/s], e.g. '394*x; -130*y; -130*z'. "
                         "Checked at set-up at nodes of the body: finite "
-                        "and at most 100 times the dilatational wave speed "
-                        "(a node would cross some 100 spacings per stable "
-                        "step; such a speed is a slip of units).");
+                        "and at most 10 times the dilatational wave speed "
+                        "(a node would cross some 10 spacings per stable "
+                        "step, and a run stops at this speed as a runaway; "
+                        "such a speed is a slip of units).");
       prm.declare_entry("Function constants",
                         "",
                         Anything(),
@@ -157,7 +159,7 @@ namespace perideal
                         Anything(),
                         "Body force per unit mass [m/s^2] in x, y, z, t. "
                         "Checked at set-up over [0, End time]: finite, and "
-                        "at most the acceleration that reaches 100 times "
+                        "at most the acceleration that reaches 10 times "
                         "the dilatational wave speed within End time.");
       prm.declare_entry("Function constants", "", Anything(), "");
       prm.leave_subsection();
@@ -301,7 +303,7 @@ namespace perideal
             bounds.end_time,
             velocity ? bounds.speed : bounds.displacement,
             velocity ? "m/s" : "m",
-            velocity ? "100 times the dilatational wave speed" :
+            velocity ? "10 times the dilatational wave speed" :
                        "100 times the body's diagonal",
             bc.name + "/Function");
         }
@@ -367,7 +369,7 @@ namespace perideal
                             -1,
                             bounds.speed,
                             "m/s",
-                            "100 times the dilatational wave speed",
+                            "10 times the dilatational wave speed",
                             "Initial conditions/Velocity");
       check_function_values(*body_acceleration,
                             all,
@@ -375,7 +377,7 @@ namespace perideal
                             bounds.end_time,
                             bounds.acceleration,
                             "m/s^2",
-                            "it would reach 100 times the dilatational wave "
+                            "it would reach 10 times the dilatational wave "
                             "speed within End time",
                             "Body force/Acceleration");
     }

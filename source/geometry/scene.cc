@@ -16,6 +16,7 @@
 #include <fstream>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <string>
 #include <type_traits>
 
@@ -70,6 +71,48 @@ namespace perideal
               }
           }
         return format;
+      }
+
+      /**
+       * Every cell of a mesh file has a positive volume, and a hexahedron
+       * a positive Jacobian at each vertex (the volume spanned by its three
+       * edges there, in deal.II's vertex order): a flat, collapsed, twisted
+       * (self-intersecting) or inverted cell would give a node a wrong or
+       * zero volume, the finite elements a zero time step.
+       */
+      void
+      check_cells(const dealii::Triangulation<3> &tria, const std::string &file)
+      {
+        unsigned int index = 0;
+        for (const auto &cell : tria.active_cell_iterators())
+          {
+            const double scale = std::pow(cell->diameter(), 3);
+            double       worst = cell->measure();
+            if (cell->reference_cell().is_hyper_cube())
+              for (unsigned int v = 0; v < 8; ++v)
+                {
+                  dealii::Tensor<1, 3> edge[3];
+                  for (unsigned int d = 0; d < 3; ++d)
+                    {
+                      const unsigned int bit = 1u << d;
+                      edge[d] = (cell->vertex(v ^ bit) - cell->vertex(v)) *
+                                ((v & bit) ? -1. : 1.);
+                    }
+                  worst = std::min(worst,
+                                   edge[0] * dealii::cross_product_3d(edge[1],
+                                                                      edge[2]));
+                }
+            std::ostringstream where;
+            where << cell->center();
+            require(worst > 1e-12 * scale,
+                    "Geometry/Mesh file",
+                    "cell " + std::to_string(index) + " of '" + file +
+                      "' (centre " + where.str() +
+                      ") is flat, collapsed, twisted or inverted: its volume "
+                      "or the volume spanned by its edges at a vertex is " +
+                      Base::to_string(worst) + " m^3, not positive");
+            ++index;
+          }
       }
     } // namespace
 
@@ -250,12 +293,16 @@ namespace perideal
               std::ostringstream info;
               e.print_info(info);
               // GridIn's message spans several lines: one line per error.
+              // It quotes what it failed to read: the bytes of a binary
+              // file are shown as '?', and at most 300 characters.
               std::string text;
               for (const char c : info.str())
                 if (!std::isspace(static_cast<unsigned char>(c)))
-                  text += c;
+                  text += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
                 else if (!text.empty() && text.back() != ' ')
                   text += ' ';
+              if (text.size() > 300)
+                text = text.substr(0, 300) + " ...";
               throw InputError("Geometry/Mesh file",
                                "cannot read '" + mesh_file + "' as a mesh: " +
                                  dealii::Utilities::trim(text));
@@ -266,6 +313,7 @@ namespace perideal
                                "cannot read '" + mesh_file +
                                  "' as a mesh: " + e.what());
             }
+          check_cells(full, mesh_file);
         }
 
       std::set<dealii::Triangulation<3>::active_cell_iterator> removed;

@@ -7,12 +7,17 @@
 #include <deal.II/grid/reference_cell.h>
 
 #include <hdf5.h>
+#include <sys/resource.h>
+#include <sys/statvfs.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,6 +27,9 @@ namespace perideal
   {
     namespace
     {
+      /** Set once an HDF5 file could not be written or closed. */
+      bool file_left_open = false;
+
       using CloudArray = TimeIntegration::FieldArray;
       using Geometry   = TimeIntegration::FieldGeometry;
 
@@ -239,7 +247,7 @@ namespace perideal
        * @p cell_offset on. One process writes through HDF5's POSIX driver:
        * the same file, without the 5 ms of an MPI-IO open and close.
        */
-      void
+      std::string
       write_hdf5(const std::string                 &filename,
                  const Geometry                    &geometry,
                  const bool                         with_geometry,
@@ -253,15 +261,31 @@ namespace perideal
                  std::vector<std::uint32_t>        &cells)
       {
         keep_file_blocks();
+        // A failure (a full disk) is noted, not thrown: every process
+        // still makes the collective calls and closes what it opened, and
+        // the caller stops all of them alike. An HDF5 file left open would
+        // crash HDF5's own close in MPI_Finalize.
+        std::string failure;
+        auto        note = [&](const auto result, const char *what) {
+          if (result < 0 && failure.empty())
+            failure = std::string("HDF5: ") + what + " failed" +
+                      (errno == ENOSPC ? " (no space left on the device)" : "");
+          return result;
+        };
         const hsize_t n    = geometry.points.size();
         const bool  serial = dealii::Utilities::MPI::n_mpi_processes(comm) == 1;
         const hid_t fapl   = h5_check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate");
         if (!serial)
           h5_check(H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL), "set MPI-IO");
+        errno = 0;
         const hid_t file =
           H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
         H5Pclose(fapl);
-        h5_check(file, ("creating '" + filename + "'").c_str());
+        if (file < 0)
+          {
+            note(file, ("creating '" + filename + "'").c_str());
+            return failure;
+          }
         // Each process writes one contiguous block per dataset: the
         // independent transfer needs no exchange between processes.
         const hid_t dxpl = h5_check(H5Pcreate(H5P_DATASET_XFER), "H5Pcreate");
@@ -274,35 +298,34 @@ namespace perideal
                            const hsize_t      n_rows,
                            const hsize_t      n_columns,
                            const void        *data) {
-          const hsize_t dims[2]  = {n_rows_total, n_columns};
-          const hsize_t start[2] = {first_row, 0};
-          const hsize_t count[2] = {n_rows, n_columns};
-          const hid_t   file_space =
-            h5_check(H5Screate_simple(2, dims, nullptr), "H5Screate");
-          const hid_t set = h5_check(H5Dcreate2(file,
-                                                name.c_str(),
-                                                type,
-                                                file_space,
-                                                H5P_DEFAULT,
-                                                H5P_DEFAULT,
-                                                H5P_DEFAULT),
-                                     "H5Dcreate");
-          const hid_t memory_space =
-            h5_check(H5Screate_simple(2, count, nullptr), "H5Screate");
+          const hsize_t dims[2]      = {n_rows_total, n_columns};
+          const hsize_t start[2]     = {first_row, 0};
+          const hsize_t count[2]     = {n_rows, n_columns};
+          const hid_t   file_space   = H5Screate_simple(2, dims, nullptr);
+          const hid_t   set          = note(H5Dcreate2(file,
+                                            name.c_str(),
+                                            type,
+                                            file_space,
+                                            H5P_DEFAULT,
+                                            H5P_DEFAULT,
+                                            H5P_DEFAULT),
+                                 "H5Dcreate");
+          const hid_t   memory_space = H5Screate_simple(2, count, nullptr);
           if (n_rows > 0)
-            h5_check(
-              H5Sselect_hyperslab(
-                file_space, H5S_SELECT_SET, start, nullptr, count, nullptr),
-              "H5Sselect_hyperslab");
+            H5Sselect_hyperslab(
+              file_space, H5S_SELECT_SET, start, nullptr, count, nullptr);
           else
             {
               H5Sselect_none(file_space);
               H5Sselect_none(memory_space);
             }
-          h5_check(H5Dwrite(set, type, memory_space, file_space, dxpl, data),
+          if (set >= 0)
+            {
+              note(H5Dwrite(set, type, memory_space, file_space, dxpl, data),
                    "H5Dwrite");
+              H5Dclose(set);
+            }
           H5Sclose(memory_space);
-          H5Dclose(set);
           H5Sclose(file_space);
         };
         if (with_geometry)
@@ -337,7 +360,40 @@ namespace perideal
                   a.n_components,
                   values.data() + n * a.first_column);
         H5Pclose(dxpl);
-        h5_check(H5Fclose(file), "H5Fclose");
+        // After a failed write HDF5's file object is beyond repair: its
+        // close fails, and the library's shutdown (H5close(), or
+        // MPI_Finalize's) crashes on it. The process must end without
+        // that shutdown (hdf5_left_open()).
+        if (note(H5Fclose(file), "H5Fclose") < 0 || !failure.empty())
+          file_left_open = true;
+        return failure;
+      }
+
+      /**
+       * Whether @p bytes more fit in @p directory: its file system's free
+       * space and the process's file size limit (a full disk makes HDF5
+       * fail beyond repair, see write_hdf5()). Empty if so, else why not.
+       */
+      std::string
+      lack_of_space(const std::string &directory, const double bytes)
+      {
+        struct statvfs fs;
+        if (statvfs(directory.c_str(), &fs) == 0 &&
+            static_cast<double>(fs.f_bavail) * fs.f_frsize < bytes)
+          return "the file system of '" + directory + "' has " +
+                 std::to_string(static_cast<double>(fs.f_bavail) * fs.f_frsize /
+                                1e6) +
+                 " MB free, the frame needs about " +
+                 std::to_string(bytes / 1e6) + " MB (disk full)";
+        struct rlimit limit;
+        if (getrlimit(RLIMIT_FSIZE, &limit) == 0 &&
+            limit.rlim_cur != RLIM_INFINITY &&
+            static_cast<double>(limit.rlim_cur) < bytes)
+          return "the file size limit (ulimit -f) is " +
+                 std::to_string(static_cast<double>(limit.rlim_cur) / 1e6) +
+                 " MB, the frame needs about " + std::to_string(bytes / 1e6) +
+                 " MB";
+        return "";
       }
 
       /** The <Grid> of a frame in the XDMF series: the arrays in
@@ -399,6 +455,14 @@ namespace perideal
         return out.str();
       }
     } // namespace
+
+
+
+    bool
+    hdf5_left_open()
+    {
+      return file_left_open;
+    }
 
 
 
@@ -468,22 +532,30 @@ namespace perideal
       const std::uint64_t n        = geometry.points.size();
       const unsigned int  rank = dealii::Utilities::MPI::this_mpi_process(comm);
       // This process's VTU piece: local files only, no MPI call.
-      const auto write_own_piece = [&]() -> bool {
+      std::string piece_error;
+      const auto  write_own_piece = [&]() -> bool {
         if (n == 0)
           return true;
+        const std::string piece = directory + "/" + stem + "." +
+                                  dealii::Utilities::int_to_string(rank, 4) +
+                                  ".vtu";
         try
           {
-            const std::string piece =
-              directory + "/" + stem + "." +
-              dealii::Utilities::int_to_string(rank, 4) + ".vtu";
             write_piece(piece + ".tmp", geometry, arrays, values, buffers);
             // Swapped, not renamed over an earlier run's piece: ext4
             // would flush the new one first (1-2 ms a frame here).
             put_in_place(piece + ".tmp", piece, Replace::swap);
             return true;
           }
-        catch (const std::exception &)
+        catch (const std::exception &e)
           {
+            const int error = errno;
+            piece_error     = e.what();
+            if (error == ENOSPC)
+              piece_error += " (no space left on the device)";
+            else if (error == EFBIG)
+              piece_error += " (beyond the file size limit)";
+            std::remove((piece + ".tmp").c_str());
             return false;
           }
       };
@@ -512,7 +584,10 @@ namespace perideal
         {
           if (piece.joinable())
             piece_written = piece.return_value();
-          check_all(piece_written, "the VTU pieces of " + stem, comm);
+          check_all(piece_written,
+                    "the VTU pieces of " + stem +
+                      (piece_error.empty() ? "" : ": " + piece_error),
+                    comm);
           publish_vtu(stem, time, n > 0, arrays);
         }
     }
@@ -540,22 +615,48 @@ namespace perideal
       const std::uint64_t n_total = dealii::Utilities::MPI::sum(n, comm);
       const std::uint64_t n_cells_total =
         dealii::Utilities::MPI::sum(n_cells, comm);
+      // The datasets are created collectively: a process with other
+      // arrays would leave the others waiting in HDF5 for ever.
+      const unsigned int n_arrays = arrays.size();
+      AssertThrow(dealii::Utilities::MPI::min(n_arrays, comm) ==
+                    dealii::Utilities::MPI::max(n_arrays, comm),
+                  dealii::ExcMessage("the processes' field frames of '" + stem +
+                                     "' hold different arrays"));
       const std::string name          = stem + ".h5";
       const bool        with_geometry = !hdf5_has_geometry(geometry_pointer);
       if (with_geometry)
         hdf5_geometry_file = name;
-      write_hdf5(directory + "/" + name + ".tmp",
-                 geometry,
-                 with_geometry,
-                 arrays,
-                 values,
-                 offsets[0],
-                 n_total,
-                 offsets[1],
-                 n_cells_total,
-                 comm,
-                 buffers.cells);
-      check_all(true, name, comm);
+      // The file's size, known before it is written: refused at once when
+      // it cannot fit, before HDF5 fails on it.
+      std::uint64_t columns = 0;
+      for (const CloudArray &a : arrays)
+        columns += a.n_components;
+      const double bytes =
+        4. * columns * n_total +
+        (with_geometry ?
+           24. * n_total + 4. * geometry.nodes_per_cell * n_cells_total :
+           0.) +
+        4096. + 1024. * (arrays.size() + 2);
+      const std::string no_room = dealii::Utilities::MPI::broadcast(
+        comm, rank == 0 ? lack_of_space(directory, bytes) : std::string(), 0);
+      if (!no_room.empty())
+        throw std::runtime_error("cannot write " + name + ": " + no_room);
+      const std::string failure = write_hdf5(directory + "/" + name + ".tmp",
+                                             geometry,
+                                             with_geometry,
+                                             arrays,
+                                             values,
+                                             offsets[0],
+                                             n_total,
+                                             offsets[1],
+                                             n_cells_total,
+                                             comm,
+                                             buffers.cells);
+      if (!failure.empty())
+        std::remove((directory + "/" + name + ".tmp").c_str());
+      check_all(failure.empty(),
+                name + (failure.empty() ? "" : " (" + failure + ")"),
+                comm);
       if (rank == 0)
         {
           put_in_place(directory + "/" + name + ".tmp",
@@ -675,6 +776,76 @@ namespace perideal
       in.read(hdf5_geometry_file);
       in.read(hdf5_geometry_digest);
       hdf5_geometry.reset();
+      // Frames of the series removed since the checkpoint are left out of
+      // the records, which would name them; without the file that holds
+      // the geometry the next frame writes it again (every process: the
+      // HDF5 file is written collectively).
+      bool geometry_missing = false;
+      if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+        {
+          const auto exists = [&](const std::string &name) {
+            return std::filesystem::exists(directory + "/" + name);
+          };
+          std::vector<std::string> missing;
+          const std::size_t        n_vtu = vtu_series.size(),
+                            n_xdmf       = xdmf_grids.size();
+          for (auto it = vtu_series.begin(); it != vtu_series.end();)
+            if (exists(it->second))
+              ++it;
+            else
+              {
+                missing.push_back(it->second);
+                it = vtu_series.erase(it);
+              }
+          for (auto it = xdmf_grids.begin(); it != xdmf_grids.end();)
+            {
+              // A grid names its HDF5 files as "name.h5:/dataset".
+              std::string absent;
+              std::size_t at   = 0;
+              const auto &grid = *it;
+              while (absent.empty() &&
+                     (at = grid.find(".h5:/", at)) != std::string::npos)
+                {
+                  const std::size_t begin = grid.find_last_of(" \n", at) + 1;
+                  const std::string file  = grid.substr(begin, at + 3 - begin);
+                  if (!exists(file))
+                    absent = file;
+                  at += 5;
+                }
+              if (absent.empty())
+                ++it;
+              else
+                {
+                  missing.push_back(absent);
+                  it = xdmf_grids.erase(it);
+                }
+            }
+          geometry_missing =
+            !hdf5_geometry_file.empty() && !exists(hdf5_geometry_file);
+          std::sort(missing.begin(), missing.end());
+          missing.erase(std::unique(missing.begin(), missing.end()),
+                        missing.end());
+          if (!missing.empty())
+            {
+              std::cout << "  warning: " << missing.size() << " file"
+                        << (missing.size() > 1 ? "s" : "") << " of the "
+                        << base_name << " series before the checkpoint "
+                        << (missing.size() > 1 ? "are" : "is")
+                        << " missing (first '" << missing.front()
+                        << "'): the frames that need them are left out";
+              if (vtu)
+                std::cout << ", " << n_vtu - vtu_series.size() << " of "
+                          << n_vtu << " in " << base_name << ".pvd";
+              if (hdf5)
+                std::cout << ", " << n_xdmf - xdmf_grids.size() << " of "
+                          << n_xdmf << " in " << base_name
+                          << ".xdmf (a frame needs the file with the "
+                             "geometry too)";
+              std::cout << std::endl;
+            }
+        }
+      if (dealii::Utilities::MPI::broadcast(comm, geometry_missing, 0))
+        hdf5_geometry_file.clear();
       if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
         return;
       if (vtu && !vtu_series.empty())

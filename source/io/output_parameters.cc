@@ -1,6 +1,8 @@
 #include <perideal/base/input_error.h>
 #include <perideal/io/output_parameters.h>
 
+#include <algorithm>
+
 namespace perideal
 {
   namespace IO
@@ -45,6 +47,16 @@ namespace perideal
               "Output/Field formats",
               "'" + formats + "': none excludes vtu and hdf5");
       require(!directory.empty(), "Output/Directory", "must not be empty");
+      // A newline (possible in JSON or XML input) or another control
+      // character would make a directory that the written parameters.prm
+      // cannot name.
+      require(std::none_of(directory.begin(),
+                           directory.end(),
+                           [](const unsigned char c) {
+                             return c < 0x20 || c == 0x7f;
+                           }),
+              "Output/Directory",
+              "must not hold a control character (a newline or tab)");
     }
   } // namespace IO
 } // namespace perideal

@@ -93,6 +93,104 @@ case "$case" in
     cmp -s first/statistics.csv json/statistics.csv ||
       cmp -s <(cut -d, -f11 --complement first/statistics.csv) <(cut -d, -f11 --complement json/statistics.csv) ||
       fail "the copy gives other results" ;;
+  study_refused_run)
+    # A study whose second run is refused in the Geometry subsection (a
+    # box with a negative corner): its error is a row of study.csv, and
+    # the third run still runs (it stopped with "You can't ask for entry
+    # <Directory>": the refused run had left the parameters in Geometry).
+    sed 's/set Time step = {2e-7 | 1.8e-6}/set Time step = 2e-7/; s/set End time  = 2e-5/set End time  = 1e-6/; s/set Box upper corner = 0.03, 0.01, 0.01/set Box upper corner = {0.03, 0.01, 0.01 | -0.03, 0.01, 0.01 | 0.02, 0.01, 0.01}/' \
+      "$prm_dir/study.prm" >three.prm
+    "$exe" three.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] || fail "exit code $code, expected 1 (one run refused)"
+    grep -q "^perideal: study run 2: error: parameter 'Geometry/Box upper corner'" stderr ||
+      fail "run 2's error does not name the parameter"
+    python3 - study/study.csv <<'PY' || fail "study.csv does not hold the three runs"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["status"] for r in rows] == ["done", "error", "done"], [r["status"] for r in rows]
+PY
+    ;;
+  study_stop_resume)
+    # A study stopped by SIGTERM names a command that resumes its run:
+    # the run's own input.prm (the study file cannot be restarted).
+    sed 's/set Time step = {2e-7 | 1.8e-6}/set Time step = {2e-8 | 2e-7}/; s/set End time  = 2e-5/set End time  = 4e-4/; s/set Interval      = 0/set Interval      = 0\n  set Checkpoint interval = 1e-6/' \
+      "$prm_dir/study.prm" >long.prm
+    "$exe" long.prm >stdout 2>stderr & pid=$!
+    for _ in $(seq 1 600); do grep -q "^step " stdout 2>/dev/null && break; sleep 0.05; done
+    sleep 0.5; kill -TERM $pid; wait $pid; code=$?
+    [[ $code -eq 3 ]] || fail "exit code $code, expected 3"
+    resume=$(sed -n 's/.*; resume with \(perideal --restart [^ ]* [^ ]*\).*/\1/p' stdout | head -1)
+    [[ $resume == "perideal --restart study/run_001 study/run_001/input.prm" ]] ||
+      fail "the resume command is '$resume'"
+    "$exe" --restart study/run_001 study/run_001/input.prm >stdout 2>stderr ||
+      fail "the printed resume command fails: exit code $?"
+    ;;
+  output_write_fails)
+    # A field frame that cannot be written (here the file size limit, as
+    # a full disk would): one message and exit code 1, for each format.
+    # HDF5 left the failed file open and crashed in MPI_Finalize (exit
+    # 139); on a full disk it said only "H5Fclose failed".
+    for format in hdf5 vtu; do
+      { cat "$prm_dir/fields.prm"
+        printf 'subsection Output\n  set Field formats = %s\nend\n' "$format"; } >big.prm
+      (trap '' XFSZ; ulimit -f 16; "$exe" big.prm >stdout 2>stderr); code=$?
+      [[ $code -eq 1 ]] || fail "$format: exit code $code, expected 1"
+      grep -q "^perideal: error: cannot write .*fields-00000" stderr ||
+        fail "$format: the message does not name the frame"
+      [[ $(grep -c "error" stderr) -eq 1 ]] || fail "$format: more than one error line"
+      ls fields | grep -q '\.tmp$' && fail "$format: a temporary file was left: $(ls fields)"
+      rm -rf fields
+    done ;;
+  empty_rank_fields)
+    # A coupled scene on three processes, where the first owns no finite
+    # element cell: its frames lacked the alpha column, and the collective
+    # HDF5 calls waited for ever. It runs, with the one-process tables.
+    mpiexec="${4:-mpiexec}"
+    cat >tiny.prm <<'PRM'
+subsection Simulation
+  set Model     = coupled
+  set End time  = 1e-6
+  set Time step = 5e-8
+end
+subsection Geometry
+  set Box upper corner = 0.03, 0.004, 0.004
+  set Subdivisions     = 15, 2, 2
+end
+subsection Coupling
+  set PD zone          = 0.01, -1, -1, 0.02, 1, 1
+  set Overlap width    = 1
+  set FE subdivisions  = 3, 1, 1
+end
+subsection Peridynamics
+  set Horizon factor = 2.015
+end
+subsection Initial conditions
+  set Velocity = 394*x; 0; 0
+end
+subsection Output
+  set Directory      = tiny
+  set Interval       = 2e-7
+  set Field interval = 5e-7
+  set Progress interval = 0
+end
+PRM
+    "$exe" tiny.prm >stdout 2>stderr || fail "one process: exit code $?"
+    mv tiny one
+    OMPI_MCA_rmaps_base_oversubscribe=1 timeout 300 "$mpiexec" -n 3 "$exe" tiny.prm >stdout 2>stderr ||
+      fail "three processes: exit code $? (124: it hung)"
+    [[ -s tiny/fe_fields-00002.h5 && -s tiny/pd_fields-00002.h5 && -s tiny/fe_fields.xdmf ]] ||
+      fail "the HDF5 frames are missing"
+    python3 - one/statistics.csv tiny/statistics.csv <<'PY' || fail "three processes give other tables"
+import csv, sys
+a, b = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
+assert len(a) == len(b) == 6, (len(a), len(b))
+for r, s in zip(a, b):
+    for k in r:
+        if k != "wall_time":
+            x, y = float(r[k]), float(s[k])
+            assert abs(x - y) <= 1e-12 * max(abs(x), 1e-30), (k, x, y)
+PY
+    ;;
   mesh_files)
     # Mesh files: the bar of fields.prm as UCD (.ucd) and as Abaqus
     # (.INP: the extension in any case; deal.II read .inp as UCD only, so
@@ -150,6 +248,37 @@ PY
       grep -qF "$2" stderr || fail "$1: the message is not '$2'"; }
     sed 's/bar.INP/tet.vtk/' mesh.prm >tet.prm
     expect tet.prm "parameter 'Geometry/Mesh file': 'tet.vtk' holds tetrahedra, prisms or pyramids: the finite elements take hexahedral meshes only"
+    # One hexahedron of the bar flattened (its top on its bottom), and one
+    # twisted (two top vertices swapped: a bow-tie): both were accepted,
+    # the first with a zero time step, the second with half its volume.
+    python3 - <<'PY'
+lines = open("bar.ucd").read().splitlines()
+nv = int(lines[0].split()[0])
+pts = [l.split() for l in lines[1:nv + 1]]
+hexes = lines[nv + 1:]
+first = hexes[0].split()
+# A cell of no thickness (its top on its bottom) beyond the end x = L:
+# deal.II takes it (its volume is zero, not negative).
+square = [(0.012, 0), (0.013, 0), (0.013, 0.001), (0.012, 0.001)]
+flat_pts = [[str(nv + k + 1), repr(x), repr(y), "0.0"] for k, (x, y) in enumerate(square * 2)]
+flat_hex = "0 0 hex " + " ".join(str(nv + k + 1) for k in range(8))
+# As Gmsh (the UCD reader refuses a zero volume beside positive ones).
+with open("flat.msh", "w") as f:
+    f.write("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n%d\n" % (nv + 8))
+    f.write("\n".join(" ".join(p) for p in pts + flat_pts) + "\n$EndNodes\n")
+    f.write("$Elements\n%d\n" % (len(hexes) + 1))
+    for e, h in enumerate(hexes + [flat_hex], 1):
+        f.write("%d 5 2 0 1 %s\n" % (e, " ".join(h.split()[3:])))
+    f.write("$EndElements\n")
+twisted = first[:7] + [first[8], first[7]] + first[9:]
+with open("twisted.ucd", "w") as f:
+    f.write("\n".join(lines[:nv + 1]) + "\n" + " ".join(twisted) + "\n" + "\n".join(hexes[1:]) + "\n")
+PY
+    for bad in flat.msh twisted.ucd; do
+      sed "s/bar.INP/$bad/" mesh.prm >$bad.prm
+      expect $bad.prm "parameter 'Geometry/Mesh file': cell $([[ $bad == flat.msh ]] && echo 24 || echo 0) of '$bad' (centre "
+      grep -qF "is flat, collapsed, twisted or inverted" stderr || fail "$bad: the message does not say what is wrong"
+    done
     : >empty.msh && sed 's/bar.INP/empty.msh/' mesh.prm >empty.prm
     expect empty.prm "parameter 'Geometry/Mesh file': cannot read 'empty.msh' as a mesh"
     cp bar.ucd noext && sed 's/bar.INP/noext/' mesh.prm >noext.prm
@@ -173,7 +302,15 @@ PY
     printf '<?xml version="1.0"?>\n<ParameterHandler><Material><Young_27s_20modulus><value>abc</value></Young_27s_20modulus></Material></ParameterHandler>\n' >value.xml
     expect value.xml "in the parameter file 'value.xml': parameter 'Material/Young's modulus' = 'abc': The string <abc> does not match"
     printf '<?xml version="1.0"?>\n<ParameterHandler><Simulation><Model><value>pd</value></Model>\n' >cut.xml
-    expect cut.xml "in the parameter file 'cut.xml', line 3: unexpected end of data" ;;
+    expect cut.xml "in the parameter file 'cut.xml', line 3: unexpected end of data"
+    # A newline in the output directory (JSON can hold one) made a
+    # directory whose parameters.prm did not read back.
+    printf '{"Output": {"Directory": "out\\nline"}}\n' >newline.json
+    "$exe" newline.json >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] || fail "newline.json: exit code $code, expected 1"
+    grep -qF "parameter 'Output/Directory': must not hold a control character" stderr ||
+      fail "newline.json: the message does not name Output/Directory"
+    [[ $(ls | grep -c '^out') -eq 0 ]] || fail "newline.json: a directory was made" ;;
   byte_order_mark)
     # A UTF-8 byte-order mark before the first line (some Windows editors
     # write one): the file reads as without it (it was refused as an

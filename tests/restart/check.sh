@@ -120,6 +120,91 @@ case "$case" in
       grep -q "resumes on as many" stderr || fail "no clear message for the FE partition"
     fi ;;
 
+  mesh_changed)
+    # A mesh file whose content changed between checkpoint and restart
+    # (same name, vertices moved by 0.1%) is refused naming the entry: it
+    # resumed on the other mesh.
+    python3 - <<'PY'
+nx, ny, nz, L, W = 6, 2, 2, 0.012, 0.004
+for name, s in (("bar.ucd", 1.0), ("moved.ucd", 1.001)):
+    ids, pts = {}, [(i, j, k) for k in range(nz + 1) for j in range(ny + 1) for i in range(nx + 1)]
+    for n, p in enumerate(pts, 1): ids[p] = n
+    with open(name, "w") as f:
+        f.write("%d %d 0 0 0\n" % (len(pts), nx * ny * nz))
+        for n, (i, j, k) in enumerate(pts, 1):
+            f.write("%d %r %r %r\n" % (n, s * i * L / nx, j * W / ny, k * W / nz))
+        e = 0
+        for k in range(nz):
+            for j in range(ny):
+                for i in range(nx):
+                    c = [(i, j, k), (i + 1, j, k), (i + 1, j + 1, k), (i, j + 1, k)]
+                    e += 1
+                    f.write("%d 0 hex %s\n" % (e, " ".join(str(ids[v]) for v in c + [(a, b, k + 1) for a, b, _ in c])))
+PY
+    for model in fem pd; do
+      cp bar.ucd mesh.ucd
+      cat >mesh_$model.prm <<PRM
+subsection Simulation
+  set Model = $model
+  set End time = 4e-7
+  set Time step = 2e-8
+end
+subsection Geometry
+  set Mesh source = file
+  set Mesh file = mesh.ucd
+end
+subsection Initial conditions
+  set Velocity = 10*x; 0; 0
+end
+subsection Output
+  set Directory = mesh_$model
+  set Interval = 1e-7
+  set Checkpoint interval = 2e-7
+  set Field formats = none
+  set Progress interval = 0
+  set Checkpoint wall time = 0
+end
+PRM
+      run 1 --stop-after 1 mesh_$model.prm; [[ $code -eq 3 ]] || fail "$model: --stop-after 1: exit code $code"
+      cp moved.ucd mesh.ucd
+      run 1 --restart mesh_$model mesh_$model.prm
+      [[ $code -eq 1 ]] || fail "$model: a restart on a changed mesh file: exit code $code, expected 1"
+      grep -q "parameter 'Geometry/Mesh file': the file's content has changed since the checkpoint" stderr ||
+        fail "$model: the message does not name the mesh file"
+      cp bar.ucd mesh.ucd
+      run 1 --restart mesh_$model mesh_$model.prm
+      [[ $code -eq 0 ]] || fail "$model: a restart on the same mesh: exit code $code"
+    done ;;
+
+  fields_deleted)
+    # Field files of frames before the checkpoint deleted (the first
+    # frame, which holds the HDF5 geometry, with the records): the restart
+    # says so and leaves them out, and writes the geometry again, so that
+    # the records name only files that exist (they named the deleted ones).
+    scene gone "$prm_dir/velocity_gradient_bar.prm" "Simulation/End time=2e-6" \
+          "Output/Interval=2.5e-7" "Output/Field interval=5e-7" "Output/Checkpoint interval=1e-6"
+    run 1 --stop-after 1 gone.prm; [[ $code -eq 3 ]] || fail "--stop-after 1: exit code $code"
+    rm gone/pd_fields-00000.* gone/pd_fields.pvd gone/pd_fields.xdmf
+    run 1 --restart gone gone.prm; [[ $code -eq 0 ]] || fail "restart: exit code $code"
+    # The VTU pieces are whole frames; the later HDF5 frames needed the
+    # first file's geometry too.
+    grep -q "warning: 2 files of the pd_fields series before the checkpoint are missing (first 'pd_fields-00000.h5'): the frames that need them are left out, 1 of 3 in pd_fields.pvd, 3 of 3 in pd_fields.xdmf" stdout ||
+      fail "no warning about the missing frames: $(grep -i warn stdout)"
+    python3 - gone <<'PY' || fail "the records name missing files"
+import os, re, sys
+d = sys.argv[1]
+xdmf = open(os.path.join(d, "pd_fields.xdmf")).read()
+pvd = open(os.path.join(d, "pd_fields.pvd")).read()
+named = set(re.findall(r"(pd_fields-\d+\.h5):/", xdmf)) | set(re.findall(r'file="(pd_fields-\d+\.pvtu)"', pvd))
+assert named, "no frame in the records"
+missing = [f for f in sorted(named) if not os.path.exists(os.path.join(d, f))]
+assert not missing, missing
+assert xdmf.count('<Grid Name="mesh"') == 2, xdmf.count('<Grid Name="mesh"')
+assert pvd.count("<DataSet") == 4, pvd.count("<DataSet")
+assert "pd_fields-00003.h5:/nodes" in xdmf, "the geometry is not written again"
+PY
+    ;;
+
   sigterm)
     scene full "$notched"
     run 1 full.prm; [[ $code -eq 0 ]] || fail "uninterrupted run: exit code $code"

@@ -165,6 +165,9 @@ namespace perideal
       std::vector<dealii::Tensor<2, 3>> cell_inverse_jacobian;
       /** The points (support points) and the hexahedra of all frames. */
       std::shared_ptr<TimeIntegration::FieldGeometry> geometry;
+      /** Whether the frames hold alpha (a coupling): the same on every
+       * process, also on one that holds no point. */
+      bool with_alpha = false;
       /** Per frame point, alpha (empty without a weight). */
       std::vector<double> alpha;
       unsigned int        rank;

@@ -35,6 +35,14 @@ namespace perideal
     } // namespace internal
 
     /**
+     * Whether an HDF5 file failed to be written or closed. HDF5 cannot
+     * recover from that: its shutdown (at MPI_Finalize) would crash, so a
+     * process that stops on such an error ends without it.
+     */
+    bool
+    hdf5_left_open();
+
+    /**
      * The field series of one region, for ParaView: per frame a VTU piece
      * from every process that holds part of the region with a .pvtu record
      * naming the pieces, listed in a PVD series; and an HDF5 file written

@@ -38,11 +38,9 @@ namespace perideal
         {
           region->set_initial_conditions();
           region->evaluate_body_force(0.);
-          apply_initial_prescribed_motion(
-            region->prescribed_motion(),
-            region->state(),
-            dt,
-            region->consistent_initial_velocity());
+          apply_initial_prescribed_motion(region->prescribed_motion(),
+                                          region->state(),
+                                          dt);
           region->local_external_work = 0;
         }
       update_configuration();

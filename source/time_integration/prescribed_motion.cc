@@ -70,8 +70,7 @@ namespace perideal
     apply_initial_prescribed_motion(
       const std::vector<PrescribedComponents> &conditions,
       const StateView                         &state,
-      const double                             dt,
-      const bool                               consistent_velocity)
+      const double                             dt)
     {
       for (const auto &c : conditions)
         for (unsigned int k = 0; k < c.index.size(); ++k)
@@ -85,12 +84,9 @@ namespace perideal
                 continue;
               }
             state.displacement[i] = g0;
-            if (consistent_velocity)
-              {
-                c.function->set_time(dt);
-                state.velocity[i] =
-                  (c.function->value(c.point[k], c.component[k]) - g0) / dt;
-              }
+            c.function->set_time(dt);
+            state.velocity[i] =
+              (c.function->value(c.point[k], c.component[k]) - g0) / dt;
           }
     }
 

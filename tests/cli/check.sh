@@ -141,6 +141,54 @@ PY
       ls fields | grep -q '\.tmp$' && fail "$format: a temporary file was left: $(ls fields)"
       rm -rf fields
     done ;;
+  prescribed_initial_velocity)
+    # The whole bar moved by u_x = 1e-6 sin(2 pi t / 4e-6): every node
+    # starts with the condition's rate over the first step, in every model
+    # (the finite elements kept the initial velocity 0, so a coupled bar
+    # started with only its PD zone moving). Kinetic energy at t = 0:
+    # 1/2 rho V v0^2, v0 = g(dt) / dt.
+    for model in fem pd coupled; do
+      cat >moved.prm <<PRM
+subsection Simulation
+  set Model     = $model
+  set End time  = 2e-7
+end
+subsection Geometry
+  set Box upper corner = 0.06, 0.004, 0.004
+  set Subdivisions     = 60, 4, 4
+end
+subsection Material
+  set Density = 2710
+end
+subsection Coupling
+  set PD zone = 0.02, -1, -1, 0.04, 1, 1
+  set FE subdivisions = 30, 2, 2
+end
+subsection Boundary condition 1
+  set Type       = displacement
+  set Region     = all
+  set Components = x
+  set Function constants = pi=3.141592653589793
+  set Function   = 1e-6*sin(2*pi*t/4e-6); 0; 0
+end
+subsection Output
+  set Directory     = moved
+  set Interval      = 1e-7
+  set Field formats = none
+end
+PRM
+      "$exe" moved.prm >stdout 2>stderr || fail "$model: exit code $?"
+      python3 - moved/statistics.csv "$model" <<'PY' || fail "$model: the initial kinetic energy is not 1/2 rho V v0^2"
+import csv, math, sys
+r = list(csv.DictReader(open(sys.argv[1])))[0]
+dt = float(r["dt"])
+v0 = 1e-6 * math.sin(2 * math.pi * dt / 4e-6) / dt
+expected = 0.5 * 2710 * 0.06 * 0.004 * 0.004 * v0 ** 2
+ke = float(r["kinetic_energy"])
+assert abs(ke / expected - 1) < 1e-5, (sys.argv[2], ke, expected)
+PY
+      rm -rf moved
+    done ;;
   empty_rank_fields)
     # A coupled scene on three processes, where the first owns no finite
     # element cell: its frames lacked the alpha column, and the collective

@@ -81,13 +81,6 @@ namespace perideal
       /** Hanging nodes from their masters, ghost values. */
       void
       update_configuration() override;
-      /** The displacement conditions keep the initial velocity (the
-       * finite element side has always done so). */
-      bool
-      consistent_initial_velocity() const override
-      {
-        return false;
-      }
       const std::vector<TimeIntegration::PrescribedComponents> &
       prescribed_motion() const override
       {

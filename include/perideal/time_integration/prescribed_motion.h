@@ -59,17 +59,18 @@ namespace perideal
                     const unsigned int                       n);
 
     /**
-     * The prescribed values at t = 0: a displacement condition sets u and,
-     * if @p consistent_velocity, the initial velocity to its rate over the
-     * first step (g(dt) - g(0)) / dt, so that the initial state agrees with
-     * the motion the condition imposes; a velocity condition sets v.
+     * The prescribed values at t = 0: a displacement condition sets u and
+     * the initial velocity to its rate over the first step
+     * (g(dt) - g(0)) / dt, so that the initial state agrees with the
+     * motion the condition imposes (in every region alike: the finite
+     * elements kept the initial velocity, so a coupled body started half
+     * at rest); a velocity condition sets v.
      */
     void
     apply_initial_prescribed_motion(
       const std::vector<PrescribedComponents> &conditions,
       const StateView                         &state,
-      const double                             dt,
-      const bool                               consistent_velocity);
+      const double                             dt);
 
     /**
      * After the drift to time @p t over a step of @p dt: a displacement

@@ -108,14 +108,6 @@ namespace perideal
       virtual const std::vector<PrescribedComponents> &
       prescribed_motion() const = 0;
 
-      /** Whether a displacement condition also sets a consistent initial
-       * velocity (see apply_initial_prescribed_motion()). */
-      virtual bool
-      consistent_initial_velocity() const
-      {
-        return true;
-      }
-
       /** u and v of the initial conditions at t = 0. */
       virtual void
       set_initial_conditions() = 0;

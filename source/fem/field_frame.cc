@@ -27,7 +27,8 @@ namespace perideal
       const std::vector<dealii::Point<3>> &support_points,
       const WeightFunction                &weight,
       const unsigned int                   rank)
-      : geometry(std::make_shared<TimeIntegration::FieldGeometry>())
+      : support_points(&support_points)
+      , geometry(std::make_shared<TimeIntegration::FieldGeometry>())
       , rank(rank)
     {
       const dealii::FiniteElement<3> &fe     = dof_handler.get_fe();
@@ -123,19 +124,55 @@ namespace perideal
                                        at(i + 1, j + 1, k + 1),
                                        at(i, j + 1, k + 1)});
           }
+      // The ghost cells around this process's points: their lattice
+      // entries (no point or hexahedron of their own), for the stress
+      // average at points on the interface.
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_ghost())
+          {
+            cell->get_dof_indices(dofs);
+            std::array<std::uint32_t, max_lattice> here;
+            bool                                   shares = false;
+            for (unsigned int q = 0; q < n_lattice; ++q)
+              {
+                here[q] = point_of_dof[partitioner->global_to_local(
+                  dofs[fe.component_to_system_index(0, hierarchic[q])])];
+                shares  = shares || here[q] != no_point;
+              }
+            if (!shares)
+              continue;
+            const std::size_t first_point = cell_points.size();
+            for (unsigned int q = 0; q < n_lattice; ++q)
+              {
+                cell_points.push_back(here[q]);
+                for (unsigned int c = 0; c < 3; ++c)
+                  cell_dofs.push_back(partitioner->global_to_local(
+                    dofs[fe.component_to_system_index(c, hierarchic[q])]));
+              }
+            const dealii::Tensor<2, 3> J0       = jacobian_at(first_point, 0);
+            bool                       constant = false;
+            with_lattice_size([&](const auto N) {
+              constant = is_parallelepiped<decltype(N)::value>(first_point, J0);
+            });
+            cell_is_affine.push_back(constant);
+            cell_inverse_jacobian.push_back(constant ? dealii::invert(J0) :
+                                                       dealii::Tensor<2, 3>());
+          }
       // Per point, its (cell, lattice point) entries in the order of the
       // cells.
       point_offset.assign(points.size() + 1, 0);
       for (const std::uint32_t point : cell_points)
-        ++point_offset[point + 1];
+        if (point != no_point)
+          ++point_offset[point + 1];
       for (std::size_t i = 0; i < points.size(); ++i)
         point_offset[i + 1] += point_offset[i];
-      point_entries.resize(cell_points.size());
+      point_entries.resize(point_offset.back());
       {
         std::vector<std::uint32_t> next(point_offset.begin(),
                                         point_offset.end() - 1);
         for (std::size_t e = 0; e < cell_points.size(); ++e)
-          point_entries[next[cell_points[e]]++] = e;
+          if (cell_points[e] != no_point)
+            point_entries[next[cell_points[e]]++] = e;
       }
       with_alpha = static_cast<bool>(weight);
       if (weight)

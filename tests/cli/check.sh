@@ -471,7 +471,26 @@ PY
     (cd two && "$mpiexec" -n 2 "$exe" "$prm_dir/parallel_fields.prm" >../stdout 2>../stderr) || fail "two processes: exit code $?"
     ls one/parallel_fields two/parallel_fields | grep -q '\.tmp$' && fail "temporary files left"
     /usr/bin/python3 "$prm_dir/check_parallel_fields.py" one/parallel_fields two/parallel_fields >stdout 2>stderr ||
-      fail "$(cat stdout)" ;;
+      fail "$(cat stdout)"
+    # The finite elements alone (Q1 and Q2), whose two processes share an
+    # interface: its points' stresses were averaged over each process's
+    # own cells (14.5% of the field's largest value apart, Q1).
+    for degree in 1 2; do
+      rm -rf one/parallel_fields two/parallel_fields
+      { cat "$prm_dir/parallel_fields.prm"
+        printf 'subsection Simulation
+  set Model = fem
+end
+'
+        printf 'subsection Finite elements
+  set Polynomial degree = %s
+end
+' "$degree"; } >fem.prm
+      (cd one && "$exe" ../fem.prm >../stdout 2>../stderr) || fail "fem Q$degree, one process: exit code $?"
+      (cd two && "$mpiexec" -n 2 "$exe" ../fem.prm >../stdout 2>../stderr) || fail "fem Q$degree, two processes: exit code $?"
+      /usr/bin/python3 "$prm_dir/check_parallel_fields.py" one/parallel_fields two/parallel_fields >stdout 2>stderr ||
+        fail "fem Q$degree: $(cat stdout)"
+    done ;;
   study|study_parallel)
     # A two-value study (study.prm: Time step = {2e-7 | 1.8e-6}): both runs
     # in their own directories, study.csv with a header and two rows, the

@@ -11,8 +11,8 @@ Exact properties checked, frame by frame:
   sum; the finite element pieces hold the same number of cells;
 - every HDF5 reference of the .xdmf series resolves to a dataset of the
   stated dimensions; the peridynamic HDF5 file holds every node once with
-  the one-process values; the finite element file holds the same cells and
-  the same values at the same (merged) vertices.
+  the one-process values; the finite element file holds the same cells and,
+  at every copy of a vertex, the one-process values (stresses included).
 """
 import os
 import re
@@ -118,16 +118,24 @@ def xdmf_references(directory, name):
 
 def read_h5(directory, files):
     """The datasets of a frame's files (nodes and cells from the first)."""
+    # The fields from the frame's own file (the last), the geometry from
+    # the file that holds it: the first frame's file holds that frame's
+    # fields too, which are not this frame's.
     data = {}
-    for f in files:
+    with h5py.File(os.path.join(directory, files[-1]), "r") as h5:
+        data.update({k: np.asarray(h5[k]) for k in h5})
+    for f in files[:-1]:
         with h5py.File(os.path.join(directory, f), "r") as h5:
-            data.update({k: np.asarray(h5[k]) for k in h5 if k not in data})
+            data.update({k: np.asarray(h5[k]) for k in ("nodes", "cells") if k in h5 and k not in data})
     return data
 
 
 def main():
     one, two = sys.argv[1], sys.argv[2]
     for region in ("pd", "fe"):
+        # A finite element scene has no peridynamic series.
+        if not os.path.exists(os.path.join(one, region + "_fields.pvd")):
+            continue
         name = region + "_fields"
         records1, records2 = series(one, name), series(two, name)
         check(len(records1) == 3 and records1 == records2, f"{name}.pvd: frames {records1} and {records2}")
@@ -167,19 +175,21 @@ def main():
                         continue
                     if not check(k in h2, f"{f2}: no {k}"):
                         continue
-                    u1 = {tuple(p): tuple(v) for p, v in zip(h1["nodes"], h1[k].reshape(len(h1["nodes"]), -1))}
-                    u2 = {tuple(p): tuple(v) for p, v in zip(h2["nodes"], h2[k].reshape(len(h2["nodes"]), -1))}
                     if k in ("subdomain",):
                         continue
-                    if not check(set(u1) == set(u2), f"{f2}: different vertices"):
+                    u1 = {tuple(p): tuple(v) for p, v in zip(h1["nodes"], h1[k].reshape(len(h1["nodes"]), -1))}
+                    rows2 = list(zip(map(tuple, h2["nodes"]), map(tuple, h2[k].reshape(len(h2["nodes"]), -1))))
+                    if not check(set(u1) == {p for p, _ in rows2}, f"{f2}: different vertices"):
                         break
-                    a = np.array([u1[p] for p in sorted(u1)])
-                    b = np.array([u2[p] for p in sorted(u1)])
+                    # Every copy of an interface point (one per process)
+                    # against the one-process value: the stresses average
+                    # over the cells around the point, ghost cells
+                    # included (they averaged over each process's own).
+                    a = np.array([u1[p] for p, _ in rows2])
+                    b = np.array([v for _, v in rows2])
                     scale = max(np.abs(a).max(), 1e-300)
-                    # Cell data and stresses (gradients) differ between the
-                    # cells that meet at a vertex; only point data compare.
-                    if k in ("displacement", "velocity"):
-                        check(np.abs(a - b).max() <= 1e-9 * scale, f"{f2}: {k} differs")
+                    check(np.abs(a - b).max() <= 1e-6 * scale,
+                          f"{f2}: {k} differs by {np.abs(a - b).max() / scale:.2e} of its scale")
     if failures:
         print("FAILED:\n  " + "\n  ".join(failures))
         sys.exit(1)

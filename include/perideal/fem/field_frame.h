@@ -9,6 +9,7 @@
 #include <deal.II/dofs/dof_handler.h>
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <type_traits>
 #include <vector>
@@ -25,7 +26,9 @@ namespace perideal
      * lattice of the cell, so a dof value is the field's value there).
      * Displacement and velocity are the dof values; the Cauchy stress and
      * von Mises stress at a point come from grad u in each cell around it,
-     * averaged over those cells (grad u jumps between cells); the subdomain
+     * averaged over those cells (grad u jumps between cells), the ghost
+     * cells included: a point on the interface of two processes has the
+     * same stress in both their frames as on one process; the subdomain
      * is this process's rank; alpha = 1 - w at the point in a coupling.
      *
      * The lattice, the points, the hexahedra and the inverse Jacobian of
@@ -140,7 +143,7 @@ namespace perideal
       {
         return reference_derivative_at<N>(
           q, [&](const unsigned int point, const unsigned int c) {
-            return geometry->points[cell_points[first + point]][c];
+            return (*support_points)[cell_dofs[(first + point) * 3]][c];
           });
       }
 
@@ -152,8 +155,16 @@ namespace perideal
       /** Per owned cell and lattice point (lexicographic), the local
        * indices of the x, y, z dofs there. */
       std::vector<std::uint32_t> cell_dofs;
-      /** Per owned cell and lattice point, its point in the frame. */
-      std::vector<std::uint32_t> cell_points;
+      /** Per cell (the owned ones, then the ghost cells that share a
+       * point with them) and lattice point, its point in the frame, or
+       * no_point for a ghost cell's lattice point beyond this process's
+       * cells. */
+      std::vector<std::uint32_t>     cell_points;
+      static constexpr std::uint32_t no_point =
+        std::numeric_limits<std::uint32_t>::max();
+      /** The reference positions of the dofs (the constructor's; the
+       * region keeps them). */
+      const std::vector<dealii::Point<3>> *support_points;
       /** Per frame point i, its entries (cell * lattice points + lattice
        * point) point_entries[point_offset[i]] to point_entries[point_offset[i
        * + 1]] - 1, in the order of the cells. */

@@ -74,6 +74,18 @@ namespace perideal
       cell_inverse_jacobian.reserve(n_cells);
       connectivity.reserve(8 * n_cells * degree * degree * degree);
       points.reserve(point_of_dof.size() / 3);
+      // Whether the cell whose lattice entries start at @p first is a
+      // parallelepiped, and then its inverse Jacobian.
+      const auto note_jacobian = [this](const std::size_t first) {
+        const dealii::Tensor<2, 3> J0       = jacobian_at(first, 0);
+        bool                       constant = false;
+        with_lattice_size([&](const auto N) {
+          constant = is_parallelepiped<decltype(N)::value>(first, J0);
+        });
+        cell_is_affine.push_back(constant);
+        cell_inverse_jacobian.push_back(constant ? dealii::invert(J0) :
+                                                   dealii::Tensor<2, 3>());
+      };
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -95,14 +107,7 @@ namespace perideal
                 cell_dofs.insert(cell_dofs.end(), local.begin(), local.end());
               }
 
-            const dealii::Tensor<2, 3> J0       = jacobian_at(first_point, 0);
-            bool                       constant = false;
-            with_lattice_size([&](const auto N) {
-              constant = is_parallelepiped<decltype(N)::value>(first_point, J0);
-            });
-            cell_is_affine.push_back(constant);
-            cell_inverse_jacobian.push_back(constant ? dealii::invert(J0) :
-                                                       dealii::Tensor<2, 3>());
+            note_jacobian(first_point);
 
             // The degree^3 hexahedra between the lattice points, VTK order.
             const std::uint32_t *p  = &cell_points[first_point];
@@ -149,14 +154,7 @@ namespace perideal
                   cell_dofs.push_back(partitioner->global_to_local(
                     dofs[fe.component_to_system_index(c, hierarchic[q])]));
               }
-            const dealii::Tensor<2, 3> J0       = jacobian_at(first_point, 0);
-            bool                       constant = false;
-            with_lattice_size([&](const auto N) {
-              constant = is_parallelepiped<decltype(N)::value>(first_point, J0);
-            });
-            cell_is_affine.push_back(constant);
-            cell_inverse_jacobian.push_back(constant ? dealii::invert(J0) :
-                                                       dealii::Tensor<2, 3>());
+            note_jacobian(first_point);
           }
       // Per point, its (cell, lattice point) entries in the order of the
       // cells.

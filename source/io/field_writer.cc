@@ -6,9 +6,12 @@
 #include <deal.II/base/utilities.h>
 #include <deal.II/grid/reference_cell.h>
 
+#include <fcntl.h>
 #include <hdf5.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -29,6 +32,38 @@ namespace perideal
     {
       /** Set once an HDF5 file could not be written or closed. */
       bool file_left_open = false;
+
+      /**
+       * A series record (.xdmf, .pvd) grows by @p items put in place of
+       * its @p footer, which starts at @p footer_at, with the footer after
+       * them, in one pwrite: the file is whole before and after it.
+       * Rewritten whole at every frame, a series made a frame's cost grow
+       * with the frames before it (15 MB and 8 ms a frame after 6,000
+       * frames). False (nothing written) if the file is not the one last
+       * written, or the write fails: then it is rewritten whole.
+       */
+      bool
+      append_in_place(const std::string  &path,
+                      const std::uint64_t footer_at,
+                      const std::string  &footer,
+                      const std::string  &items)
+      {
+        const int fd = ::open(path.c_str(), O_WRONLY);
+        if (fd < 0)
+          return false;
+        struct stat status;
+        bool        done = false;
+        if (::fstat(fd, &status) == 0 &&
+            static_cast<std::uint64_t>(status.st_size) ==
+              footer_at + footer.size())
+          {
+            const std::string tail = items + footer;
+            done = ::pwrite(fd, tail.data(), tail.size(), footer_at) ==
+                   static_cast<ssize_t>(tail.size());
+          }
+        ::close(fd);
+        return done;
+      }
 
       using CloudArray = TimeIntegration::FieldArray;
       using Geometry   = TimeIntegration::FieldGeometry;
@@ -710,11 +745,39 @@ namespace perideal
       const std::string name = stem + ".pvtu";
       write_file_atomically(directory + "/" + name, out.str(), Replace::swap);
       vtu_series.emplace_back(time, name);
+      const std::string path   = directory + "/" + base_name + ".pvd";
+      const std::string footer = "  </Collection>\n</VTKFile>\n";
+      if (pvd_written > 0 && pvd_written < vtu_series.size())
+        {
+          // The new entries as deal.II writes them.
+          std::ostringstream record;
+          dealii::DataOutBase::write_pvd_record(
+            record,
+            std::vector<std::pair<double, std::string>>(vtu_series.begin() +
+                                                          pvd_written,
+                                                        vtu_series.end()));
+          const std::string text  = record.str();
+          const std::size_t begin = text.find("    <DataSet");
+          const std::size_t end   = text.rfind(footer);
+          if (begin != std::string::npos && end != std::string::npos &&
+              end > begin)
+            {
+              const std::string items = text.substr(begin, end - begin);
+              if (append_in_place(path, pvd_footer_at, footer, items))
+                {
+                  pvd_footer_at += items.size();
+                  pvd_written = vtu_series.size();
+                  return;
+                }
+            }
+        }
       std::ostringstream pvd;
       dealii::DataOutBase::write_pvd_record(pvd, vtu_series);
-      write_file_atomically(directory + "/" + base_name + ".pvd",
-                            pvd.str(),
-                            Replace::swap);
+      const std::string text = pvd.str();
+      write_file_atomically(path, text, Replace::swap);
+      const std::size_t at = text.rfind(footer);
+      pvd_footer_at        = at == std::string::npos ? 0 : at;
+      pvd_written          = at == std::string::npos ? 0 : vtu_series.size();
     }
 
 
@@ -722,6 +785,25 @@ namespace perideal
     void
     FieldWriter::write_xdmf() const
     {
+      const std::string path   = directory + "/" + base_name + ".xdmf";
+      const std::string footer = "    </Grid>\n  </Domain>\n</Xdmf>\n";
+      // New grids go in place, over the footer, when the file is the one
+      // last written: rewritten whole at every frame, the series made a
+      // frame's cost grow with the frames before it (15 MB and 8 ms a
+      // frame after 6,000 frames). One pwrite of the grids and the footer:
+      // the file is whole before and after it.
+      if (xdmf_grids_written > 0 && xdmf_grids_written < xdmf_grids.size())
+        {
+          std::string grids;
+          for (std::size_t k = xdmf_grids_written; k < xdmf_grids.size(); ++k)
+            grids += xdmf_grids[k];
+          if (append_in_place(path, xdmf_footer_at, footer, grids))
+            {
+              xdmf_footer_at += grids.size();
+              xdmf_grids_written = xdmf_grids.size();
+              return;
+            }
+        }
       std::ostringstream out;
       out << "<?xml version=\"1.0\" ?>\n"
           << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
@@ -731,10 +813,11 @@ namespace perideal
              "CollectionType=\"Temporal\">\n";
       for (const std::string &grid : xdmf_grids)
         out << grid;
-      out << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-      write_file_atomically(directory + "/" + base_name + ".xdmf",
-                            out.str(),
-                            Replace::swap);
+      out << footer;
+      const std::string text = out.str();
+      write_file_atomically(path, text, Replace::swap);
+      xdmf_footer_at     = text.size() - footer.size();
+      xdmf_grids_written = xdmf_grids.size();
     }
 
 

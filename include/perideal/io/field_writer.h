@@ -137,6 +137,13 @@ namespace perideal
       std::vector<std::pair<double, std::string>> vtu_series;
       /** The <Grid> element of every frame so far (rank 0). */
       std::vector<std::string> xdmf_grids;
+      /** Where the .xdmf file's footer starts, and how many grids the
+       * file holds (write_xdmf() appends the others in place). */
+      mutable std::uint64_t xdmf_footer_at     = 0;
+      mutable std::size_t   xdmf_grids_written = 0;
+      /** The same for the .pvd record. */
+      std::uint64_t pvd_footer_at = 0;
+      std::size_t   pvd_written   = 0;
       /** The HDF5 file with the nodes and cells of the latest frames, the
        * digest of that geometry (see geometry_digest()) and the latest
        * geometry written. */

@@ -5,6 +5,14 @@ set -u
 exe="$1"; case="$2"; prm_dir="$3"
 work=$(mktemp -d); cd "$work"
 fail() { echo "FAILED: $*"; echo "--- stdout:"; cat stdout 2>/dev/null | tail -20; echo "--- stderr:"; cat stderr 2>/dev/null; cd /; rm -rf "$work"; exit 1; }
+# expect FILE MESSAGE [one-line]: perideal on FILE is refused with exit
+# code 1 and MESSAGE on the error stream (with one-line: its only line).
+expect() {
+  "$exe" "$1" >stdout 2>stderr; code=$?
+  [[ $code -eq 1 ]] || fail "$1: exit code $code, expected 1"
+  grep -qF "$2" stderr || fail "$1: the message is not '$2'"
+  [[ ${3:-} != one-line || $(wc -l <stderr) -eq 1 ]] || fail "$1: more than one line"
+}
 case "$case" in
   help)
     "$exe" --help >stdout 2>stderr || fail "--help exit code $?"
@@ -290,10 +298,6 @@ assert worst < 1e-12 * scale, worst / scale
 PY
       rm -rf fields
     done
-    expect() { # prm, expected message
-      "$exe" "$1" >stdout 2>stderr; code=$?
-      [[ $code -eq 1 ]] || fail "$1: exit code $code, expected 1"
-      grep -qF "$2" stderr || fail "$1: the message is not '$2'"; }
     sed 's/bar.INP/tet.vtk/' mesh.prm >tet.prm
     expect tet.prm "parameter 'Geometry/Mesh file': 'tet.vtk' holds tetrahedra, prisms or pyramids: the finite elements take hexahedral meshes only"
     # One hexahedron of the bar flattened (its top on its bottom), and one
@@ -336,21 +340,16 @@ PY
     # Errors in JSON and XML inputs name the entry by its path, and a file
     # that does not parse names its line (deal.II's readers gave only the
     # value and the pattern, or '<unspecified file>(3)').
-    expect() { # file, expected message
-      "$exe" "$1" >stdout 2>stderr; code=$?
-      [[ $code -eq 1 ]] || fail "$1: exit code $code, expected 1"
-      grep -qF "$2" stderr || fail "$1: the message is not '$2'"
-      [[ $(wc -l <stderr) -eq 1 ]] || fail "$1: more than one line"; }
     printf '{"Simulation": {"End time": "1e-7"}, "Material": {"Young'"'"'s modulus": {"value": "7e10x", "documentation": "E"}}}\n' >value.json
-    expect value.json "in the parameter file 'value.json': parameter 'Material/Young's modulus' = '7e10x': The string <7e10x> does not match"
+    expect value.json "in the parameter file 'value.json': parameter 'Material/Young's modulus' = '7e10x': The string <7e10x> does not match" one-line
     printf '{"Simulation": {"Modell": "pd"}}\n' >name.json
-    expect name.json "in the parameter file 'name.json': 'Simulation/Modell' is not a declared entry"
+    expect name.json "in the parameter file 'name.json': 'Simulation/Modell' is not a declared entry" one-line
     printf '{"Simulation": {"Model": "pd" \n' >cut.json
-    expect cut.json "in the parameter file 'cut.json', line "
+    expect cut.json "in the parameter file 'cut.json', line " one-line
     printf '<?xml version="1.0"?>\n<ParameterHandler><Material><Young_27s_20modulus><value>abc</value></Young_27s_20modulus></Material></ParameterHandler>\n' >value.xml
-    expect value.xml "in the parameter file 'value.xml': parameter 'Material/Young's modulus' = 'abc': The string <abc> does not match"
+    expect value.xml "in the parameter file 'value.xml': parameter 'Material/Young's modulus' = 'abc': The string <abc> does not match" one-line
     printf '<?xml version="1.0"?>\n<ParameterHandler><Simulation><Model><value>pd</value></Model>\n' >cut.xml
-    expect cut.xml "in the parameter file 'cut.xml', line 3: unexpected end of data"
+    expect cut.xml "in the parameter file 'cut.xml', line 3: unexpected end of data" one-line
     # A newline in the output directory (JSON can hold one) made a
     # directory whose parameters.prm did not read back.
     printf '{"Output": {"Directory": "out\\nline"}}\n' >newline.json

@@ -50,13 +50,17 @@ main()
   const Tensor<1, 3> c({0.1, -0.2, 0.3});
   const PD::NodeSet &nodes = model.get_nodes();
   for (unsigned int i = 0; i < nodes.n_owned; ++i)
-    model.current_position[i] = Point<3>(H * nodes.reference_position[i] + c);
+    {
+      model.current_position[i] = Point<3>(H * nodes.reference_position[i] + c);
+      model.displacement[i] =
+        model.current_position[i] - nodes.reference_position[i];
+    }
   model.compute_deformation_gradients();
 
   double max_error = 0;
   for (unsigned int i = 0; i < nodes.n_owned; ++i)
     max_error = std::max(max_error,
-                         (model.deformation_gradient[i] - H).norm() / H.norm());
+                         (model.deformation_gradient(i) - H).norm() / H.norm());
   std::cout << "nodes " << nodes.n_owned << ", max relative error of F "
             << max_error << std::endl;
   perideal_tests::check(nodes.n_owned == 10 * 8 * 6 - 2 * 3 * 6,

@@ -78,6 +78,7 @@ namespace
         if (gap > 0 && y[0] >= 0.003 - 1e-12)
           y[0] += gap;
         model.current_position[i] = y;
+        model.displacement[i]     = y - nodes.reference_position[i];
         const auto &b             = model.get_bonds();
         for (unsigned int k = b.offset[i]; k < b.offset[i + 1]; ++k)
           {
@@ -88,8 +89,8 @@ namespace
       }
     model.compute_deformation_gradients();
     if (gap > 0)
-      for (auto &F : model.deformation_gradient)
-        F = unit_symmetric_tensor<3>();
+      for (auto &H : model.displacement_gradient)
+        H = Tensor<2, 3>();
     PD::BondBreaking().apply(failure, model);
     unsigned long broken = 0;
     for (const auto mu : model.get_bonds().intact)

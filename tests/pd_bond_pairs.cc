@@ -64,6 +64,7 @@ namespace
         y[1] += 0.003 * X[0] + noise(random);
         y[2] += noise(random);
         model.current_position[i] = y;
+        model.displacement[i]     = y - X;
       }
     model.compute_deformation_gradients();
     std::vector<SymmetricTensor<2, 3>> E(nodes.n_owned);

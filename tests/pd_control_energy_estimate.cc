@@ -81,6 +81,9 @@ main(int argc, char **argv)
   std::vector<double> sums(n);
   auto                both =
     [&](const std::string &what, const bool affine, const bool new_F) {
+      for (unsigned int i = 0; i < nodes.n_local(); ++i)
+        model.displacement[i] =
+          model.current_position[i] - nodes.reference_position[i];
       if (new_F)
         model.compute_deformation_gradients();
       model.compute_force_densities(sums);

@@ -56,6 +56,7 @@ main()
         {
           const Tensor<1, 3> u = displacement(nodes.reference_position[i], i);
           model[m]->current_position[i] = nodes.reference_position[i] + u;
+          model[m]->displacement[i]     = u;
           model[m]->velocity[i]         = u / dt;
         }
       model[m]->compute_deformation_gradients();
@@ -82,8 +83,8 @@ main()
           const Tensor<1, 3> Y =
             with.current_position[j] - with.current_position[i];
           expected += G * bonds.weight_of(b, nodes.volume) *
-                      (2 * Y - (with.deformation_gradient[i] +
-                                with.deformation_gradient[j]) *
+                      (2 * Y - (with.deformation_gradient(i) +
+                                with.deformation_gradient(j)) *
                                  xi);
         }
       const Tensor<1, 3> difference =

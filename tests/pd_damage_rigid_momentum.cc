@@ -73,6 +73,7 @@ main(int argc, char **argv)
               Point<3>(Q * X + Tensor<1, 3>({sign * 0.002 * n / 100., 0., 0.}));
             model.velocity[i]         = (y - model.current_position[i]) / dt;
             model.current_position[i] = y;
+            model.displacement[i]     = y - X;
           }
         model.compute_deformation_gradients();
         model.update_stresses(dt);

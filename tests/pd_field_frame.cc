@@ -102,7 +102,7 @@ main(int argc, char **argv)
                              return model.cauchy_stress[i][d][e];
                            }),
                              error("strain_" + ij, [&](unsigned int i) {
-                       const Tensor<2, 3> &F = model.deformation_gradient[i];
+                       const Tensor<2, 3> F = model.deformation_gradient(i);
                        return 0.5 * ((transpose(F) * F)[d][e] - (d == e));
                      })});
                 }

@@ -92,6 +92,8 @@ namespace
             X[i][d] * (1 + 1e-3 * d) + 1e-2 * nodes.spacing * noise(random);
           model.velocity[i][d] = noise(random);
         }
+    for (unsigned int i = 0; i < nodes.n_local(); ++i)
+      model.displacement[i] = model.current_position[i] - X[i];
     std::vector<std::uint8_t> changed(n, 0);
     for (unsigned int i = 0; i < n / 2; ++i)
       for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
@@ -134,7 +136,7 @@ namespace
           std::max(worst_K, largest_entry(K_model - K) / largest_entry(K));
         const Tensor<2, 3> F = N * invert(K);
         worst_F              = std::max(worst_F,
-                           largest_entry(model.deformation_gradient[i] - F) /
+                           largest_entry(model.deformation_gradient(i) - F) /
                              largest_entry(F));
         double f_scale       = 0;
         for (unsigned int d = 0; d < 3; ++d)

@@ -62,6 +62,7 @@ main()
           const Point<3> y  = position(nodes.reference_position[i], n * dt);
           model.velocity[i] = (y - model.current_position[i]) / dt;
           model.current_position[i] = y;
+          model.displacement[i]     = y - nodes.reference_position[i];
         }
       model.compute_deformation_gradients();
       model.update_stresses(dt);

@@ -9,8 +9,9 @@ namespace perideal
   {
     namespace
     {
-      /** First bytes of every archive: ours, and of this layout. */
-      const char magic[] = "PeriDeal checkpoint 1\n";
+      /** First bytes of every archive: ours, and of this layout (2: the
+       * PD nodes hold H = F - I instead of F). */
+      const char magic[] = "PeriDeal checkpoint 2\n";
     } // namespace
 
 

@@ -60,11 +60,10 @@ namespace perideal
        */
       __attribute__((noinline)) double
       control_family_sum(const double        ee,
-                         const Tensor<2, 3> &F,
+                         const Tensor<2, 3> &H,
                          const Tensor<2, 3> &Kinv)
       {
         const Tensor<2, 3> K = dealii::invert(Kinv);
-        const Tensor<2, 3> H = F - dealii::unit_symmetric_tensor<3>();
         return std::max(0., ee - dealii::scalar_product(H, H * K));
       }
     } // namespace
@@ -102,7 +101,9 @@ namespace perideal
       Base::assign_on_huge_pages(force_density, n_owned, Tensor<1, 3>());
       const Tensor<2, 3> I = dealii::unit_symmetric_tensor<3>();
       Base::assign_on_huge_pages(shape_tensor_inverse, n_owned, I);
-      Base::assign_on_huge_pages(deformation_gradient, n_owned, I);
+      Base::assign_on_huge_pages(displacement_gradient,
+                                 n_owned,
+                                 Tensor<2, 3>());
       Base::assign_on_huge_pages(deformation_gradient_rate,
                                  n_owned,
                                  Tensor<2, 3>());
@@ -241,13 +242,12 @@ namespace perideal
       compute_deformation_gradients();
       for (unsigned int i = 0; i < nodes.n_owned; ++i)
         {
-          require(dealii::determinant(deformation_gradient[i]) > 0,
+          const Tensor<2, 3> F = deformation_gradient(i);
+          require(dealii::determinant(F) > 0,
                   "Initial conditions/Displacement",
                   "the initial displacement inverts the material (det F <= "
                   "0) near a node");
-          Materials::polar_decomposition(deformation_gradient[i],
-                                         rotation[i],
-                                         left_stretch[i]);
+          Materials::polar_decomposition(F, rotation[i], left_stretch[i]);
           initial_stress(i);
           cauchy_stress[i] = dealii::symmetrize(
             rotation[i] * Tensor<2, 3>(material_state[i].stress) *
@@ -263,11 +263,11 @@ namespace perideal
     {
       if (detached[i])
         return;
-      const auto &X       = nodes.reference_position;
-      bool        at_rest = current_position[i] == X[i];
+      const Tensor<1, 3> zero;
+      bool               at_rest = displacement[i] == zero;
       for (unsigned int b = bonds.offset[i]; at_rest && b < bonds.offset[i + 1];
            ++b)
-        at_rest = current_position[bonds.neighbor[b]] == X[bonds.neighbor[b]];
+        at_rest = displacement[bonds.neighbor[b]] == zero;
       if (at_rest)
         return;
       // F = V R = R U: U = R^T V R.
@@ -302,7 +302,7 @@ namespace perideal
       const std::uint8_t *skip =
         include_inert || inert.empty() ? nullptr : inert.data();
       const auto *X   = nodes.reference_position.data();
-      const auto *y   = current_position.data();
+      const auto *u   = displacement.data();
       const auto *v   = velocity.data();
       const auto *off = bonds.offset.data();
       const auto *nb  = bonds.neighbor.data();
@@ -313,17 +313,17 @@ namespace perideal
             {
               if (detached[i] || (skip && skip[i]))
                 continue;
-              // N = sum w V Y (x) xi,  N' = sum w V (v_j - v_i) (x) xi; row
-              // a as (N_a0, N_a1) and (N'_a0, N'_a1) in pairs, (N_a2, N'_a2)
-              // in a third: nine registers for the eighteen sums, so that
-              // the loop's invariants stay in registers too.
+              // N = sum w V (u_j - u_i) (x) xi,  N' = sum w V (v_j - v_i)
+              // (x) xi; row a as (N_a0, N_a1) and (N'_a0, N'_a1) in pairs,
+              // (N_a2, N'_a2) in a third: nine registers for the eighteen
+              // sums, so that the loop's invariants stay in registers too.
               Pair         n01[3] = {}, nd01[3] = {}, n2nd2[3] = {};
               const Pair   x01 = load_pair(&X[i][0]);
               const double x2  = X[i][2];
-              // (y_i, v_i) by component.
-              const Pair yv_i[3] = {Pair{y[i][0], v[i][0]},
-                                    Pair{y[i][1], v[i][1]},
-                                    Pair{y[i][2], v[i][2]}};
+              // (u_i, v_i) by component.
+              const Pair uv_i[3] = {Pair{u[i][0], v[i][0]},
+                                    Pair{u[i][1], v[i][1]},
+                                    Pair{u[i][2], v[i][2]}};
               for (unsigned int b = off[i]; b < off[i + 1]; ++b)
                 {
                   const unsigned int j   = nb[b];
@@ -332,10 +332,10 @@ namespace perideal
                   const double       d2  = X[j][2] - x2;
                   const Pair         e01 = splat(w) * d01;
                   const Pair         e2  = splat(w * d2);
-                  // (Y_r, V_r) = (y_j - y_i, v_j - v_i) of component r.
-                  const Pair YV[3] = {Pair{y[j][0], v[j][0]} - yv_i[0],
-                                      Pair{y[j][1], v[j][1]} - yv_i[1],
-                                      Pair{y[j][2], v[j][2]} - yv_i[2]};
+                  // (u_j - u_i, v_j - v_i) of component r.
+                  const Pair YV[3] = {Pair{u[j][0], v[j][0]} - uv_i[0],
+                                      Pair{u[j][1], v[j][1]} - uv_i[1],
+                                      Pair{u[j][2], v[j][2]} - uv_i[2]};
                   for (unsigned int r = 0; r < 3; ++r)
                     {
                       n01[r] += splat(YV[r][0]) * e01;
@@ -353,7 +353,7 @@ namespace perideal
                   Nd[r][1] = nd01[r][1];
                   Nd[r][2] = n2nd2[r][1];
                 }
-              deformation_gradient[i]      = N * shape_tensor_inverse[i];
+              displacement_gradient[i]     = N * shape_tensor_inverse[i];
               deformation_gradient_rate[i] = Nd * shape_tensor_inverse[i];
             }
         };
@@ -374,13 +374,13 @@ namespace perideal
           force_operator[i] = Tensor<2, 3>();
           return;
         }
-      const Tensor<2, 3> &F = deformation_gradient[i];
       // Eq. 32: first Piola-Kirchhoff stress P = J sigma F^-T = sigma cof F.
-      const Tensor<2, 3> P =
-        Tensor<2, 3>(cauchy_stress[i]) * Materials::cofactor(F);
+      const Tensor<2, 3> P = Tensor<2, 3>(cauchy_stress[i]) *
+                             Materials::cofactor(deformation_gradient(i));
       // Stored transposed: the force loop reads B's columns as pairs.
-      force_operator[i] = dealii::transpose(P * shape_tensor_inverse[i] -
-                                            stabilization_modulus * F);
+      force_operator[i] =
+        dealii::transpose(P * shape_tensor_inverse[i] -
+                          stabilization_modulus * displacement_gradient[i]);
       // Blended: alpha_i B_i, formed once per node and step instead of at
       // each of the node's bonds from both ends.
       if (!weight.empty())
@@ -397,7 +397,7 @@ namespace perideal
           {
             if (detached[i] || (!inert.empty() && inert[i]))
               continue;
-            const Tensor<2, 3> &F  = deformation_gradient[i];
+            const Tensor<2, 3>  F  = deformation_gradient(i);
             const Tensor<2, 3> &Fd = deformation_gradient_rate[i];
             // F' is the rate over the step that ended at F: evaluate L at
             // the step midpoint for a second-order update.
@@ -457,7 +457,7 @@ namespace perideal
     CorrespondenceModel::compute_force_densities_impl(double *family_sums)
     {
       const auto   *X     = nodes.reference_position.data();
-      const auto   *y     = current_position.data();
+      const auto   *u     = displacement.data();
       const auto   *off   = bonds.offset.data();
       const auto   *nb    = bonds.neighbor.data();
       const auto   *B     = force_operator.data();
@@ -478,14 +478,15 @@ namespace perideal
                   continue;
                 }
               // Components 0 and 1 in a pair, 2 alone. Each bond adds
-              // w [(alpha_i B_i + alpha_j B_j) xi + (alpha_i + alpha_j) g Y],
+              // w [(alpha_i B_i + alpha_j B_j) xi + (alpha_i + alpha_j) g
+              // eta], eta = u_j - u_i,
               // term for term the negative of what it adds to j: the pair
               // forces cancel exactly and momentum is conserved to round-off
               // of the node sums.
               Pair         f01 = {};
               double       f2  = 0;
-              const Pair   x01 = load_pair(&X[i][0]), y01 = load_pair(&y[i][0]);
-              const double x2 = X[i][2], y2 = y[i][2];
+              const Pair   x01 = load_pair(&X[i][0]), u01 = load_pair(&u[i][0]);
+              const double x2 = X[i][2], u2 = u[i][2];
               const double ai = blended ? alpha[i] : 1.;
               // A bond between two nodes of weight 0 adds exactly zero.
               const bool weightless = blended && ai == 0;
@@ -495,7 +496,7 @@ namespace perideal
               const Pair    bi0 = load_pair(Bi), bi1 = load_pair(Bi + 3),
                          bi2    = load_pair(Bi + 6);
               const double bi20 = Bi[2], bi21 = Bi[5], bi22 = Bi[8];
-              // sum_j w |Y - xi|^2 for control_family_sum().
+              // sum_j w |eta|^2 for control_family_sum().
               Pair   ee01 = {};
               double ee2  = 0;
               for (unsigned int b = off[i]; b < off[i + 1]; ++b)
@@ -509,30 +510,28 @@ namespace perideal
                   const double *Bj  = &B[j][0][0];
                   const Pair    d01 = load_pair(&X[j][0]) - x01;
                   const double  d0 = d01[0], d1 = d01[1];
-                  const double  d2  = X[j][2] - x2;
-                  const Pair    Y01 = load_pair(&y[j][0]) - y01;
-                  const double  Y2  = y[j][2] - y2;
-                  const double  gy  = (ai + aj) * g;
-                  // ((B_a0 xi_0 + B_a1 xi_1) + B_a2 xi_2) + gy Y_a.
+                  const double  d2    = X[j][2] - x2;
+                  const Pair    eta01 = load_pair(&u[j][0]) - u01;
+                  const double  eta2  = u[j][2] - u2;
+                  const double  gy    = (ai + aj) * g;
+                  // ((B_a0 xi_0 + B_a1 xi_1) + B_a2 xi_2) + gy eta_a.
                   const Pair g01 = ((bi0 + load_pair(Bj)) * splat(d0) +
                                     (bi1 + load_pair(Bj + 3)) * splat(d1) +
                                     (bi2 + load_pair(Bj + 6)) * splat(d2)) +
-                                   splat(gy) * Y01;
+                                   splat(gy) * eta01;
                   const double g2 = (bi20 + Bj[2]) * d0 + (bi21 + Bj[5]) * d1 +
-                                    (bi22 + Bj[8]) * d2 + gy * Y2;
+                                    (bi22 + Bj[8]) * d2 + gy * eta2;
                   f01 += splat(w) * g01;
                   f2 += w * g2;
                   if (with_energy)
                     {
-                      const Pair   e01 = Y01 - d01;
-                      const double e2  = Y2 - d2;
-                      ee01 += splat(w) * (e01 * e01);
-                      ee2 += w * (e2 * e2);
+                      ee01 += splat(w) * (eta01 * eta01);
+                      ee2 += w * (eta2 * eta2);
                     }
                 }
               if (with_energy)
                 family_sums[i] = control_family_sum((ee01[0] + ee01[1]) + ee2,
-                                                    deformation_gradient[i],
+                                                    displacement_gradient[i],
                                                     shape_tensor_inverse[i]);
               force_density[i][0] = f01[0];
               force_density[i][1] = f01[1];
@@ -571,8 +570,8 @@ namespace perideal
       for (unsigned int b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b)
         {
           const unsigned int j = bonds.neighbor[b];
-          const Tensor<1, 3> z = (current_position[j] - current_position[i]) -
-                                 deformation_gradient[i] * (X[j] - X[i]);
+          const Tensor<1, 3> z = (displacement[j] - displacement[i]) -
+                                 displacement_gradient[i] * (X[j] - X[i]);
           sum += bonds.weight_of(b, nodes.volume) * z.norm_square();
         }
       return sum;
@@ -723,16 +722,16 @@ namespace perideal
     SymmetricTensor<2, 3>
     CorrespondenceModel::lagrangian_strain(const unsigned int i) const
     {
-      // The six independent entries of (F^T F - I)/2 alone (the failure
-      // check forms E at every node and step), each summed as the full
-      // product F^T F sums it.
-      const Tensor<2, 3>   &F = deformation_gradient[i];
+      // The six independent entries of (F^T F - I)/2 = (H + H^T + H^T H)/2
+      // alone (the failure check forms E at every node and step), from H
+      // without the identity.
+      const Tensor<2, 3>   &H = displacement_gradient[i];
       SymmetricTensor<2, 3> E;
       for (unsigned int a = 0; a < 3; ++a)
         for (unsigned int b = a; b < 3; ++b)
           E[a][b] =
-            0.5 * ((F[0][a] * F[0][b] + F[1][a] * F[1][b] + F[2][a] * F[2][b]) -
-                   (a == b ? 1. : 0.));
+            0.5 * ((H[a][b] + H[b][a]) +
+                   (H[0][a] * H[0][b] + H[1][a] * H[1][b] + H[2][a] * H[2][b]));
       return E;
     }
 
@@ -830,7 +829,7 @@ namespace perideal
              memory_consumption(current_position) +
              memory_consumption(force_density) +
              memory_consumption(shape_tensor_inverse) +
-             memory_consumption(deformation_gradient) +
+             memory_consumption(displacement_gradient) +
              memory_consumption(deformation_gradient_rate) +
              memory_consumption(rotation) + memory_consumption(left_stretch) +
              material_state.size() * sizeof(Materials::MaterialState) +

@@ -461,8 +461,22 @@ namespace perideal
               nodes.reference_position[i] + model->displacement[i];
         },
         1024);
-      ghosts->update(model->current_position);
+      exchange_ghost_motion();
+    }
+
+
+
+    void
+    PeridynamicRegion::exchange_ghost_motion()
+    {
+      // The kernels take displacement differences; the failure check and
+      // the fragments take positions, formed here as the owner forms them.
+      ghosts->update(model->displacement);
       ghosts->update(model->velocity);
+      const NodeSet &nodes = model->get_nodes();
+      for (unsigned int i = nodes.n_owned; i < nodes.n_local(); ++i)
+        model->current_position[i] =
+          nodes.reference_position[i] + model->displacement[i];
     }
 
 
@@ -470,8 +484,7 @@ namespace perideal
     void
     PeridynamicRegion::initialize_forces()
     {
-      ghosts->update(model->current_position);
-      ghosts->update(model->velocity);
+      exchange_ghost_motion();
       Base::collectively(comm, [&]() { model->initialize_kinematics(); });
       ghosts->update(model->get_force_operators());
       initial_node_time_step =
@@ -871,7 +884,7 @@ namespace perideal
       write_owned(out, force, 3 * n);
       out.tag("pd material points");
       write_owned(out, model->shape_tensor_inverse, n);
-      write_owned(out, model->deformation_gradient, n);
+      write_owned(out, model->displacement_gradient, n);
       write_owned(out, model->deformation_gradient_rate, n);
       write_owned(out, model->rotation, n);
       write_owned(out, model->left_stretch, n);
@@ -956,7 +969,7 @@ namespace perideal
             in.tag("pd material points");
             scatter(model->shape_tensor_inverse,
                     read_owned<dealii::Tensor<2, 3>>(in, m));
-            scatter(model->deformation_gradient,
+            scatter(model->displacement_gradient,
                     read_owned<dealii::Tensor<2, 3>>(in, m));
             scatter(model->deformation_gradient_rate,
                     read_owned<dealii::Tensor<2, 3>>(in, m));

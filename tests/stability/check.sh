@@ -160,32 +160,47 @@ PRM
       fail "the message does not say why"
     grep -q "Fixed time step above the estimate = stop" stderr || fail "the message does not name the parameter" ;;
   small_amplitude)
-    # The energies of a body at rest are zero, and at small amplitude they
-    # scale with the amplitude squared: the shipped elastic bar at its
-    # velocities times 1 and 1e-9, and at rest. The control energy was
-    # summed from |Y|^2, with a round-off of 1e-16 of sum w |xi|^2: the bar
-    # at rest started with a strain energy of about -1e-12 J, and at 1e-9
-    # times the velocities its strain energy was negative.
-    for s in 1 1e-9 0; do
-      scene "$bar" "$elastic" "Simulation/End time=2e-6" "Output/Interval=2.5e-7" \
-            "Initial conditions/Velocity=$s*394*x; $s*-130*(y - c); $s*-130*(z - c)"
-      "$exe" scene.prm >stdout 2>stderr || fail "velocities times $s: exit code $?"
-      mv out "out_$s"
-    done
-    python3 - out_1/statistics.csv out_1e-9/statistics.csv out_0/statistics.csv <<'PY' || fail "the energies do not scale"
+    # Linear at any small amplitude, and zero at rest: the shipped elastic
+    # bar (PD, coupled, FE) at its velocities times 1e-6 and 1e-12, and at
+    # rest. Divided by the amplitude (the energies by its square), the
+    # probes and energies of the two agree to the geometric nonlinearity
+    # of the larger (strains of 1e-9: measured at most 4.8e-10 of each
+    # field's largest value). H = F - I and the control term are summed
+    # from displacement differences; from positions (Y = y_j - y_i), strains
+    # of 1e-15 kept a digit or none: at 1e-12 the probes' strains were off
+    # by 5.5 times their scale and the energies by 14 times. The control
+    # energy, summed from |Y|^2, was -1e-12 J at rest.
+    for model in velocity_gradient_bar coupled_velocity_gradient_bar fem_velocity_gradient_bar; do
+      # The FE bar's axis is at y = z = 0, the others' at y = z = c.
+      centre=(); [[ $model == fem_* ]] && centre=("Initial conditions/Function constants=c=0")
+      for s in 1e-6 1e-12 0; do
+        scene "$prm_dir/$model.prm" "$elastic" "Simulation/End time=2e-6" "Output/Interval=2.5e-7" "${centre[@]}" \
+              "Initial conditions/Velocity=$s*394*x; $s*-130*(y - c); $s*-130*(z - c)"
+        "$exe" scene.prm >stdout 2>stderr || fail "$model, velocities times $s: exit code $?"
+        mv out "out_$s"
+      done
+      python3 - out_1e-6 out_1e-12 out_0 <<'PY' || fail "$model: not linear at small amplitude"
 import csv, sys
-big, small, rest = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
-assert len(big) == len(small) == len(rest) > 5
-for r in rest:
-    assert 0 <= float(r["strain_energy"]) < 1e-20 and float(r["kinetic_energy"]) < 1e-20, r
-assert float(rest[0]["strain_energy"]) == 0, rest[0]
-for a, b in zip(big[1:], small[1:]):
-    for key in ("kinetic_energy", "strain_energy"):
-        ratio = float(b[key]) / (1e-18 * float(a[key]))
-        # 6.5e-4 measured: Y = y_j - y_i loses digits at strains of 1e-13.
-        assert abs(ratio - 1) < 2e-3, (a["time"], key, ratio)
+table = lambda d, name: list(csv.DictReader(open(f"{d}/{name}.csv")))
+(big, small, rest), (a, b) = sys.argv[1:], (1e-6, 1e-12)
+for r in table(rest, "statistics"):
+    assert 0 <= float(r["strain_energy"]) < 1e-30 and float(r["kinetic_energy"]) == 0, r
+assert float(table(rest, "statistics")[0]["strain_energy"]) == 0
+P, Q = table(big, "probes"), table(small, "probes")
+assert len(P) == len(Q) > 10
+for field in ("u", "v", "sigma", "E"):
+    keys = [k for k in P[0] if k.split("_")[0] == field]
+    scale = max(abs(float(r[k])) for r in P for k in keys) / a
+    worst = max(abs(float(q[k]) / b - float(p[k]) / a) for p, q in zip(P, Q) for k in keys)
+    assert worst < 1e-8 * scale, (field, worst / scale)
+S, T = table(big, "statistics"), table(small, "statistics")
+for p, q in zip(S[1:], T[1:]):
+    for k in ("kinetic_energy", "strain_energy"):
+        ratio = float(q[k]) / b**2 / (float(p[k]) / a**2)
+        assert abs(ratio - 1) < 1e-8, (p["time"], k, ratio)
 PY
-    ;;
+      rm -rf out_*
+    done ;;
   fracture_step_*)
     # fracture_step_SCENE_FACTOR: the notched bar (SCENE notched_bar, the
     # paper's rate, or notched_bar_low_rate, 0.35 L) at that horizon factor

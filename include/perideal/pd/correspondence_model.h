@@ -88,8 +88,12 @@ namespace perideal
       }
 
       /**
-       * Eq. 14: F and F' of every owned node from positions and
+       * Eq. 14: F and F' of every owned node from displacements and
        * velocities; without @p include_inert, not at the inert nodes.
+       * With the shape tensor of the present family, sum_j w Y (x) xi K^-1
+       * = I + sum_j w (u_j - u_i) (x) xi K^-1: H = F - I is summed from
+       * displacement differences, which keep their digits at any
+       * amplitude.
        */
       void
       compute_deformation_gradients(const bool include_inert = true);
@@ -115,9 +119,10 @@ namespace perideal
       /** The same, and per owned node the family sum
        * sum_j mu w V_j |Y - F_i xi|^2 of stabilization_energy() into
        * @p family_sums. F minimises the sum over the family it was
-       * computed from, which gives it as sum_j w |Y|^2 - H : (H K) with
-       * H = F - I: one accumulation per bond in the pass of the forces
-       * instead of an evaluation of Y - F xi. At the nodes whose family
+       * computed from, which gives it as sum_j w |eta|^2 - H : (H K) with
+       * eta = u_j - u_i and H = F - I: one accumulation per bond in the
+       * pass of the forces instead of an evaluation of Y - F xi. At the
+       * nodes whose family
        * changed since compute_deformation_gradients(), the sum is taken
        * bond by bond. */
       void
@@ -196,6 +201,16 @@ namespace perideal
       std::size_t
       memory_consumption() const;
 
+      /** F_i = I + H_i of owned node @p i. */
+      dealii::Tensor<2, 3>
+      deformation_gradient(const unsigned int i) const
+      {
+        dealii::Tensor<2, 3> F = displacement_gradient[i];
+        for (unsigned int d = 0; d < 3; ++d)
+          F[d][d] += 1.;
+        return F;
+      }
+
       /** B_i of every local node (the ghosts' filled by the exchange),
        * times the blending weight alpha_i if there is one. */
       std::vector<dealii::Tensor<2, 3>> &
@@ -238,8 +253,10 @@ namespace perideal
       std::vector<dealii::Tensor<1, 3>> force_density;
 
       // Per-node correspondence state (owned nodes).
-      std::vector<dealii::Tensor<2, 3>>          shape_tensor_inverse;
-      std::vector<dealii::Tensor<2, 3>>          deformation_gradient;
+      std::vector<dealii::Tensor<2, 3>> shape_tensor_inverse;
+      /** H = F - I, kept apart from the identity: F = I + H would round
+       * strains of 1e-13 to three digits. */
+      std::vector<dealii::Tensor<2, 3>>          displacement_gradient;
       std::vector<dealii::Tensor<2, 3>>          deformation_gradient_rate;
       std::vector<dealii::Tensor<2, 3>>          rotation;
       std::vector<dealii::Tensor<2, 3>>          left_stretch;
@@ -297,9 +314,10 @@ namespace perideal
       void
       initial_stress(const unsigned int i);
 
-      /** B_i = P_i K_i^-1 - C_s (c/delta) F_i: with it the force of a
-       * bond is mu w V_j [(B_i + B_j) xi + 2 C_s (c/delta) Y]. Blended,
-       * alpha_i B_i is stored. */
+      /** B_i = P_i K_i^-1 - C_s (c/delta) H_i: with it the force of a
+       * bond is mu w V_j [(B_i + B_j) xi + 2 C_s (c/delta) (u_j - u_i)],
+       * the control term Y - F xi = (u_j - u_i) - H xi without the two
+       * large terms xi that cancel. Blended, alpha_i B_i is stored. */
       void
       compute_force_operator(const unsigned int i);
 

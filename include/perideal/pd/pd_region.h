@@ -180,6 +180,11 @@ namespace perideal
       /** @} */
 
     private:
+      /** Displacements and velocities of the ghost nodes from their
+       * owners, and the ghosts' positions from them. */
+      void
+      exchange_ghost_motion();
+
       /** This process's part of the stress work, sum V w (alpha V when
        * coupled). */
       double

@@ -114,6 +114,62 @@ namespace perideal
             ++index;
           }
       }
+
+
+
+      /**
+       * The warning for the vertices of @p tria that lie on another vertex
+       * (to 1e-6 of the shortest edge), or "" if there are none. Where a
+       * mesh generator did not merge the vertices of two volumes that
+       * touch, the cells on the two sides share no vertex: the finite
+       * elements see two bodies, the peridynamic bonds one.
+       */
+      std::string
+      seam_warning(const dealii::Triangulation<3> &tria,
+                   const std::string              &file)
+      {
+        double h = std::numeric_limits<double>::max();
+        for (const auto &cell : tria.active_cell_iterators())
+          h = std::min(h, cell->minimum_vertex_distance());
+        const double tolerance = 1e-6 * h;
+        // Coordinates in units of the tolerance, sorted: coincident
+        // vertices are neighbours in the order (two that a rounding
+        // boundary separates are missed, which a warning can afford).
+        const std::vector<dealii::Point<3>> &vertices = tria.get_vertices();
+        const std::vector<bool>             &used = tria.get_used_vertices();
+        using Key                                 = std::array<long long, 3>;
+        std::vector<std::pair<Key, unsigned int>> keys;
+        for (unsigned int v = 0; v < vertices.size(); ++v)
+          if (used[v])
+            {
+              Key key;
+              for (unsigned int d = 0; d < 3; ++d)
+                key[d] = std::llround(vertices[v][d] / tolerance);
+              keys.emplace_back(key, v);
+            }
+        std::sort(keys.begin(), keys.end());
+        unsigned int     n_on_another = 0;
+        dealii::Point<3> first;
+        for (std::size_t k = 1; k < keys.size(); ++k)
+          if (keys[k].first == keys[k - 1].first)
+            {
+              if (n_on_another == 0)
+                first = vertices[keys[k].second];
+              ++n_on_another;
+            }
+        if (n_on_another == 0)
+          return "";
+        std::ostringstream msg;
+        msg << "Geometry/Mesh file: '" << file << "' has " << n_on_another
+            << " vertices that lie on another vertex (the first at (" << first
+            << ")): the cells on either side of that seam share no vertex. "
+               "The finite elements treat the two sides as separate bodies "
+               "that only touch, while peridynamic bonds cross the seam "
+               "unless a notch box covers it (Geometry/Notches). If the body "
+               "is one piece, merge the duplicate vertices (in Gmsh: "
+               "Coherence).";
+        return msg.str();
+      }
     } // namespace
 
 
@@ -314,6 +370,10 @@ namespace perideal
                                  "' as a mesh: " + e.what());
             }
           check_cells(full, mesh_file);
+          mesh_warnings.clear();
+          const std::string seam = seam_warning(full, mesh_file);
+          if (!seam.empty())
+            mesh_warnings.push_back(seam);
         }
 
       std::set<dealii::Triangulation<3>::active_cell_iterator> removed;

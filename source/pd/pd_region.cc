@@ -271,7 +271,9 @@ namespace perideal
     std::vector<std::string>
     PeridynamicRegion::warnings() const
     {
-      return setup_warnings;
+      std::vector<std::string> all = setup_warnings;
+      all.insert(all.end(), scene.warnings().begin(), scene.warnings().end());
+      return all;
     }
 
 

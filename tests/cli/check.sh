@@ -288,6 +288,7 @@ PY
     for mesh in bar.ucd bar.INP; do
       { cat box.prm; printf 'subsection Geometry\n  set Mesh source = file\n  set Mesh file = %s\nend\n' "$mesh"; } >mesh.prm
       "$exe" mesh.prm >stdout 2>stderr || fail "$mesh: exit code $?"
+      grep -q "lie on another vertex" stdout && fail "$mesh: a seam warning for a merged mesh"
       python3 - box/probes.csv fields/probes.csv <<'PY' || fail "$mesh: other probes than the box"
 import csv, sys
 a, b = (list(csv.reader(open(f))) for f in sys.argv[1:])
@@ -330,6 +331,34 @@ PY
       sed "s/bar.INP/$bad/" mesh.prm >$bad.prm
       expect $bad.prm "parameter 'Geometry/Mesh file': cell $([[ $bad == flat.msh ]] && echo 24 || echo 0) of '$bad' (centre "
       grep -qF "is flat, collapsed, twisted or inverted" stderr || fail "$bad: the message does not say what is wrong"
+    done
+    # Two halves that touch without sharing vertices (a mesh generator
+    # that did not merge the vertices of two volumes): one body for the
+    # bonds, two for the finite elements. Nothing said so; now one warning
+    # on either model, and none for the merged bar above.
+    python3 - <<'PY'
+lines = open("bar.ucd").read().splitlines()
+nv, nc = (int(x) for x in lines[0].split()[:2])
+pts = [l.split() for l in lines[1:nv + 1]]
+hexes = [l.split() for l in lines[nv + 1:]]
+# The vertices at x = L / 2 again, for the cells on the right of it.
+mid = [p for p in pts if abs(float(p[1]) - 0.006) < 1e-12]
+copy = {p[0]: str(nv + k + 1) for k, p in enumerate(mid)}
+for h in hexes:
+    if sum(float(pts[int(v) - 1][1]) for v in h[3:]) / 8 > 0.006:
+        h[3:] = [copy.get(v, v) for v in h[3:]]
+with open("seam.ucd", "w") as f:
+    f.write("%d %d 0 0 0\n" % (nv + len(mid), nc))
+    f.write("\n".join(" ".join(p) for p in pts) + "\n")
+    f.write("\n".join(" ".join([copy[p[0]]] + p[1:]) for p in mid) + "\n")
+    f.write("\n".join(" ".join(h) for h in hexes) + "\n")
+PY
+    for model in fem pd; do
+      { sed 's/bar.INP/seam.ucd/' mesh.prm; printf 'subsection Simulation\n  set Model = %s\nend\n' $model; } >seam.prm
+      "$exe" seam.prm >stdout 2>stderr || fail "seam, $model: exit code $?"
+      [[ $(grep -c "warning: Geometry/Mesh file: 'seam.ucd' has 9 vertices that lie on another vertex (the first at (0.006" stdout) -eq 1 ]] ||
+        fail "seam, $model: not one warning naming the 9 coincident vertices"
+      rm -rf fields
     done
     : >empty.msh && sed 's/bar.INP/empty.msh/' mesh.prm >empty.prm
     expect empty.prm "parameter 'Geometry/Mesh file': cannot read 'empty.msh' as a mesh"

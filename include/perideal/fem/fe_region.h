@@ -124,7 +124,9 @@ namespace perideal
       std::vector<std::string>
       warnings() const override
       {
-        return material.warnings();
+        std::vector<std::string> all = material.warnings();
+        all.insert(all.end(), scene.warnings().begin(), scene.warnings().end());
+        return all;
       }
       void
       field_frame(TimeIntegration::FieldFrame &frame) const override;

@@ -133,6 +133,14 @@ namespace perideal
       Extent
       extent() const;
 
+      /** What the mesh file's reading found worth a warning (a seam of
+       * coincident vertices), once a mesh was made from it. */
+      const std::vector<std::string> &
+      warnings() const
+      {
+        return mesh_warnings;
+      }
+
     private:
       /** Whether @p notch holds the centre of a cell of the box's
        * Subdivisions (before any refinement). */
@@ -154,6 +162,9 @@ namespace perideal
       std::vector<dealii::BoundingBox<3>> notches;
       unsigned int                        n_global_refinements = 0;
       Zone                                zone                 = Zone::pd;
+      /** Filled by create_coarse_mesh(), which every mesh goes through:
+       * the scene's description stays const. */
+      mutable std::vector<std::string> mesh_warnings;
     };
   } // namespace Geometry
 } // namespace perideal

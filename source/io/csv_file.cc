@@ -4,9 +4,11 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <stdexcept>
@@ -15,11 +17,24 @@ namespace perideal
 {
   namespace IO
   {
+    namespace
+    {
+      /** ": <the system's reason>" for @p error, or "" if there is none. */
+      std::string
+      errno_reason(const int error)
+      {
+        return error != 0 ? std::string(": ") + std::strerror(error) : "";
+      }
+    } // namespace
+
+
+
     void
     CsvFile::open(const std::string  &filename,
                   const std::string  &header,
                   const std::uint64_t continue_at)
     {
+      this->filename = filename;
       if (continue_at > 0)
         {
           // A restart: the rows up to the checkpoint stay, later ones
@@ -91,7 +106,8 @@ namespace perideal
       written += pending.size();
       pending.clear();
       if (!out)
-        throw std::runtime_error("cannot write a table");
+        throw std::runtime_error("cannot write the table '" + filename + "'" +
+                                 errno_reason(errno));
     }
 
 
@@ -140,14 +156,20 @@ namespace perideal
                           const Replace      how)
     {
       const std::string tmp = filename + ".tmp";
-      {
-        std::ofstream out(tmp, std::ios::out | std::ios::trunc);
-        if (!out)
-          throw std::runtime_error("cannot open '" + tmp + "' for writing");
-        out << content;
-        if (!out)
-          throw std::runtime_error("cannot write '" + tmp + "'");
-      }
+      std::ofstream     out(tmp, std::ios::out | std::ios::trunc);
+      if (!out)
+        throw std::runtime_error("cannot open '" + tmp + "' for writing" +
+                                 errno_reason(errno));
+      out << content;
+      // A full disk may show only when the buffer goes out at the close.
+      out.close();
+      if (!out)
+        {
+          const int error = errno;
+          std::remove(tmp.c_str());
+          throw std::runtime_error("cannot write '" + filename + "'" +
+                                   errno_reason(error));
+        }
       put_in_place(tmp, filename, how);
     }
   } // namespace IO

@@ -404,13 +404,32 @@ namespace perideal
         return failure;
       }
 
+      /** Bytes of write_piece()'s file for @p geometry and @p arrays,
+       * its XML header taken as 1 kB and 100 B per array. */
+      double
+      piece_bytes(const Geometry                &geometry,
+                  const std::vector<CloudArray> &arrays)
+      {
+        const double n = geometry.points.size(), n_cells = geometry.n_cells();
+        double       columns = 0;
+        for (const CloudArray &a : arrays)
+          columns += a.n_components;
+        return 1024. + 100. * (arrays.size() + 4) + 12. * n + 4. * columns * n +
+               (4. * geometry.nodes_per_cell + 5.) * n_cells;
+      }
+
+
+
       /**
        * Whether @p bytes more fit in @p directory: its file system's free
        * space and the process's file size limit (a full disk makes HDF5
        * fail beyond repair, see write_hdf5()). Empty if so, else why not.
+       * The file size limit is of one file, @p largest_file of the bytes.
        */
       std::string
-      lack_of_space(const std::string &directory, const double bytes)
+      lack_of_space(const std::string &directory,
+                    const double       bytes,
+                    const double       largest_file)
       {
         struct statvfs fs;
         if (statvfs(directory.c_str(), &fs) == 0 &&
@@ -423,11 +442,11 @@ namespace perideal
         struct rlimit limit;
         if (getrlimit(RLIMIT_FSIZE, &limit) == 0 &&
             limit.rlim_cur != RLIM_INFINITY &&
-            static_cast<double>(limit.rlim_cur) < bytes)
+            static_cast<double>(limit.rlim_cur) < largest_file)
           return "the file size limit (ulimit -f) is " +
                  std::to_string(static_cast<double>(limit.rlim_cur) / 1e6) +
-                 " MB, the frame needs about " + std::to_string(bytes / 1e6) +
-                 " MB";
+                 " MB, a file of the frame needs about " +
+                 std::to_string(largest_file / 1e6) + " MB";
         return "";
       }
 
@@ -566,6 +585,8 @@ namespace perideal
       const Geometry     &geometry = *geometry_pointer;
       const std::uint64_t n        = geometry.points.size();
       const unsigned int  rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      const bool with_geometry = hdf5 && !hdf5_has_geometry(geometry_pointer);
+      check_room(geometry, arrays, stem, with_geometry);
       // This process's VTU piece: local files only, no MPI call.
       std::string piece_error;
       const auto  write_own_piece = [&]() -> bool {
@@ -607,7 +628,8 @@ namespace perideal
       if (hdf5)
         try
           {
-            write_hdf5_part(geometry_pointer, arrays, values, time, stem);
+            write_hdf5_part(
+              geometry_pointer, arrays, values, time, stem, with_geometry);
           }
         catch (...)
           {
@@ -630,12 +652,57 @@ namespace perideal
 
 
     void
+    FieldWriter::check_room(const Geometry                &geometry,
+                            const std::vector<CloudArray> &arrays,
+                            const std::string             &stem,
+                            const bool                     hdf5_geometry) const
+    {
+      // Both formats' files of the frame, known before they are written:
+      // refused at once when they cannot fit, before HDF5 fails on them.
+      const double piece = vtu ? piece_bytes(geometry, arrays) : 0;
+      // The .pvtu, .pvd and .xdmf records' growth.
+      const double records = (vtu + hdf5) * (4096. + 300. * arrays.size());
+      const double pieces  = dealii::Utilities::MPI::sum(piece, comm);
+      const double largest_piece = dealii::Utilities::MPI::max(piece, comm);
+      double       h5            = 0;
+      if (hdf5)
+        {
+          const double n = dealii::Utilities::MPI::sum(
+            static_cast<double>(geometry.points.size()), comm);
+          const double n_cells =
+            dealii::Utilities::MPI::sum(static_cast<double>(geometry.n_cells()),
+                                        comm);
+          double columns = 0;
+          for (const CloudArray &a : arrays)
+            columns += a.n_components;
+          h5 =
+            4. * columns * n +
+            (hdf5_geometry ? 24. * n + 4. * geometry.nodes_per_cell * n_cells :
+                             0.) +
+            4096. + 1024. * (arrays.size() + 2);
+        }
+      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      const std::string  no_room = dealii::Utilities::MPI::broadcast(
+        comm,
+        rank == 0 ? lack_of_space(directory,
+                                  pieces + h5 + records,
+                                  std::max(largest_piece, h5)) :
+                     std::string(),
+        0);
+      if (!no_room.empty())
+        throw std::runtime_error("cannot write frame " + stem + ": " + no_room);
+    }
+
+
+
+    void
     FieldWriter::write_hdf5_part(
       const std::shared_ptr<const Geometry> &geometry_pointer,
       const std::vector<CloudArray>         &arrays,
       const Base::HugePageVector<float>     &values,
       const double                           time,
-      const std::string                     &stem)
+      const std::string                     &stem,
+      const bool                             with_geometry)
     {
       const Geometry     &geometry = *geometry_pointer;
       const std::uint64_t n        = geometry.points.size();
@@ -657,25 +724,9 @@ namespace perideal
                     dealii::Utilities::MPI::max(n_arrays, comm),
                   dealii::ExcMessage("the processes' field frames of '" + stem +
                                      "' hold different arrays"));
-      const std::string name          = stem + ".h5";
-      const bool        with_geometry = !hdf5_has_geometry(geometry_pointer);
+      const std::string name = stem + ".h5";
       if (with_geometry)
         hdf5_geometry_file = name;
-      // The file's size, known before it is written: refused at once when
-      // it cannot fit, before HDF5 fails on it.
-      std::uint64_t columns = 0;
-      for (const CloudArray &a : arrays)
-        columns += a.n_components;
-      const double bytes =
-        4. * columns * n_total +
-        (with_geometry ?
-           24. * n_total + 4. * geometry.nodes_per_cell * n_cells_total :
-           0.) +
-        4096. + 1024. * (arrays.size() + 2);
-      const std::string no_room = dealii::Utilities::MPI::broadcast(
-        comm, rank == 0 ? lack_of_space(directory, bytes) : std::string(), 0);
-      if (!no_room.empty())
-        throw std::runtime_error("cannot write " + name + ": " + no_room);
       const std::string failure = write_hdf5(directory + "/" + name + ".tmp",
                                              geometry,
                                              with_geometry,

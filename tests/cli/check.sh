@@ -148,7 +148,16 @@ PY
       [[ $(grep -c "error" stderr) -eq 1 ]] || fail "$format: more than one error line"
       ls fields | grep -q '\.tmp$' && fail "$format: a temporary file was left: $(ls fields)"
       rm -rf fields
-    done ;;
+    done
+    # A table that grows past the limit names its file and the reason (it
+    # said "cannot write a table").
+    { cat "$prm_dir/fields.prm"
+      printf 'subsection Output\n  set Field formats = none\n  set Interval = 2e-8\nend\n'
+      printf 'subsection Simulation\n  set End time = 2e-5\nend\n'; } >long.prm
+    (trap '' XFSZ; ulimit -f 16; "$exe" long.prm >stdout 2>stderr); code=$?
+    [[ $code -eq 1 ]] || fail "table: exit code $code, expected 1"
+    grep -q "^perideal: error: cannot write the table 'fields/statistics.csv': File too large" stderr ||
+      fail "table: the message does not name the file and the reason" ;;
   prescribed_initial_velocity)
     # The whole bar moved by u_x = 1e-6 sin(2 pi t / 4e-6): every node
     # starts with the condition's rate over the first step, in every model

@@ -51,6 +51,7 @@ namespace perideal
       ~CsvFile();
 
     private:
+      std::string   filename;
       std::ofstream out;
       std::string   pending;
       std::uint64_t written = 0;

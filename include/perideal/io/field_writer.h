@@ -101,15 +101,26 @@ namespace perideal
         const double                                                 time,
         const std::string                                           &stem);
 
-      /** This process's rows of the HDF5 file of frame @p stem, then the
-       * XDMF series (collective; the arguments as for write_parts()). */
+      /** This process's rows of the HDF5 file of frame @p stem (with the
+       * geometry if @p with_geometry), then the XDMF series (collective;
+       * the other arguments as for write_parts()). */
       void
       write_hdf5_part(
         const std::shared_ptr<const TimeIntegration::FieldGeometry> &geometry,
         const std::vector<TimeIntegration::FieldArray>              &arrays,
         const Base::HugePageVector<float>                           &values,
         const double                                                 time,
-        const std::string                                           &stem);
+        const std::string                                           &stem,
+        const bool with_geometry);
+
+      /** Throws if the files of frame @p stem, all processes' VTU pieces
+       * and the HDF5 file (with the geometry if @p hdf5_geometry), do not
+       * fit in the output directory (collective), before any is begun. */
+      void
+      check_room(const TimeIntegration::FieldGeometry           &geometry,
+                 const std::vector<TimeIntegration::FieldArray> &arrays,
+                 const std::string                              &stem,
+                 const bool hdf5_geometry) const;
 
       /** Whether the HDF5 file named by hdf5_geometry_file holds
        * @p geometry on every process (collective). */

@@ -36,7 +36,12 @@ namespace perideal
                             BoundaryCondition::default_region,
                             Anything(),
                             "'all', 'box x0,y0,z0,x1,y1,z1' or 'plane "
-                            "px,py,pz,nx,ny,nz' (reference coordinates [m]).");
+                            "px,py,pz,nx,ny,nz' (reference coordinates [m]). "
+                            "Peridynamic nodes held on one layer (a plane) "
+                            "act as a support offset by up to half a "
+                            "horizon, by an amount that depends on the "
+                            "horizon; a box a horizon thick makes it nearly "
+                            "independent of it (doc/verification.md).");
           prm.declare_entry("Tolerance",
                             "0",
                             Double(0),

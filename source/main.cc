@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <csignal>
 #include <cstddef>
 #include <cstdlib>
 #include <cstring>
@@ -66,6 +67,9 @@ namespace
   preinit(int argc, char **argv, char **env)
   {
     perideal::TimeIntegration::StopRequest::install();
+    // A file that reaches the file size limit (ulimit -f) fails with
+    // EFBIG, which the writers report, instead of killing the process.
+    std::signal(SIGXFSZ, SIG_IGN);
     check_thread_variable(argc, argv, env);
   }
 

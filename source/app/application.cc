@@ -8,6 +8,7 @@
 #include <perideal/geometry/boundary_conditions.h>
 #include <perideal/geometry/probe_points.h>
 #include <perideal/geometry/scene.h>
+#include <perideal/io/csv_file.h>
 #include <perideal/io/earlier_results.h>
 #include <perideal/io/field_writer.h>
 #include <perideal/io/output_parameters.h>
@@ -26,6 +27,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -610,18 +612,20 @@ namespace perideal
                                   (extension == ".xml" || extension == ".json");
         const std::string copy =
           directory + "/input" + (other_format ? extension : ".prm");
-        {
-          std::ofstream out(copy + ".tmp", std::ios::binary);
-          if (!options.input_text.empty())
-            out << options.input_text;
-          else if (other_format)
-            out << std::ifstream(filename, std::ios::binary).rdbuf();
-          else
-            out << expanded_parameter_text(filename);
-          if (!out)
-            throw std::runtime_error("cannot write '" + copy + ".tmp'");
-        }
-        std::filesystem::rename(copy + ".tmp", copy);
+        std::string text;
+        if (!options.input_text.empty())
+          text = options.input_text;
+        else if (other_format)
+          {
+            std::ostringstream in;
+            in << std::ifstream(filename, std::ios::binary).rdbuf();
+            text = in.str();
+          }
+        else
+          text = expanded_parameter_text(filename);
+        // Checked at the close, the temporary file removed if it fails: a
+        // restart into a full disk keeps the interrupted run's copy.
+        IO::write_file_atomically(copy, text);
       }
 
 
@@ -709,10 +713,10 @@ namespace perideal
               if (options.restart.empty())
                 n_removed = IO::remove_earlier_results(output.directory);
               write_input_copy(filename, options, output.directory);
-              std::ofstream all(output.directory + "/parameters.prm");
+              std::ostringstream all;
               prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
-              if (!all)
-                throw std::runtime_error("cannot write parameters.prm");
+              IO::write_file_atomically(output.directory + "/parameters.prm",
+                                        all.str());
             }
           catch (const std::filesystem::filesystem_error &e)
             {
@@ -985,6 +989,9 @@ namespace perideal
               // on SIGTERM and SIGINT stop the run cleanly (at the end of
               // the set-up or after a checkpoint).
               TimeIntegration::StopRequest::install();
+              // A file at the size limit fails with EFBIG, reported by its
+              // writer, instead of a SIGXFSZ that ends the process.
+              std::signal(SIGXFSZ, SIG_IGN);
               // Variant entries {a|b} make a parameter study.
               const std::vector<std::string> varied =
                 find_variant_entries(filename);

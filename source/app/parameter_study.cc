@@ -1,6 +1,7 @@
 #include <perideal/app/application.h>
 #include <perideal/app/parameter_study.h>
 #include <perideal/base/input_error.h>
+#include <perideal/io/csv_file.h>
 #include <perideal/io/earlier_results.h>
 #include <perideal/time_integration/stop_request.h>
 
@@ -347,16 +348,10 @@ namespace perideal
         write_table() const
         {
           std::filesystem::create_directories(base);
-          const std::string path = base + "/study.csv";
-          {
-            std::ofstream out(path + ".tmp");
-            out << header << "\n";
-            for (const std::string &row : rows)
-              out << row << "\n";
-            if (!out)
-              throw std::runtime_error("cannot write '" + path + ".tmp'");
-          }
-          std::filesystem::rename(path + ".tmp", path);
+          std::string table = header + "\n";
+          for (const std::string &row : rows)
+            table += row + "\n";
+          IO::write_file_atomically(base + "/study.csv", table);
         }
 
         std::string              filename;

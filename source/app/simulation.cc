@@ -400,26 +400,33 @@ namespace perideal
       record.time        = state.time;
       record.n_processes = n_processes;
       record.parameters  = parameters_text;
-      if (rank == 0)
-        {
-          // A folder of this step is a left-over of an interrupted run.
-          std::filesystem::remove_all(record.folder);
-          std::filesystem::create_directories(record.folder);
-        }
-      MPI_Barrier(comm);
+      // Each step's failure (a full disk on one process) reaches every
+      // process: none is left waiting for one that failed.
+      Base::collectively(comm, [&]() {
+        if (rank == 0)
+          {
+            // A folder of this step is a left-over of an interrupted run.
+            std::filesystem::remove_all(record.folder);
+            std::filesystem::create_directories(record.folder);
+          }
+      });
 
       std::vector<IO::CheckpointFile> files;
-      for (const auto *region : regions)
-        {
-          const std::string name = region->name() + "_" +
-                                   dealii::Utilities::int_to_string(rank, 4) +
-                                   ".bin";
-          Base::ArchiveWriter out(record.folder + "/" + name);
-          region->save_state(out);
-          const auto [size, hash] = out.close();
-          files.push_back({name, size, hash});
-        }
-      if (rank == 0)
+      Base::collectively(comm, [&]() {
+        for (const auto *region : regions)
+          {
+            const std::string name = region->name() + "_" +
+                                     dealii::Utilities::int_to_string(rank, 4) +
+                                     ".bin";
+            Base::ArchiveWriter out(record.folder + "/" + name);
+            region->save_state(out);
+            const auto [size, hash] = out.close();
+            files.push_back({name, size, hash});
+          }
+      });
+      Base::collectively(comm, [&]() {
+        if (rank != 0)
+          return;
         {
           Base::ArchiveWriter out(record.folder + "/run.bin");
           out.tag("loop");
@@ -434,6 +441,7 @@ namespace perideal
           const auto [size, hash] = out.close();
           files.push_back({"run.bin", size, hash});
         }
+      });
       // Gathering the files' records waits for every process's files.
       std::ostringstream listing;
       for (const auto &f : files)
@@ -446,7 +454,9 @@ namespace perideal
           while (in >> f.name >> f.size >> f.hash)
             record.files.push_back(f);
         }
-      if (rank == 0)
+      Base::collectively(comm, [&]() {
+        if (rank != 0)
+          return;
         {
           IO::write_checkpoint_record(record);
           IO::prune_checkpoints(checkpoint_root, checkpoints_to_keep);
@@ -458,6 +468,7 @@ namespace perideal
                     << std::setprecision(3) << bytes / 1e6
                     << std::setprecision(6) << " MB)" << std::endl;
         }
+      });
     }
 
 
@@ -560,13 +571,17 @@ namespace perideal
             regions[r]->field_frame(field_frames[r]);
             field_writers[r]->write(field_frames[r], time);
           }
-      if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
-        return;
-      for (unsigned int p = 0; p < samples.size(); ++p)
-        probes.write(time, p, samples[p]);
-      statistics.write(row);
-      probes.flush();
-      statistics.flush();
+      // Rank 0 writes the tables; a failure there (a full disk) reaches
+      // every process, none is left waiting at the next collective call.
+      Base::collectively(comm, [&]() {
+        if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
+          return;
+        for (unsigned int p = 0; p < samples.size(); ++p)
+          probes.write(time, p, samples[p]);
+        statistics.write(row);
+        probes.flush();
+        statistics.flush();
+      });
     }
   } // namespace App
 } // namespace perideal

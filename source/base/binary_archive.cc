@@ -1,6 +1,8 @@
 #include <perideal/base/binary_archive.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 namespace perideal
@@ -74,11 +76,23 @@ namespace perideal
     ArchiveWriter::close()
     {
       out.flush();
-      const bool good = static_cast<bool>(out);
+      bool good  = static_cast<bool>(out);
+      int  error = good ? 0 : errno;
       out.close();
+      if (good && !out)
+        {
+          good  = false;
+          error = errno;
+        }
       if (!good)
-        throw ArchiveError("cannot write the checkpoint file '" + filename +
-                           ".tmp' (disk full?)");
+        {
+          // Not left behind: on a full disk it holds space the rest needs.
+          std::remove((filename + ".tmp").c_str());
+          throw ArchiveError(
+            "cannot write the checkpoint file '" + filename + "'" +
+            (error != 0 ? std::string(": ") + std::strerror(error) :
+                          std::string()));
+        }
       std::filesystem::rename(filename + ".tmp", filename);
       return {size, hash};
     }

@@ -126,7 +126,9 @@ namespace perideal
           << "files " << record.files.size() << "\n";
       for (const CheckpointFile &f : record.files)
         out << f.name << " " << f.size << " " << f.hash << "\n";
-      out << "parameters\n" << record.parameters;
+      // With their length: a record cut short is not taken for whole.
+      out << "parameters " << record.parameters.size() << "\n"
+          << record.parameters;
       write_file_atomically(record.folder + "/record", out.str());
     }
 
@@ -158,11 +160,25 @@ namespace perideal
         }
       std::getline(in, line);
       std::getline(in, line);
-      if (!in || line != "parameters" || record.n_processes == 0)
+      if (in && line == "parameters")
+        throw Base::ArchiveError("'" + folder +
+                                 "/record' was written by an earlier version "
+                                 "of PeriDeal, whose checkpoints this one "
+                                 "does not read");
+      std::istringstream parameters_line(line);
+      std::size_t        n_bytes = 0;
+      parameters_line >> word >> n_bytes;
+      if (!in || word != "parameters" || !parameters_line ||
+          record.n_processes == 0)
         throw Base::ArchiveError("'" + folder + "/record' is damaged");
       std::ostringstream rest;
       rest << in.rdbuf();
       record.parameters = rest.str();
+      if (record.parameters.size() != n_bytes)
+        throw Base::ArchiveError(
+          "'" + folder + "/record' is truncated or altered: " +
+          std::to_string(record.parameters.size()) +
+          " bytes of parameters instead of " + std::to_string(n_bytes));
       for (const CheckpointFile &f : record.files)
         Base::ArchiveReader(folder + "/" + f.name, f.size, f.hash);
       return record;

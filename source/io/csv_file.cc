@@ -101,20 +101,33 @@ namespace perideal
     {
       if (pending.empty() || !out.is_open())
         return;
+      // Writes into a file that was deleted succeed and are lost: a run
+      // whose output directory was removed stops instead of ending well.
+      std::error_code error;
+      if (!std::filesystem::exists(filename, error) && !error)
+        throw std::runtime_error("the table '" + filename +
+                                 "' was removed during the run (with the "
+                                 "output directory?): its rows would be lost");
       out.write(pending.data(), pending.size());
       out.flush();
+      if (!out)
+        {
+          // Cut what got out of the rows: the table ends with whole rows.
+          const int       error = errno;
+          std::error_code ignored;
+          std::filesystem::resize_file(filename, written, ignored);
+          throw std::runtime_error("cannot write the table '" + filename + "'" +
+                                   errno_reason(error));
+        }
       written += pending.size();
       pending.clear();
-      if (!out)
-        throw std::runtime_error("cannot write the table '" + filename + "'" +
-                                 errno_reason(errno));
     }
 
 
 
     CsvFile::~CsvFile()
     {
-      if (!pending.empty() && out.is_open())
+      if (!pending.empty() && out.is_open() && out)
         {
           out.write(pending.data(), pending.size());
           out.flush();

@@ -1,4 +1,5 @@
 #include <perideal/base/binary_archive.h>
+#include <perideal/base/collective_error.h>
 #include <perideal/io/csv_file.h>
 #include <perideal/io/field_writer.h>
 
@@ -60,6 +61,14 @@ namespace perideal
             const std::string tail = items + footer;
             done = ::pwrite(fd, tail.data(), tail.size(), footer_at) ==
                    static_cast<ssize_t>(tail.size());
+            // A short write (a full disk, the file size limit) overwrote
+            // the footer: put it back in the bytes it had and cut the rest,
+            // so that the record stays that of the frames before.
+            if (!done)
+              {
+                (void)!::pwrite(fd, footer.data(), footer.size(), footer_at);
+                (void)!::ftruncate(fd, status.st_size);
+              }
           }
         ::close(fd);
         return done;
@@ -123,15 +132,21 @@ namespace perideal
         return Base::fnv1a(all.data(), all.size() * sizeof(std::uint64_t));
       }
 
-      /** Throw on every process if @p ok is false on one (collective). */
+      /** Throw on every process if @p error (this process's reason, empty
+       * if it wrote its part) is not empty on one, with that process's
+       * reason (collective). */
       void
-      check_all(const bool ok, const std::string &what, const MPI_Comm comm)
+      check_all(const std::string &error,
+                const std::string &what,
+                const MPI_Comm     comm)
       {
-        const unsigned int all_ok =
-          dealii::Utilities::MPI::min(ok ? 1u : 0u, comm);
-        if (all_ok == 0)
-          throw std::runtime_error("cannot write " + what +
-                                   " (failed on at least one process)");
+        const std::vector<std::string> all =
+          dealii::Utilities::MPI::all_gather(comm, error);
+        for (unsigned int r = 0; r < all.size(); ++r)
+          if (!all[r].empty())
+            throw std::runtime_error(
+              "cannot write " + what + ": " + all[r] +
+              (all.size() > 1 ? " (process " + std::to_string(r) + ")" : ""));
       }
 
       /**
@@ -641,9 +656,10 @@ namespace perideal
         {
           if (piece.joinable())
             piece_written = piece.return_value();
-          check_all(piece_written,
-                    "the VTU pieces of " + stem +
-                      (piece_error.empty() ? "" : ": " + piece_error),
+          check_all(piece_written       ? std::string() :
+                    piece_error.empty() ? std::string("the write failed") :
+                                          piece_error,
+                    "the VTU piece of " + stem,
                     comm);
           publish_vtu(stem, time, n > 0, arrays);
         }
@@ -740,10 +756,11 @@ namespace perideal
                                              buffers.cells);
       if (!failure.empty())
         std::remove((directory + "/" + name + ".tmp").c_str());
-      check_all(failure.empty(),
-                name + (failure.empty() ? "" : " (" + failure + ")"),
-                comm);
-      if (rank == 0)
+      check_all(failure, name, comm);
+      // Rank 0 writes the series record; its failure reaches every process.
+      Base::collectively(comm, [&]() {
+        if (rank != 0)
+          return;
         {
           put_in_place(directory + "/" + name + ".tmp",
                        directory + "/" + name,
@@ -757,6 +774,7 @@ namespace perideal
                                          arrays));
           write_xdmf();
         }
+      });
     }
 
 
@@ -769,66 +787,70 @@ namespace perideal
     {
       const std::vector<unsigned int> has =
         dealii::Utilities::MPI::gather(comm, has_piece ? 1u : 0u, 0);
-      if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
-        return;
-      std::ostringstream out;
-      out << "<?xml version=\"1.0\"?>\n"
-          << "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
-             "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-          << "  <PUnstructuredGrid GhostLevel=\"0\">\n"
-          << "    <PPointData>\n";
-      for (const VtuArray &a : vtu_arrays(arrays, 0))
-        {
-          out << "      <PDataArray type=\"Float32\" Name=\"" << a.name << "\"";
-          if (a.n_components > 1)
-            out << " NumberOfComponents=\"" << a.n_components << "\"";
-          out << "/>\n";
-        }
-      out << "    </PPointData>\n"
-          << "    <PPoints>\n"
-          << "      <PDataArray type=\"Float32\" NumberOfComponents=\"3\"/>\n"
-          << "    </PPoints>\n";
-      for (unsigned int r = 0; r < has.size(); ++r)
-        if (has[r])
-          out << "    <Piece Source=\"" << stem << "."
-              << dealii::Utilities::int_to_string(r, 4) << ".vtu\"/>\n";
-      out << "  </PUnstructuredGrid>\n</VTKFile>\n";
-      const std::string name = stem + ".pvtu";
-      write_file_atomically(directory + "/" + name, out.str(), Replace::swap);
-      vtu_series.emplace_back(time, name);
-      const std::string path   = directory + "/" + base_name + ".pvd";
-      const std::string footer = "  </Collection>\n</VTKFile>\n";
-      if (pvd_written > 0 && pvd_written < vtu_series.size())
-        {
-          // The new entries as deal.II writes them.
-          std::ostringstream record;
-          dealii::DataOutBase::write_pvd_record(
-            record,
-            std::vector<std::pair<double, std::string>>(vtu_series.begin() +
-                                                          pvd_written,
-                                                        vtu_series.end()));
-          const std::string text  = record.str();
-          const std::size_t begin = text.find("    <DataSet");
-          const std::size_t end   = text.rfind(footer);
-          if (begin != std::string::npos && end != std::string::npos &&
-              end > begin)
-            {
-              const std::string items = text.substr(begin, end - begin);
-              if (append_in_place(path, pvd_footer_at, footer, items))
-                {
-                  pvd_footer_at += items.size();
-                  pvd_written = vtu_series.size();
-                  return;
-                }
-            }
-        }
-      std::ostringstream pvd;
-      dealii::DataOutBase::write_pvd_record(pvd, vtu_series);
-      const std::string text = pvd.str();
-      write_file_atomically(path, text, Replace::swap);
-      const std::size_t at = text.rfind(footer);
-      pvd_footer_at        = at == std::string::npos ? 0 : at;
-      pvd_written          = at == std::string::npos ? 0 : vtu_series.size();
+      // Rank 0 writes the records; its failure reaches every process.
+      Base::collectively(comm, [&]() {
+        if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
+          return;
+        std::ostringstream out;
+        out << "<?xml version=\"1.0\"?>\n"
+            << "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
+               "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+            << "  <PUnstructuredGrid GhostLevel=\"0\">\n"
+            << "    <PPointData>\n";
+        for (const VtuArray &a : vtu_arrays(arrays, 0))
+          {
+            out << "      <PDataArray type=\"Float32\" Name=\"" << a.name
+                << "\"";
+            if (a.n_components > 1)
+              out << " NumberOfComponents=\"" << a.n_components << "\"";
+            out << "/>\n";
+          }
+        out << "    </PPointData>\n"
+            << "    <PPoints>\n"
+            << "      <PDataArray type=\"Float32\" NumberOfComponents=\"3\"/>\n"
+            << "    </PPoints>\n";
+        for (unsigned int r = 0; r < has.size(); ++r)
+          if (has[r])
+            out << "    <Piece Source=\"" << stem << "."
+                << dealii::Utilities::int_to_string(r, 4) << ".vtu\"/>\n";
+        out << "  </PUnstructuredGrid>\n</VTKFile>\n";
+        const std::string name = stem + ".pvtu";
+        write_file_atomically(directory + "/" + name, out.str(), Replace::swap);
+        vtu_series.emplace_back(time, name);
+        const std::string path   = directory + "/" + base_name + ".pvd";
+        const std::string footer = "  </Collection>\n</VTKFile>\n";
+        if (pvd_written > 0 && pvd_written < vtu_series.size())
+          {
+            // The new entries as deal.II writes them.
+            std::ostringstream record;
+            dealii::DataOutBase::write_pvd_record(
+              record,
+              std::vector<std::pair<double, std::string>>(vtu_series.begin() +
+                                                            pvd_written,
+                                                          vtu_series.end()));
+            const std::string text  = record.str();
+            const std::size_t begin = text.find("    <DataSet");
+            const std::size_t end   = text.rfind(footer);
+            if (begin != std::string::npos && end != std::string::npos &&
+                end > begin)
+              {
+                const std::string items = text.substr(begin, end - begin);
+                if (append_in_place(path, pvd_footer_at, footer, items))
+                  {
+                    pvd_footer_at += items.size();
+                    pvd_written = vtu_series.size();
+                    return;
+                  }
+              }
+          }
+        std::ostringstream pvd;
+        dealii::DataOutBase::write_pvd_record(pvd, vtu_series);
+        const std::string text = pvd.str();
+        write_file_atomically(path, text, Replace::swap);
+        const std::size_t at = text.rfind(footer);
+        pvd_footer_at        = at == std::string::npos ? 0 : at;
+        pvd_written          = at == std::string::npos ? 0 : vtu_series.size();
+      });
     }
 
 

@@ -158,6 +158,42 @@ PY
     [[ $code -eq 1 ]] || fail "table: exit code $code, expected 1"
     grep -q "^perideal: error: cannot write the table 'fields/statistics.csv': File too large" stderr ||
       fail "table: the message does not name the file and the reason" ;;
+  output_fails_whole)
+    # A write that fails part way (the file size limit here, as a full disk)
+    # leaves whole files. The .xdmf series grows in place: such a write cut
+    # it mid-element, and every earlier frame was unreadable through it;
+    # the tables kept half a row; without the shell's trap SIGXFSZ ended
+    # the run with 153 and no message.
+    { cat "$prm_dir/fields.prm"
+      printf 'subsection Output\n  set Field formats = hdf5\n  set Field interval = 0\n  set Interval = 2e-8\nend\n'
+      printf 'subsection Simulation\n  set End time = 2e-6\nend\n'; } >records.prm
+    (ulimit -f 40; exec "$exe" records.prm >stdout 2>stderr); code=$?
+    [[ $code -eq 1 ]] || fail "exit code $code, expected 1"
+    [[ $(grep -c "error" stderr) -eq 1 ]] || fail "not one error line"
+    grep -q "File too large" stderr || fail "the message does not give the reason"
+    python3 - fields <<'PY' || fail "a file was left cut"
+import csv, sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+grids = ET.parse(d + "/pd_fields.xdmf").getroot().iter("Grid")
+assert sum(1 for g in grids if g.get("GridType") == "Uniform") > 5
+for name in ("probes.csv", "statistics.csv"):
+    rows = list(csv.reader(open(d + "/" + name)))
+    assert all(len(r) == len(rows[0]) for r in rows), name
+PY
+    ls fields | grep -q '\.tmp$' && fail "a temporary file was left: $(ls fields)"
+    # On two processes a table that rank 0 alone writes fails: rank 0
+    # stopped and the other process ran on, mpirun never returned. Now
+    # both stop with one message. (TCP between the processes: the
+    # shared-memory transport's files would meet the limit too.)
+    mpiexec="${4:-mpiexec}"
+    rm -rf fields
+    printf '#!/bin/bash\n[[ $OMPI_COMM_WORLD_RANK == 0 ]] && ulimit -f 16\nexec "%s" "$@"\n' "$exe" >limited.sh
+    chmod +x limited.sh
+    sed 's/set Field formats = hdf5/set Field formats = none/; s/set End time = 2e-6/set End time = 2e-5/' records.prm >tables.prm
+    OMPI_MCA_btl=self,tcp OMPI_MCA_btl_tcp_if_include=lo timeout 120 "$mpiexec" -n 2 ./limited.sh tables.prm >stdout 2>stderr; code=$?
+    [[ $code -eq 1 ]] || fail "two processes: exit code $code, expected 1 (124: a hang)"
+    [[ $(grep -c "^perideal: error: cannot write the table 'fields/" stderr) -eq 1 ]] ||
+      fail "two processes: not one message naming the table" ;;
   prescribed_initial_velocity)
     # The whole bar moved by u_x = 1e-6 sin(2 pi t / 4e-6): every node
     # starts with the condition's rate over the first step, in every model

@@ -20,13 +20,19 @@ endforeach()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-# Version and git revision for the screen header.
-deal_ii_query_git_information(PERIDEAL)
-if("${PERIDEAL_GIT_SHORTREV}" STREQUAL "")
-  set(PERIDEAL_GIT_SHORTREV "unknown")
-endif()
-configure_file(${CMAKE_SOURCE_DIR}/include/perideal/version.h.in
-               ${CMAKE_BINARY_DIR}/include/perideal/version.h)
+# Version and git revision for the screen header and parameters.prm,
+# written at every build (cmake/version.cmake) so that a binary names the
+# commit it was built from; target perideal_version.
+set(PERIDEAL_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/version.cc)
+add_custom_target(perideal_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DINPUT=${CMAKE_SOURCE_DIR}/source/app/version.cc.in
+          -DOUTPUT=${PERIDEAL_VERSION_SOURCE}
+          -DPERIDEAL_VERSION=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${PERIDEAL_VERSION_SOURCE}
+  COMMENT "Taking the git revision"
+  VERBATIM)
 
 # One static library per module, each compiled against an include tree
 # that holds only the modules it may use, so that a forbidden include does
@@ -61,6 +67,9 @@ foreach(_module ${PERIDEAL_MODULES})
          ${_view}/perideal/${_visible} SYMBOLIC)
   endforeach()
   file(GLOB _sources ${CMAKE_SOURCE_DIR}/source/${_module}/*.cc)
+  if(_module STREQUAL "app")
+    list(APPEND _sources ${PERIDEAL_VERSION_SOURCE})
+  endif()
   add_library(perideal_${_module} STATIC ${_sources})
   target_include_directories(perideal_${_module} PUBLIC ${_view})
   foreach(_dependency ${PERIDEAL_DEPENDS_${_module}})
@@ -72,7 +81,7 @@ foreach(_module ${PERIDEAL_MODULES})
     target_compile_options(perideal_${_module} PRIVATE -O3 -march=native)
   endif()
 endforeach()
-target_include_directories(perideal_app PUBLIC ${CMAKE_BINARY_DIR}/include)
+add_dependencies(perideal_app perideal_version)
 
 # Everything together, for the executable, tests and benchmarks.
 add_library(perideal_lib INTERFACE)

@@ -3,6 +3,7 @@
 #include <perideal/app/setup_checks.h>
 #include <perideal/app/simulation.h>
 #include <perideal/app/structured_input.h>
+#include <perideal/app/version.h>
 #include <perideal/base/input_error.h>
 #include <perideal/base/parameter_tools.h>
 #include <perideal/geometry/boundary_conditions.h>
@@ -15,7 +16,6 @@
 #include <perideal/materials/material_parameters.h>
 #include <perideal/time_integration/stop_request.h>
 #include <perideal/time_integration/time_loop.h>
-#include <perideal/version.h>
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/exceptions.h>
@@ -643,8 +643,7 @@ namespace perideal
         dealii::Timer  wall;
         RunResult      result;
         const MPI_Comm comm = MPI_COMM_WORLD;
-        pcout << "PeriDeal " << PERIDEAL_VERSION << " (git "
-              << PERIDEAL_GIT_REVISION << ")\n"
+        pcout << "PeriDeal " << version() << " (git " << git_revision() << ")\n"
               << "  input                  " << filename << "\n"
               << "  MPI processes          "
               << dealii::Utilities::MPI::n_mpi_processes(comm) << "\n"
@@ -713,7 +712,10 @@ namespace perideal
               if (options.restart.empty())
                 n_removed = IO::remove_earlier_results(output.directory);
               write_input_copy(filename, options, output.directory);
+              // Every value the run took, and the code that took them.
               std::ostringstream all;
+              all << "# PeriDeal " << version() << " (git " << git_revision()
+                  << "): every parameter of this run\n";
               prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
               IO::write_file_atomically(output.directory + "/parameters.prm",
                                         all.str());

@@ -1,4 +1,5 @@
 #include <perideal/base/binary_archive.h>
+#include <perideal/base/system_error.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -88,10 +89,8 @@ namespace perideal
         {
           // Not left behind: on a full disk it holds space the rest needs.
           std::remove((filename + ".tmp").c_str());
-          throw ArchiveError(
-            "cannot write the checkpoint file '" + filename + "'" +
-            (error != 0 ? std::string(": ") + std::strerror(error) :
-                          std::string()));
+          throw ArchiveError("cannot write the checkpoint file '" + filename +
+                             "'" + system_reason(error));
         }
       std::filesystem::rename(filename + ".tmp", filename);
       return {size, hash};

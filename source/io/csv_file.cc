@@ -1,4 +1,5 @@
 #include <perideal/base/input_error.h>
+#include <perideal/base/system_error.h>
 #include <perideal/io/csv_file.h>
 
 #include <fcntl.h>
@@ -8,7 +9,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <stdexcept>
@@ -17,17 +17,6 @@ namespace perideal
 {
   namespace IO
   {
-    namespace
-    {
-      /** ": <the system's reason>" for @p error, or "" if there is none. */
-      std::string
-      errno_reason(const int error)
-      {
-        return error != 0 ? std::string(": ") + std::strerror(error) : "";
-      }
-    } // namespace
-
-
 
     void
     CsvFile::open(const std::string  &filename,
@@ -117,7 +106,7 @@ namespace perideal
           std::error_code ignored;
           std::filesystem::resize_file(filename, written, ignored);
           throw std::runtime_error("cannot write the table '" + filename + "'" +
-                                   errno_reason(error));
+                                   Base::system_reason(error));
         }
       written += pending.size();
       pending.clear();
@@ -172,7 +161,7 @@ namespace perideal
       std::ofstream     out(tmp, std::ios::out | std::ios::trunc);
       if (!out)
         throw std::runtime_error("cannot open '" + tmp + "' for writing" +
-                                 errno_reason(errno));
+                                 Base::system_reason(errno));
       out << content;
       // A full disk may show only when the buffer goes out at the close.
       out.close();
@@ -181,7 +170,7 @@ namespace perideal
           const int error = errno;
           std::remove(tmp.c_str());
           throw std::runtime_error("cannot write '" + filename + "'" +
-                                   errno_reason(error));
+                                   Base::system_reason(error));
         }
       put_in_place(tmp, filename, how);
     }

@@ -1,5 +1,6 @@
 #include <perideal/base/binary_archive.h>
 #include <perideal/base/collective_error.h>
+#include <perideal/base/system_error.h>
 #include <perideal/io/csv_file.h>
 #include <perideal/io/field_writer.h>
 
@@ -318,8 +319,10 @@ namespace perideal
         std::string failure;
         auto        note = [&](const auto result, const char *what) {
           if (result < 0 && failure.empty())
-            failure = std::string("HDF5: ") + what + " failed" +
-                      (errno == ENOSPC ? " (no space left on the device)" : "");
+            failure =
+              std::string("HDF5: ") + what + " failed" +
+              (errno == ENOSPC || errno == EFBIG ? Base::system_reason(errno) :
+                                                          std::string());
           return result;
         };
         const hsize_t n    = geometry.points.size();
@@ -610,6 +613,7 @@ namespace perideal
         const std::string piece = directory + "/" + stem + "." +
                                   dealii::Utilities::int_to_string(rank, 4) +
                                   ".vtu";
+        errno = 0;
         try
           {
             write_piece(piece + ".tmp", geometry, arrays, values, buffers);
@@ -620,12 +624,7 @@ namespace perideal
           }
         catch (const std::exception &e)
           {
-            const int error = errno;
-            piece_error     = e.what();
-            if (error == ENOSPC)
-              piece_error += " (no space left on the device)";
-            else if (error == EFBIG)
-              piece_error += " (beyond the file size limit)";
+            piece_error = e.what() + Base::system_reason(errno);
             std::remove((piece + ".tmp").c_str());
             return false;
           }

@@ -604,7 +604,8 @@ namespace perideal
       const std::uint64_t n        = geometry.points.size();
       const unsigned int  rank = dealii::Utilities::MPI::this_mpi_process(comm);
       const bool with_geometry = hdf5 && !hdf5_has_geometry(geometry_pointer);
-      check_room(geometry, arrays, stem, with_geometry);
+      const FrameCensus frame_census = census(geometry, arrays);
+      check_room(geometry, arrays, stem, with_geometry, frame_census);
       // This process's VTU piece: local files only, no MPI call.
       std::string piece_error;
       const auto  write_own_piece = [&]() -> bool {
@@ -642,8 +643,13 @@ namespace perideal
       if (hdf5)
         try
           {
-            write_hdf5_part(
-              geometry_pointer, arrays, values, time, stem, with_geometry);
+            write_hdf5_part(geometry_pointer,
+                            arrays,
+                            values,
+                            time,
+                            stem,
+                            with_geometry,
+                            frame_census);
           }
         catch (...)
           {
@@ -666,28 +672,63 @@ namespace perideal
 
 
 
+    FieldWriter::FrameCensus
+    FieldWriter::census(const Geometry                &geometry,
+                        const std::vector<CloudArray> &arrays) const
+    {
+      // Each process's points, cells, arrays and piece bytes, to all.
+      const std::uint64_t local[4] = {
+        geometry.points.size(),
+        geometry.n_cells(),
+        arrays.size(),
+        vtu ? static_cast<std::uint64_t>(piece_bytes(geometry, arrays)) : 0};
+      const unsigned int n_processes =
+        dealii::Utilities::MPI::n_mpi_processes(comm);
+      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      std::vector<std::uint64_t> all(4 * n_processes);
+      const int                  ierr = MPI_Allgather(
+        local, 4, MPI_UINT64_T, all.data(), 4, MPI_UINT64_T, comm);
+      AssertThrowMPI(ierr);
+      FrameCensus result;
+      for (unsigned int p = 0; p < n_processes; ++p)
+        {
+          const std::uint64_t *q = &all[4 * p];
+          if (p < rank)
+            {
+              result.point_offset += q[0];
+              result.cell_offset += q[1];
+            }
+          result.n_points += q[0];
+          result.n_cells += q[1];
+          result.same_arrays = result.same_arrays && q[2] == all[2];
+          result.pieces += q[3];
+          result.largest_piece =
+            std::max(result.largest_piece, static_cast<double>(q[3]));
+        }
+      return result;
+    }
+
+
+
     void
     FieldWriter::check_room(const Geometry                &geometry,
                             const std::vector<CloudArray> &arrays,
                             const std::string             &stem,
-                            const bool                     hdf5_geometry) const
+                            const bool                     hdf5_geometry,
+                            const FrameCensus             &census) const
     {
       // Both formats' files of the frame, known before they are written:
       // refused at once when they cannot fit, before HDF5 fails on them.
-      const double piece = vtu ? piece_bytes(geometry, arrays) : 0;
       // The .pvtu, .pvd and .xdmf records' growth.
       const double records = (vtu + hdf5) * (4096. + 300. * arrays.size());
-      const double pieces  = dealii::Utilities::MPI::sum(piece, comm);
-      const double largest_piece = dealii::Utilities::MPI::max(piece, comm);
+      const double pieces  = census.pieces;
+      const double largest_piece = census.largest_piece;
       double       h5            = 0;
       if (hdf5)
         {
-          const double n = dealii::Utilities::MPI::sum(
-            static_cast<double>(geometry.points.size()), comm);
-          const double n_cells =
-            dealii::Utilities::MPI::sum(static_cast<double>(geometry.n_cells()),
-                                        comm);
-          double columns = 0;
+          const double n       = census.n_points;
+          const double n_cells = census.n_cells;
+          double       columns = 0;
           for (const CloudArray &a : arrays)
             columns += a.n_components;
           h5 =
@@ -717,26 +758,16 @@ namespace perideal
       const Base::HugePageVector<float>     &values,
       const double                           time,
       const std::string                     &stem,
-      const bool                             with_geometry)
+      const bool                             with_geometry,
+      const FrameCensus                     &census)
     {
       const Geometry     &geometry = *geometry_pointer;
-      const std::uint64_t n        = geometry.points.size();
-      const std::uint64_t n_cells  = geometry.n_cells();
       const unsigned int  rank = dealii::Utilities::MPI::this_mpi_process(comm);
-      std::uint64_t       local[2] = {n, n_cells}, offsets[2] = {0, 0};
-      const int           ierr =
-        MPI_Exscan(local, offsets, 2, MPI_UINT64_T, MPI_SUM, comm);
-      AssertThrowMPI(ierr);
-      if (rank == 0)
-        offsets[0] = offsets[1] = 0;
-      const std::uint64_t n_total = dealii::Utilities::MPI::sum(n, comm);
-      const std::uint64_t n_cells_total =
-        dealii::Utilities::MPI::sum(n_cells, comm);
+      const std::uint64_t n_total       = census.n_points;
+      const std::uint64_t n_cells_total = census.n_cells;
       // The datasets are created collectively: a process with other
       // arrays would leave the others waiting in HDF5 for ever.
-      const unsigned int n_arrays = arrays.size();
-      AssertThrow(dealii::Utilities::MPI::min(n_arrays, comm) ==
-                    dealii::Utilities::MPI::max(n_arrays, comm),
+      AssertThrow(census.same_arrays,
                   dealii::ExcMessage("the processes' field frames of '" + stem +
                                      "' hold different arrays"));
       const std::string name = stem + ".h5";
@@ -747,9 +778,9 @@ namespace perideal
                                              with_geometry,
                                              arrays,
                                              values,
-                                             offsets[0],
+                                             census.point_offset,
                                              n_total,
-                                             offsets[1],
+                                             census.cell_offset,
                                              n_cells_total,
                                              comm,
                                              buffers.cells);

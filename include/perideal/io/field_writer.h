@@ -90,6 +90,25 @@ namespace perideal
       load_state(Base::ArchiveReader &in);
 
     private:
+      /** What the writers of one frame need to know of every process's
+       * share, from one collective call (census()). */
+      struct FrameCensus
+      {
+        /** Points and cells of all processes. */
+        std::uint64_t n_points = 0, n_cells = 0;
+        /** This process's first point and cell in the HDF5 file. */
+        std::uint64_t point_offset = 0, cell_offset = 0;
+        /** Bytes of all processes' VTU pieces, and of the largest. */
+        double pieces = 0, largest_piece = 0;
+        /** Whether every process holds as many arrays. */
+        bool same_arrays = true;
+      };
+
+      /** The census of a frame of @p arrays on @p geometry (collective). */
+      FrameCensus
+      census(const TimeIntegration::FieldGeometry           &geometry,
+             const std::vector<TimeIntegration::FieldArray> &arrays) const;
+
       /** This process's VTU piece and rows of the HDF5 file of frame
        * @p stem (the @p arrays of @p values on @p geometry), then the
        * records (collective). */
@@ -103,7 +122,7 @@ namespace perideal
 
       /** This process's rows of the HDF5 file of frame @p stem (with the
        * geometry if @p with_geometry), then the XDMF series (collective;
-       * the other arguments as for write_parts()). */
+       * the other arguments as for write_parts(), @p census the frame's). */
       void
       write_hdf5_part(
         const std::shared_ptr<const TimeIntegration::FieldGeometry> &geometry,
@@ -111,7 +130,8 @@ namespace perideal
         const Base::HugePageVector<float>                           &values,
         const double                                                 time,
         const std::string                                           &stem,
-        const bool with_geometry);
+        const bool         with_geometry,
+        const FrameCensus &census);
 
       /** Throws if the files of frame @p stem, all processes' VTU pieces
        * and the HDF5 file (with the geometry if @p hdf5_geometry), do not
@@ -120,7 +140,8 @@ namespace perideal
       check_room(const TimeIntegration::FieldGeometry           &geometry,
                  const std::vector<TimeIntegration::FieldArray> &arrays,
                  const std::string                              &stem,
-                 const bool hdf5_geometry) const;
+                 const bool                                      hdf5_geometry,
+                 const FrameCensus                              &census) const;
 
       /** Whether the HDF5 file named by hdf5_geometry_file holds
        * @p geometry on every process (collective). */

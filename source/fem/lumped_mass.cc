@@ -1,3 +1,4 @@
+#include <perideal/base/collective_error.h>
 #include <perideal/base/input_error.h>
 #include <perideal/base/thread_limit.h>
 #include <perideal/fem/lumped_mass.h>
@@ -153,8 +154,7 @@ namespace perideal
                    "a density that is not positive";
             error = msg.str();
           }
-      for (const std::string &e :
-           dealii::Utilities::MPI::all_gather(comm, error))
+      for (const std::string &e : Base::gather_errors(comm, error))
         if (!e.empty())
           throw InputError("Geometry/Mesh file", e);
     }

@@ -141,13 +141,13 @@ namespace perideal
                 const std::string &what,
                 const MPI_Comm     comm)
       {
-        const std::vector<std::string> all =
-          dealii::Utilities::MPI::all_gather(comm, error);
+        const std::vector<std::string> all = Base::gather_errors(comm, error);
+        const bool several = dealii::Utilities::MPI::n_mpi_processes(comm) > 1;
         for (unsigned int r = 0; r < all.size(); ++r)
           if (!all[r].empty())
             throw std::runtime_error(
               "cannot write " + what + ": " + all[r] +
-              (all.size() > 1 ? " (process " + std::to_string(r) + ")" : ""));
+              (several ? " (process " + std::to_string(r) + ")" : ""));
       }
 
       /**

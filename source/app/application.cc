@@ -750,6 +750,7 @@ namespace perideal
         result.summary         = summary;
         result.n_nodes         = simulation->n_nodes();
         result.last_statistics = simulation->last_statistics();
+        result.milestones      = simulation->damage_milestones();
         result.wall_time       = wall.wall_time();
         if (!summary.stable)
           {
@@ -787,6 +788,7 @@ namespace perideal
                 << summary.largest_energy_growth
                 << " of the energy in play (Simulation/Energy tolerance "
                 << loop.energy_tolerance << ")\n";
+        pcout << result.milestones.summary(result.last_statistics);
         pcout << "done: " << summary.n_steps << " steps to t = " << summary.time
               << " s" << std::endl;
         return result;

@@ -182,6 +182,13 @@ namespace perideal
         return out.str();
       }
 
+      /** A milestone's time, or an empty field if it never came. */
+      std::string
+      optional_time(const double t)
+      {
+        return t < 0 ? std::string() : number(t);
+      }
+
       /** Thrown by a run that a stop signal ended: the study ends. */
       struct StudyStopped
       {
@@ -217,7 +224,8 @@ namespace perideal
           header +=
             ",status,exit_code,wall_time,n_nodes,n_steps,node_steps,end_time,"
             "time_step,final_time_step,step_changes,largest_energy_growth,"
-            "broken_bonds,damaged_nodes,fragments,max_velocity,"
+            "broken_bonds,damaged_nodes,fragments,first_broken_bond_time,"
+            "separation_time,max_velocity,"
             "kinetic_energy,strain_energy,external_work,total_energy,message";
         }
 
@@ -327,6 +335,8 @@ namespace perideal
               << "," << s.n_step_changes << ","
               << number(s.largest_energy_growth) << "," << r.broken_bonds << ","
               << r.damaged_nodes << "," << r.fragments << ","
+              << optional_time(result.milestones.first_broken_bond()) << ","
+              << optional_time(result.milestones.separation()) << ","
               << number(r.max_velocity) << "," << number(r.kinetic_energy)
               << "," << number(r.strain_energy) << ","
               << number(r.external_work) << ","

@@ -309,6 +309,9 @@ namespace perideal
       error = dealii::Utilities::MPI::broadcast(comm, error, 0);
       if (!error.empty())
         throw std::runtime_error(error);
+      milestones = IO::DamageMilestones();
+      if (resume_from)
+        milestones.replay(output.directory, statistics_at, comm);
       field_writers.clear();
       if (output.write_vtu || output.write_hdf5)
         for (const auto *region : regions)
@@ -564,6 +567,7 @@ namespace perideal
         samples.push_back(by_region[r][k]);
       const IO::StatisticsRow row = statistics_row(step, time, dt, wall_time);
       last_row                    = row;
+      milestones.observe(row);
       if (fields)
         for (unsigned int r = 0; r < field_writers.size(); ++r)
           {

@@ -60,6 +60,9 @@ EOF
   done
 }
 
+# milestones: the log's damage lines of the last run (./stdout).
+milestones() { grep -E "^  (damage|first broken bond|separation) " stdout; }
+
 # The paper's notched bar at 0.35 L (500 steps to 25 us, bonds breaking
 # from 6 us) and its coupled version.
 notched="$prm_dir/notched_bar_low_rate.prm"
@@ -72,6 +75,20 @@ case "$case" in
     scene full "$base" "Output/Checkpoint interval=1e-5"
     run 1 full.prm; [[ $code -eq 0 ]] || fail "uninterrupted run: exit code $code"
     ls full/checkpoints | grep -q step_ || fail "no checkpoint written"
+    # The log's first broken bond and separation are the first rows of
+    # the table with a broken bond and with two fragments.
+    milestones >full.log
+    first=$(awk -F, 'NR > 1 && $9 > 0 { printf "%.6g", $2; exit }' full/statistics.csv)
+    apart=$(awk -F, 'NR > 1 && $12 > 1 { printf "%.6g", $2; exit }' full/statistics.csv)
+    [[ -n $first ]] || fail "no bond broke in the uninterrupted run"
+    grep -q "^  first broken bond      by t = $first s$" full.log ||
+      fail "the log's first broken bond is not the table's ($first s): $(cat full.log)"
+    if [[ -n $apart ]]; then
+      grep -q "^  separation             by t = $apart s " full.log ||
+        fail "the log's separation is not the table's ($apart s): $(cat full.log)"
+    else
+      grep -q "^  separation             none" full.log || fail "a separation that the table lacks: $(cat full.log)"
+    fi
     # Stopped after the checkpoint at 10 us, resumed to 25 us.
     scene split "$base" "Output/Checkpoint interval=1e-5"
     run 1 --stop-after 1 split.prm
@@ -81,6 +98,9 @@ case "$case" in
     [[ $code -eq 0 ]] || fail "restart: exit code $code"
     grep -q "resumed                at step 200" stdout || fail "not resumed at step 200"
     same full split
+    # The first bond broke before the checkpoint: the resumed run takes it
+    # from the table it continues.
+    milestones | cmp -s - full.log || fail "the resumed run's damage lines differ: $(milestones)"
     # Three chained restarts: checkpoints every 5 us, each run stopped
     # after its first.
     scene chain "$base" "Output/Checkpoint interval=5e-6"
@@ -91,6 +111,7 @@ case "$case" in
     done
     run 1 --restart chain chain.prm; [[ $code -eq 0 ]] || fail "last chained restart: exit code $code"
     same full chain
+    milestones | cmp -s - full.log || fail "the chained run's damage lines differ: $(milestones)"
     # Checkpoints kept: the newest two (default Checkpoints to keep).
     [[ $(ls chain/checkpoints | grep -c '^step_') -eq 2 ]] || fail "not 2 checkpoints kept: $(ls chain/checkpoints)" ;;
 

@@ -1,6 +1,7 @@
 #ifndef perideal_app_application_h
 #define perideal_app_application_h
 
+#include <perideal/io/damage_milestones.h>
 #include <perideal/io/result_tables.h>
 #include <perideal/time_integration/time_loop.h>
 
@@ -96,6 +97,8 @@ namespace perideal
       unsigned long n_nodes = 0;
       /** statistics.csv's last row. */
       IO::StatisticsRow last_statistics;
+      /** The first broken bond and the separation. */
+      IO::DamageMilestones milestones;
     };
 
     /** run_scene() with what the run gave. */

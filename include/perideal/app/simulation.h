@@ -4,6 +4,7 @@
 #include <perideal/coupling/overlap_coupling.h>
 #include <perideal/fem/fe_region.h>
 #include <perideal/io/checkpoint_store.h>
+#include <perideal/io/damage_milestones.h>
 #include <perideal/io/field_writer.h>
 #include <perideal/io/output_parameters.h>
 #include <perideal/io/result_tables.h>
@@ -104,6 +105,14 @@ namespace perideal
         return last_row;
       }
 
+      /** The first broken bond and the separation, to the output
+       * interval. */
+      const IO::DamageMilestones &
+      damage_milestones() const
+      {
+        return milestones;
+      }
+
       TimeIntegration::Integrator &
       get_integrator()
       {
@@ -161,6 +170,7 @@ namespace perideal
       /** Per region, its latest field frame (the storage of the next). */
       std::vector<TimeIntegration::FieldFrame> field_frames;
       IO::StatisticsRow                        last_row;
+      IO::DamageMilestones                     milestones;
       /** Every parameter of this run (ShortPRM), for the checkpoints. */
       std::string  parameters_text;
       std::string  checkpoint_root;

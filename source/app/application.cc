@@ -46,9 +46,10 @@ namespace perideal
     namespace
     {
       const char *usage =
-        "Usage: perideal [options] [file.prm]\n"
+        "Usage: perideal [options] file.prm\n"
         "\n"
-        "Runs the scene described by the parameter file file.prm. Variant\n"
+        "Runs the scene described by the parameter file file.prm (or\n"
+        "file.json, file.xml in deal.II's formats). Variant\n"
         "entries (set Horizon factor = {2.015 | 3.015}) make a parameter\n"
         "study: every combination runs into Output/Directory/run_NNN and\n"
         "Output/Directory/study.csv gets a row per run.\n"
@@ -60,12 +61,14 @@ namespace perideal
         "  --restart DIR        resume from the newest good checkpoint in DIR\n"
         "                       (the interrupted run's Output/Directory or one\n"
         "                       of its checkpoints/step_NNNNNNNN); file.prm\n"
-        "                       may change only Output and Simulation/End time\n"
+        "                       may change only Output (not its Directory)\n"
+        "                       and Simulation/End time\n"
         "  --stop-after N       stop after writing N checkpoints (exit code 3)\n"
         "\n"
         "Exit codes: 0 done, 1 bad input or output that cannot be written\n"
         "(a full disk), 2 unstable, 3 stopped after a checkpoint (SIGTERM,\n"
-        "SIGINT or --stop-after; resume with --restart).\n"
+        "SIGINT or --stop-after; resume with --restart). A second signal\n"
+        "ends the run at once, with the signal's own code (143, 130).\n"
         "\n"
         "Threads: every core, or DEAL_II_NUM_THREADS (at least 1) per process.\n";
 

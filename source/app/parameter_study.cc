@@ -196,16 +196,40 @@ namespace perideal
       };
 
       /** Remove the run_NNN directories and study.csv of an earlier study
-       * in @p base (rank 0): the directory then holds this study alone.
-       * Returns the number of run directories removed. */
-      unsigned int
-      remove_earlier_study(const std::string &base)
+       * in @p base (rank 0): the directory then holds this study alone,
+       * except for files the runs did not write, which stay in their
+       * run_NNN (IO::remove_run_directory()). Says so on @p out. */
+      void
+      remove_earlier_study(const std::string &base, std::ostream &out)
       {
-        static const std::regex run_directory("run_[0-9]{3,}");
-        const unsigned int n = IO::remove_matching(base, run_directory, true);
-        std::error_code    ec;
-        std::filesystem::remove(std::filesystem::path(base) / "study.csv", ec);
-        return n;
+        namespace fs = std::filesystem;
+        static const std::regex  run_directory("run_[0-9]{3,}");
+        unsigned int             n_removed = 0;
+        std::vector<std::string> kept;
+        std::error_code          ec;
+        for (const fs::directory_entry &entry :
+             fs::directory_iterator(base, ec))
+          if (entry.is_directory(ec) &&
+              std::regex_match(entry.path().filename().string(), run_directory))
+            {
+              if (IO::remove_run_directory(entry.path().string()))
+                ++n_removed;
+              else
+                kept.push_back(entry.path().filename().string());
+            }
+        fs::remove(fs::path(base) / "study.csv", ec);
+        if (n_removed > 0)
+          out << "study: removed " << n_removed
+              << (n_removed == 1 ? " run directory" : " run directories")
+              << " of an earlier study in " << base << "\n";
+        if (!kept.empty())
+          {
+            std::sort(kept.begin(), kept.end());
+            out << "study: kept files of other names in";
+            for (const std::string &k : kept)
+              out << " " << k;
+            out << " (their results of an earlier study removed)\n";
+          }
       }
 
       /** Runs one combination per call of MultipleParameterLoop::loop(). */
@@ -252,10 +276,7 @@ namespace perideal
             {
               base = prm.get("Directory");
               if (root)
-                if (const unsigned int n = remove_earlier_study(base); n > 0)
-                  std::cout << "study: removed the " << n
-                            << " run directories of an earlier study in "
-                            << base << "\n";
+                remove_earlier_study(base, std::cout);
             }
           const std::string directory = base + "/" + name.str();
           prm.set("Directory", directory);

@@ -38,5 +38,25 @@ namespace perideal
       return remove_matching(directory, field_file, false) +
              remove_matching(directory + "/checkpoints", checkpoint, true);
     }
+
+
+
+    bool
+    remove_run_directory(const std::string &directory)
+    {
+      namespace fs = std::filesystem;
+      // The files every run writes (Simulation::open_output(), the copies
+      // of the input in application.cc).
+      static const std::regex run_file(
+        "(probes\\.csv|statistics\\.csv|parameters\\.prm|"
+        "input\\.(prm|json|xml))(\\.tmp)?");
+      remove_earlier_results(directory);
+      remove_matching(directory, run_file, false);
+      std::error_code ec;
+      // remove() takes empty directories only.
+      fs::remove(fs::path(directory) / "checkpoints", ec);
+      fs::remove(directory, ec);
+      return !fs::exists(directory, ec);
+    }
   } // namespace IO
 } // namespace perideal

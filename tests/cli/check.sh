@@ -568,19 +568,30 @@ end
     # A two-value study (study.prm: Time step = {2e-7 | 1.8e-6}): both runs
     # in their own directories, study.csv with a header and two rows, the
     # second recorded as unstable (exit code 2, the study's too). It goes
-    # into the directory of an earlier study of three runs, whose run_003
-    # is removed; --stop-after is refused for a study. The instability
-    # message names the run, and each run's input.prm holds its value.
+    # into the directory of an earlier study of four runs, whose run_003
+    # is removed; files the runs did not write stay (run_004/notes.txt and
+    # run_001/notes.txt: the whole directories were removed). --stop-after
+    # is refused for a study. The instability message names the run, and
+    # each run's input.prm holds its value.
     mpiexec="${4:-mpiexec}"
     run=("$exe"); [[ $case == study_parallel ]] && run=("$mpiexec" -n 2 "$exe")
     "$exe" --stop-after 1 "$prm_dir/study.prm" >stdout 2>stderr; code=$?
     [[ $code -eq 1 ]] && grep -q -- "--stop-after stops one run, not a parameter study" stderr ||
       fail "--stop-after with a study: exit code $code, expected 1 and a message"
     [[ -e study ]] && fail "the refused study made its directory"
-    mkdir -p study/run_003 && echo "old" >study/run_003/statistics.csv && echo "old" >study/notes.txt
+    mkdir -p study/run_003/checkpoints/step_00000010 study/run_004 study/run_001
+    for r in 001 003 004; do
+      echo "old" >study/run_$r/statistics.csv && echo "old" >study/run_$r/pd_fields-00001.h5
+    done
+    echo "old" >study/notes.txt && echo "old" >study/run_004/notes.txt && echo "old" >study/run_001/notes.txt
     "${run[@]}" "$prm_dir/study.prm" >stdout 2>stderr; code=$?
     [[ -e study/run_003 ]] && fail "the earlier study's run_003 is left"
     [[ -s study/notes.txt ]] || fail "a file of another name was removed"
+    [[ -s study/run_004/notes.txt && -s study/run_001/notes.txt ]] || fail "a file of another name in a run directory was removed"
+    [[ -e study/run_004/statistics.csv || -e study/run_004/pd_fields-00001.h5 ]] && fail "run_004's earlier results are left"
+    grep -q "^study: removed 1 run directory of an earlier study in study$" stdout &&
+      grep -q "^study: kept files of other names in run_001 run_004 " stdout ||
+      fail "the removal is not reported: $(grep '^study:' stdout)"
     [[ $code -eq 2 ]] || fail "exit code $code, expected 2 (one run unstable)"
     [[ -f study/run_001/statistics.csv && -f study/run_002/statistics.csv ]] || fail "run directories missing"
     [[ $(wc -l < study/study.csv) -eq 3 ]] || fail "study.csv should have a header and 2 rows"

@@ -21,6 +21,17 @@ namespace perideal
     unsigned int
     remove_earlier_results(const std::string &directory);
 
+    /**
+     * Remove a run's output directory @p directory as a run wrote it: its
+     * earlier results (remove_earlier_results()), its tables and the
+     * copies of its input, then the `checkpoints` folder and @p directory
+     * itself if nothing else is left in them. Returns whether
+     * @p directory is gone; a directory that holds other files (a user's
+     * notes) stays with them.
+     */
+    bool
+    remove_run_directory(const std::string &directory);
+
     /** Remove the entries of @p directory whose name matches @p name:
      * regular files, or (@p directories) folders with their contents.
      * Returns how many were removed; a missing directory holds none. */

@@ -39,7 +39,8 @@ studies() {
     name=$(basename "$prm" .prm)
     if (($# > 0)) && [[ " $* " != *" $name "* ]]; then continue; fi
     echo "== study $name"
-    # The include lines name the shipped scenes relative to prm/studies/.
+    # The copy lives in OUTDIR: its include lines name the shipped scenes
+    # by their full path.
     { sed "s|^include \.\./|include $root/prm/|" "$prm"; printf 'subsection Output\n  set Directory = %s\n  set Field formats = none\n  set Progress interval = 0\nend\n' "$out/$name"; } >"$out/$name.prm"
     rm -rf "${out:?}/$name"
     "$exe" "$out/$name.prm" >"$out/$name.log" 2>&1 || echo "   (some runs stopped: see $out/$name/study.csv)"

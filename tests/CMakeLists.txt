@@ -88,7 +88,7 @@ foreach(_case help unknown_option print_parameters unstable fields parallel_fiel
         thread_variable json_input byte_order_mark probe_roundoff memory_estimate
         structured_input_errors mesh_files empty_rank_fields study_refused_run
         study_stop_resume output_write_fails output_fails_whole
-        prescribed_initial_velocity)
+        prescribed_initial_velocity study_arrays include_relative)
   add_test(NAME cli/${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check.sh
             $<TARGET_FILE:perideal> ${_case} ${CMAKE_CURRENT_SOURCE_DIR}/cli

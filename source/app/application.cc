@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -38,6 +39,7 @@
 #include <set>
 #include <sstream>
 #include <system_error>
+#include <tuple>
 
 namespace perideal
 {
@@ -158,9 +160,31 @@ namespace perideal
       }
 
       /**
+       * The file that the include line of @p including names as
+       * @p included: a relative path is taken from @p including's
+       * directory if a file is there (as a C preprocessor does), else from
+       * the directory perideal runs in (deal.II's rule, kept so that older
+       * inputs still read).
+       */
+      std::string
+      resolve_include(const std::string &included, const std::string &including)
+      {
+        namespace fs = std::filesystem;
+        const fs::path path(included),
+          directory = fs::path(including).parent_path();
+        std::error_code ec;
+        if (path.is_absolute() || directory.empty())
+          return included;
+        const fs::path beside = (directory / path).lexically_normal();
+        return fs::is_regular_file(beside, ec) ? beside.string() : included;
+      }
+
+      /**
        * Check that every 'subsection' line of @p text (the file
        * @p filename) has its 'end' and every 'end' a subsection: deal.II
        * finds this too, but says only that the counts differ, not where.
+       * An included file closes what it opens, so an include line leaves
+       * the nesting as it is.
        */
       void
       check_subsections(const std::string &text, const std::string &filename)
@@ -178,9 +202,8 @@ namespace perideal
                 s = s.substr(0, s.size() - 1) + ' ' + statement(line);
                 ++n;
               }
-            // An included file may close a subsection opened here.
             if (std::string file; is_include(s, file))
-              return;
+              continue;
             if (s.compare(0, 11, "subsection ") == 0 ||
                 s.compare(0, 11, "SUBSECTION ") == 0)
               open.emplace_back(first, dealii::Utilities::trim(s.substr(11)));
@@ -288,8 +311,8 @@ namespace perideal
        * declared subsection or entry, and say where it is declared if it
        * is not: deal.II's message names neither the current subsection nor
        * the right one; check the values with braces (check_braced_value()).
-       * Files with include lines are left to deal.II (the
-       * included text's place in the nesting is its own).
+       * @p text has its includes expanded (read_parameter_file()); the
+       * places it names are those of the expanded text.
        */
       void
       check_declared(dealii::ParameterHandler &prm,
@@ -410,20 +433,16 @@ namespace perideal
       }
 
       /**
-       * Check the include lines of @p text (the file @p filename) and of
-       * the files they include before deal.II reads them: each must open
-       * (relative to the working directory, as deal.II takes it), and no
-       * file may include itself, which would recurse without end.
-       * @p chain holds the files being included, outermost first.
-       */
-      /**
        * Check the braces of every 'set' line of @p text (the file
-       * @p filename): a variant is {a|b|...} with two or more values.
-       * deal.II's array variants {{a|b}} and a variant of one value would
-       * reach the entry's conversion, whose message names neither the file
-       * nor the line. In a file that another includes (@p included) no
-       * value may have a brace: a study takes its variants from the file
-       * it is given.
+       * @p filename): a variant is {a|b|...} with two or more values. An
+       * array {{a|b|...}} gives the n-th run its n-th value (deal.II's
+       * MultipleParameterLoop), to vary entries together: it needs one
+       * variant in the file (with several, deal.II orders the runs by the
+       * order of declaration, not of the file) and as many values as it.
+       * Otherwise these reach the entry's conversion, whose message names
+       * neither the file nor the line. In a file that another includes
+       * (@p included) no value may have a brace: a study takes its
+       * variants from the file it is given.
        */
       void
       check_variant_syntax(const std::string &text,
@@ -432,6 +451,9 @@ namespace perideal
       {
         std::istringstream in(text);
         std::string        line;
+        // (place, value, number of values) of the variants and arrays.
+        using Found = std::tuple<std::string, std::string, std::size_t>;
+        std::vector<Found> variants, arrays;
         for (unsigned int n = 1; std::getline(in, line); ++n)
           {
             const std::string s = statement(line);
@@ -447,22 +469,50 @@ namespace perideal
                 where + "'" + value +
                 "': a variant {a|b} in an included file; a parameter study "
                 "takes its variants from the file it is given");
-            if (value.find("{{") != std::string::npos)
-              throw std::runtime_error(
-                where + "'" + value +
-                "': array variants {{a|b}} are not supported; {a|b} runs "
-                "every combination of the variants");
+            const bool        array = value.find("{{") != std::string::npos;
             const std::size_t open = value.find('{'), close = value.find('}');
-            if (close != std::string::npos && close > open &&
-                value.substr(open, close - open).find('|') == std::string::npos)
+            if (close == std::string::npos || close < open)
+              continue;
+            const std::string inner = value.substr(open, close - open);
+            const std::size_t n_values =
+              std::count(inner.begin(), inner.end(), '|') + 1;
+            if (n_values < 2)
               throw std::runtime_error(
-                where + "'" + value +
-                "': a variant needs two or more values, {a|b}");
+                where + "'" + value + "': " +
+                (array ? "an array needs two or more values, {{a|b}}" :
+                         "a variant needs two or more values, {a|b}"));
+            (array ? arrays : variants).emplace_back(where, value, n_values);
           }
+        for (const auto &[where, value, n_values] : arrays)
+          if (variants.size() != 1)
+            throw std::runtime_error(
+              where + "'" + value +
+              "': an array {{a|b}} gives the n-th run its n-th value and "
+              "needs exactly one variant {a|b} in the file (it has " +
+              std::to_string(variants.size()) +
+              (variants.size() == 1 ? ")" :
+                                      "; {a|b} alone runs every "
+                                      "combination)"));
+          else if (n_values != std::get<2>(variants[0]))
+            throw std::runtime_error(
+              where + "'" + value + "': an array of " +
+              std::to_string(n_values) + " values, but the variant '" +
+              std::get<1>(variants[0]) + "' (" +
+              std::get<0>(variants[0])
+                .substr(0, std::get<0>(variants[0]).size() - 2) +
+              ") has " + std::to_string(std::get<2>(variants[0])) +
+              ": the n-th run takes the n-th value of each");
       }
 
 
 
+      /**
+       * Check the include lines of @p text (the file @p filename) and of
+       * the files they include before they are read: each must open
+       * (resolve_include()) and close the subsections it opens, and no
+       * file may include itself, which would recurse without end.
+       * @p chain holds the files being included, outermost first.
+       */
       void
       check_includes(const std::string        &text,
                      const std::string        &filename,
@@ -480,12 +530,14 @@ namespace perideal
             if (included.empty())
               throw std::runtime_error(where +
                                        "'include' names no file to include");
+            const std::string named = included;
+            included                = resolve_include(named, filename);
             std::ifstream file(included);
             if (!file || std::filesystem::is_directory(included))
               throw std::runtime_error(
-                where + "cannot open the included file '" + included +
-                "' (a relative path is taken from the directory perideal "
-                "runs in)");
+                where + "cannot open the included file '" + named +
+                "' (a relative path is taken from the directory of '" +
+                filename + "', then from the directory perideal runs in)");
             std::error_code   ec;
             const std::string id =
               std::filesystem::weakly_canonical(included, ec).string();
@@ -494,17 +546,8 @@ namespace perideal
                                        "' includes itself (directly or "
                                        "through the files it includes)");
             chain.push_back(id);
-            {
-              // deal.II reads an included file itself, with the mark.
-              char          mark[3] = {};
-              std::ifstream raw(included, std::ios::binary);
-              if (raw.read(mark, 3) && std::string(mark, 3) == "\xEF\xBB\xBF")
-                throw std::runtime_error(
-                  where + "the included file '" + included +
-                  "' starts with a UTF-8 byte-order mark, which deal.II "
-                  "reads as part of its first line: save it without one");
-            }
             const std::string included_text = read_parameter_text(included);
+            check_subsections(included_text, included);
             check_variant_syntax(included_text, included, true);
             check_includes(included_text, included, chain);
             chain.pop_back();
@@ -517,25 +560,101 @@ namespace perideal
 
 
 
+    namespace
+    {
+      /** Where a line of an expanded parameter text comes from. */
+      struct LineOrigin
+      {
+        std::string  file;
+        unsigned int line;
+      };
+
+      /** The text of @p filename with its include lines expanded
+       * (expanded_parameter_text()) onto @p out, and each line's file and
+       * line onto @p origin. */
+      void
+      expand_into(const std::string       &filename,
+                  std::ostringstream      &out,
+                  std::vector<LineOrigin> &origin)
+      {
+        const std::string  text = read_parameter_text(filename);
+        std::istringstream in(text);
+        std::string        line;
+        for (unsigned int n = 1; std::getline(in, line); ++n)
+          {
+            std::string included;
+            if (!is_include(statement(line), included))
+              {
+                out << line << "\n";
+                origin.push_back({filename, n});
+                continue;
+              }
+            const std::string path = resolve_include(included, filename);
+            out << "# " << line << "\n";
+            origin.push_back({filename, n});
+            expand_into(path, out, origin);
+            out << "# end of '" << path << "'\n";
+            origin.push_back({filename, n});
+          }
+      }
+
+      /**
+       * @p message with every place in the expanded text of @p filename
+       * ("line N of 'F'" of the checks here, "Line <N> of file <F>" of
+       * deal.II) turned into the file and line it comes from.
+       */
+      std::string
+      relocated(const std::string             &message,
+                const std::string             &filename,
+                const std::vector<LineOrigin> &origin)
+      {
+        std::string result = message;
+        for (const bool dealii_form : {false, true})
+          {
+            const std::string head = dealii_form ? "Line <" : "line ";
+            const std::string tail = dealii_form ?
+                                       "> of file <" + filename + ">" :
+                                       " of '" + filename + "'";
+            std::size_t       at   = 0;
+            while ((at = result.find(head, at)) != std::string::npos)
+              {
+                const std::size_t digits = at + head.size();
+                std::size_t       end    = digits;
+                while (end < result.size() &&
+                       std::isdigit(static_cast<unsigned char>(result[end])))
+                  ++end;
+                const unsigned long n =
+                  end > digits && end - digits < 10 ?
+                    std::stoul(result.substr(digits, end - digits)) :
+                    0;
+                if (n == 0 || n > origin.size() ||
+                    result.compare(end, tail.size(), tail) != 0)
+                  {
+                    at = end;
+                    continue;
+                  }
+                const LineOrigin &o = origin[n - 1];
+                const std::string place =
+                  dealii_form ?
+                    "Line <" + std::to_string(o.line) + "> of file <" + o.file +
+                      ">" :
+                    "line " + std::to_string(o.line) + " of '" + o.file + "'";
+                result.replace(at, end + tail.size() - at, place);
+                at += place.size();
+              }
+          }
+        return result;
+      }
+    } // namespace
+
+
+
     std::string
     expanded_parameter_text(const std::string &filename)
     {
-      const std::string  text = read_parameter_text(filename);
-      std::istringstream in(text);
-      std::ostringstream out;
-      std::string        line;
-      while (std::getline(in, line))
-        {
-          std::string included;
-          if (!is_include(statement(line), included))
-            {
-              out << line << "\n";
-              continue;
-            }
-          out << "# " << line << "\n"
-              << expanded_parameter_text(included) << "# end of '" << included
-              << "'\n";
-        }
+      std::ostringstream      out;
+      std::vector<LineOrigin> origin;
+      expand_into(filename, out, origin);
       return out.str();
     }
 
@@ -577,20 +696,33 @@ namespace perideal
       }
       check_subsections(text, filename);
       check_variant_syntax(text, filename, false);
-      check_declared(prm, text, filename);
       std::error_code          ec;
       std::vector<std::string> chain = {
         std::filesystem::weakly_canonical(filename, ec).string()};
       check_includes(text, filename, chain);
+      // deal.II would take an included file's relative path from the
+      // working directory: the includes are expanded here (resolve_include())
+      // and deal.II reads one text, whose places the messages give back.
+      std::ostringstream      expanded;
+      std::vector<LineOrigin> origin;
+      expand_into(filename, expanded, origin);
       try
         {
-          std::istringstream in(text);
+          check_declared(prm, expanded.str(), filename);
+          std::istringstream in(expanded.str());
           prm.parse_input(in, filename);
         }
       catch (const dealii::ExceptionBase &e)
         {
-          throw std::runtime_error("in the parameter file '" + filename +
-                                   "': " + Base::exception_text(e));
+          throw std::runtime_error(relocated("in the parameter file '" +
+                                               filename +
+                                               "': " + Base::exception_text(e),
+                                             filename,
+                                             origin));
+        }
+      catch (const std::runtime_error &e)
+        {
+          throw std::runtime_error(relocated(e.what(), filename, origin));
         }
     }
 

@@ -24,32 +24,22 @@ namespace perideal
   {
     namespace
     {
-      /**
-       * Call @p visit(entry, name, value) for every `set` line of @p text
-       * whose value holds a variant {a|b} (not an array {{a|b}}), with
-       * the entry's path "A/B/Name"; what it returns replaces the line
-       * after its indentation (std::nullopt keeps the line). Returns the text
-       * with the replacements.
-       */
-      /** Whether @p value holds a variant {a|b} (not an array {{a|b}}). */
+      /** Whether @p value holds a variant {a|b} or an array {{a|b}}. */
       bool
       has_variant(const std::string &value)
       {
-        for (std::size_t open = value.find('{'); open != std::string::npos;
-             open             = value.find('{', open + 1))
-          {
-                        if (open > 0 && value[open - 1] == '{')
-              continue;
-            const std::size_t close = value.find_first_of("{}", open + 1);
-                        if (close == std::string::npos || value[close] != '}')
-              continue;
-            if (value.find('|', open) < close &&
-                (close + 1 == value.size() || value[close + 1] != '}'))
-              return true;
-          }
-        return false;
+        const std::size_t open = value.find('{');
+        return open != std::string::npos &&
+               value.find('|', open) < value.find('}', open);
       }
 
+      /**
+       * Call @p visit(entry, name, value) for every `set` line of @p text
+       * whose value holds a variant {a|b} or an array {{a|b}}, with the
+       * entry's path "A/B/Name"; what it returns replaces the line after
+       * its indentation (std::nullopt keeps the line). Returns the text
+       * with the replacements.
+       */
       template <typename Visit>
       std::string
       visit_variant_lines(const std::string &text, const Visit &visit)

@@ -435,19 +435,17 @@ PY
   byte_order_mark)
     # A UTF-8 byte-order mark before the first line (some Windows editors
     # write one): the file reads as without it (it was refused as an
-    # unparseable line 1). In an included file, which deal.II reads
-    # itself, it is refused naming the file.
+    # unparseable line 1), in an included file as well (deal.II read it
+    # as part of the first line).
     { printf '\xEF\xBB\xBF'; cat "$prm_dir/fields.prm"; } >bom.prm
     "$exe" bom.prm >stdout 2>stderr || fail "a file with a byte-order mark: exit code $?"
     mv fields bom && "$exe" "$prm_dir/fields.prm" >stdout 2>stderr || fail "fields.prm: exit code $?"
     cmp -s bom/parameters.prm fields/parameters.prm || fail "the byte-order mark changed the parameters"
     rm -rf fields
-    { printf '\xEF\xBB\xBF'; printf 'subsection Simulation\n  set End time = 1e-7\nend\n'; } >inc.prm
+    { printf '\xEF\xBB\xBF'; printf 'subsection Material\n  set Density = 2600\nend\n'; } >inc.prm
     { echo "include inc.prm"; cat "$prm_dir/fields.prm"; } >main.prm
-    "$exe" main.prm >stdout 2>stderr; code=$?
-    [[ $code -eq 1 ]] || fail "an included file with a byte-order mark: exit code $code, expected 1"
-    grep -q "the included file 'inc.prm' starts with a UTF-8 byte-order mark" stderr || fail "no clear message"
-    [[ -e fields ]] && fail "an output directory was made" ;;
+    "$exe" main.prm >stdout 2>stderr || fail "an included file with a byte-order mark: exit code $?"
+    grep -q "^  set Density *= 2600$" fields/parameters.prm || fail "the included file's value was not taken" ;;
   probe_roundoff)
     # A finite element probe on the end face computed with round-off
     # (x = 0.012000000001 for the face at 0.012, 1e-12 m outside) is in
@@ -464,6 +462,85 @@ PY
     "$exe" out.prm >stdout 2>stderr; code=$?
     [[ $code -eq 1 ]] || fail "a probe 1e-5 m outside: exit code $code, expected 1"
     grep -q "the point (0.01201 0.002 0.002) lies outside the finite element mesh" stderr || fail "no clear message" ;;
+  study_arrays)
+    # Arrays {{a|b}} vary entries together with the file's one variant:
+    # the n-th run takes the n-th value of each (deal.II's
+    # MultipleParameterLoop), so a spacing study changes the box, the
+    # lattice and the step at once in two runs, not eight. They were
+    # refused, and the shipped spacing studies with them.
+    { sed -e 's/^  set Time step = .*/  set Time step = {{2e-7 | 1e-7}}/' \
+          -e 's/^  set Box upper corner = .*/  set Box upper corner = {{0.03, 0.01, 0.01 | 0.06, 0.01, 0.01}}/' \
+          -e 's/^  set Subdivisions     = .*/  set Subdivisions     = {12, 4, 4 | 24, 4, 4}/' \
+          -e 's/^  set End time  = .*/  set End time  = 2e-6/' "$prm_dir/study.prm"; } >arrays.prm
+    "$exe" arrays.prm >stdout 2>stderr || fail "a study with arrays: exit code $?"
+    [[ -d study/run_002 && ! -e study/run_003 ]] || fail "not two runs: $(ls study)"
+    for r in 1 2; do
+      corner=$([[ $r == 1 ]] && echo "0.03, 0.01, 0.01" || echo "0.06, 0.01, 0.01")
+      cells=$([[ $r == 1 ]] && echo "12, 4, 4" || echo "24, 4, 4")
+      step=$([[ $r == 1 ]] && echo "2e-7" || echo "1e-7")
+      p=study/run_00$r/parameters.prm
+      grep -q "^  set Box upper corner *= $corner$" $p && grep -q "^  set Subdivisions *= $cells$" $p &&
+        grep -q "^  set Time step *= $step$" $p || fail "run $r did not take the values number $r: $(grep -E 'upper corner|Subdivisions|Time step ' $p)"
+      grep -q "^  set Time step = $step  # this run's value of the study's {{2e-7 | 1e-7}}" study/run_00$r/input.prm ||
+        fail "input.prm of run $r does not hold its array value"
+    done
+    /usr/bin/python3 - study/study.csv <<'PY' || fail "study.csv content"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["Simulation/Time step"] for r in rows] == ["2e-7", "1e-7"], rows
+# 12 x 4 x 4 and 24 x 4 x 4 nodes; 10 and 20 steps to 2 us.
+assert [r["n_nodes"] for r in rows] == ["192", "384"], [r["n_nodes"] for r in rows]
+assert [r["n_steps"] for r in rows] == ["10", "20"], [r["n_steps"] for r in rows]
+PY
+    ;;
+  include_relative)
+    # An include line's relative path is taken from the including file's
+    # directory (deal.II took it from the working directory, so a study
+    # under prm/studies/ ran only from there), nested includes too; a file
+    # found only in the working directory still reads; the file beside the
+    # including one comes first. Messages name the file and line where the
+    # fault is, in the included files as well.
+    mkdir -p a/b a/sub c
+    cp "$prm_dir/fields.prm" a/base.prm
+    echo "include sub/extra.prm" >>a/base.prm
+    printf 'subsection Simulation
+  set End time = 1e-7
+end
+' >a/sub/extra.prm
+    { echo "include ../base.prm"; echo "include local.prm"; } >a/b/scene.prm
+    printf 'subsection Material
+  set Density = 2700
+end
+' >c/local.prm
+    (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr) || fail "nested relative includes from another directory: exit code $?"
+    grep -q "^  set End time *= 1e-7$" c/fields/parameters.prm && grep -q "^  set Density *= 2700$" c/fields/parameters.prm ||
+      fail "the included values were not taken"
+    printf 'subsection Material
+  set Density = 2600
+end
+' >a/b/local.prm
+    (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr) || fail "exit code $?"
+    grep -q "^  set Density *= 2600$" c/fields/parameters.prm || fail "the file beside the including one does not come first"
+    printf 'subsection Simulation
+  set End tme = 1e-7
+end
+' >a/sub/extra.prm
+    (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr); code=$?
+    [[ $code -eq 1 ]] || fail "an undeclared entry in a nested include: exit code $code"
+    grep -q "line 2 of 'a/sub/extra.prm': no entry 'End tme' is declared" stderr ||
+      grep -q "line 2 of '../a/sub/extra.prm': no entry 'End tme' is declared" stderr ||
+      fail "the message does not name the included file and line: $(cat stderr)"
+    printf 'subsection Simulation
+  set End time = soon
+end
+' >a/sub/extra.prm
+    (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr); code=$?
+    [[ $code -eq 1 ]] || fail "a bad value in a nested include: exit code $code"
+    grep -q "Line <2> of file <../a/sub/extra.prm>" stderr || fail "deal.II's message does not name the included file: $(cat stderr)"
+    rm a/sub/extra.prm
+    (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr); code=$?
+    [[ $code -eq 1 ]] && grep -q "cannot open the included file 'sub/extra.prm' (a relative path is taken from the directory of '../a/base.prm', then from the directory perideal runs in)" stderr ||
+      fail "a missing include: exit code $code, $(cat stderr)" ;;
   variant_in_include)
     # A variant in an included file: refused naming that file and line
     # (the study took no variant from it and the entry's conversion

@@ -46,7 +46,11 @@ namespace perideal
     /**
      * Read @p filename into @p prm. Errors (unknown parameter, malformed
      * value, missing file) become an InputError that names the file and,
-     * where deal.II reports it, the line.
+     * where deal.II reports it, the line. An include line's relative path
+     * is taken from the including file's directory if the file is there,
+     * else from the working directory (deal.II's rule); the includes are
+     * expanded before deal.II reads the text, and every message names the
+     * file and line where the fault stands.
      */
     void
     read_parameter_file(dealii::ParameterHandler &prm,

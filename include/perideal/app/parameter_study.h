@@ -12,10 +12,10 @@ namespace perideal
      * The entries of the parameter file @p filename whose value is a
      * variant list of deal.II's MultipleParameterLoop, `set Horizon factor
      * = {2.015 | 3.015}`, as paths "Peridynamics/Horizon factor" in the
-     * order of the file. Included files are not searched: a variant
-     * entry there is read as a plain value and rejected by its pattern.
-     * Array entries
-     * `{{a | b}}` do not make runs of their own and are not listed.
+     * order of the file, and the array entries `{{a | b}}`, which do not
+     * make runs of their own but give the n-th run their n-th value (to
+     * vary entries together with the file's one variant). Included files
+     * are not searched: read_parameter_file() refuses a variant there.
      */
     std::vector<std::string>
     find_variant_entries(const std::string &filename);

@@ -917,7 +917,7 @@ namespace perideal
           pcout << "  time step: followed the stable estimate down "
                 << summary.n_step_changes << " times, from "
                 << summary.time_step << " s to " << summary.final_time_step
-                << " s\n";
+                << " s (the log shows each fall of 5% or more)\n";
         if (loop.energy_tolerance > 0)
           pcout << "  energy balance: largest growth "
                 << summary.largest_energy_growth

@@ -292,18 +292,25 @@ namespace perideal
         }
       Schedule schedule(end_time - state.t_base, state.dt);
       if (resumed && state.time >= end_time * (1 - 1e-12))
-        throw std::runtime_error(
-          "the checkpoint is at t = " + Base::to_string(state.time) +
-          " s, at or after Simulation/End time = " + Base::to_string(end_time) +
-          " s: nothing to do");
+        {
+          std::ostringstream msg;
+          msg << "the checkpoint is at the end, t = " << state.time
+              << " s (Simulation/End time = " << end_time
+              << " s): nothing to do; a later End time continues the run";
+          throw std::runtime_error(msg.str());
+        }
 
       pcout << "  time step              " << state.dt << " s ("
             << std::setprecision(3) << 100. * state.dt / state.stable
             << std::setprecision(6) << "% of the stable estimate"
             << (automatic ? "" : ", from the input file") << ")\n";
       if (state.dt > state.stable)
-        pcout << "  warning: the time step exceeds the stable estimate; the "
-                 "run will stop if it becomes unstable\n";
+        pcout << "  warning: the time step exceeds the stable estimate; "
+              << (energy_check.active() ?
+                    "the run will stop if it becomes unstable\n" :
+                    "with the energy check off, only a speed above ten "
+                    "times the wave speed or a value that is not finite "
+                    "stops the run\n");
       if (resumed)
         pcout << "  resumed                at step " << state.step
               << ", t = " << state.time << " s\n";
@@ -411,10 +418,9 @@ namespace perideal
           else if (report.stable && !automatic && estimate < state.dt &&
                    estimate < state.stable)
             {
+              // The stop's message gets the step and time from the report.
               std::ostringstream msg;
-              msg << "at step " << step << ", t = " << time
-                  << " s, broken bonds lowered the stable estimate to "
-                  << estimate
+              msg << "broken bonds lowered the stable estimate to " << estimate
                   << " s, below the input Simulation/Time step = " << state.dt
                   << " s";
               if (parameters.stop_on_fixed_step_above_estimate)
@@ -426,7 +432,8 @@ namespace perideal
                 }
               else if (!state.fixed_warned)
                 {
-                  pcout << "warning: " << msg.str()
+                  pcout << "warning: at step " << step << ", t = " << time
+                        << " s, " << msg.str()
                         << "; the energy check watches the run (Time step = "
                            "0 follows the estimate)"
                         << std::endl;

@@ -158,7 +158,9 @@ PRM
     [[ $code -eq 2 ]] || fail "exit code $code, expected 2"
     grep -q "broken bonds lowered the stable estimate to .* below the input Simulation/Time step" stderr ||
       fail "the message does not say why"
-    grep -q "Fixed time step above the estimate = stop" stderr || fail "the message does not name the parameter" ;;
+    grep -q "Fixed time step above the estimate = stop" stderr || fail "the message does not name the parameter"
+    # The step and time once (the message said them twice).
+    [[ $(grep -o "at step [0-9]*, t = " stderr | wc -l) -eq 1 ]] || fail "the step is not named once: $(cat stderr)" ;;
   small_amplitude)
     # Linear at any small amplitude, and zero at rest: the shipped elastic
     # bar (PD, coupled, FE) at its velocities times 1e-6 and 1e-12, and at

@@ -124,6 +124,7 @@ def varied_columns(rows):
     fixed = {"run", "directory", "status", "exit_code", "wall_time", "n_nodes", "n_steps",
              "node_steps", "end_time", "time_step", "final_time_step", "step_changes",
              "largest_energy_growth", "broken_bonds", "damaged_nodes", "fragments",
+             "first_broken_bond_time", "separation_time",
              "max_velocity", "kinetic_energy", "strain_energy", "external_work",
              "total_energy", "message"}
     return [k for k in rows[0].keys() if k not in fixed]

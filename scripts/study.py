@@ -10,8 +10,9 @@ Markdown table) and DOC/NAME.png (a plot):
   (Warren et al. 2009, section 4.2), relative to the series' largest
   magnitude, against the wall time, with the Pareto front marked;
 - notched-bar studies (NAME starts with 'notched'): the time of the first
-  broken bond, the separation time (the first output step with more than
-  one fragment) and the broken bonds at the end, from statistics.csv.
+  broken bond, the separation time (the first output step with more
+  fragments than at the start) and the broken bonds at the end, from
+  statistics.csv.
 
 STUDIES/critical_time_steps.csv (scripts/critical_time_step.py --csv)
 becomes DOC/critical_time_steps.md.
@@ -225,15 +226,20 @@ def notched_study(name, study_dir, doc):
     results = []
     for r in rows:
         path = os.path.join(study_dir, r["directory"], "statistics.csv")
-        first = separation = None
+        first = separation = initial = None
         broken = 0
         if os.path.exists(path):
+            # As the log's 'separation' (IO::DamageMilestones): the first
+            # row with more fragments than the first row.
             for s in read_csv(path):
                 t = float(s["time"])
                 broken = int(float(s["broken_bonds"]))
+                fragments = int(float(s["fragments"]))
+                if initial is None:
+                    initial = fragments
                 if first is None and broken > 0:
                     first = t
-                if separation is None and int(float(s["fragments"])) > 1:
+                if separation is None and fragments > initial:
                     separation = t
         results.append((r, first, separation, broken))
     done = [x for x in results if x[0]["status"] == "done" and x[2] is not None]
@@ -247,8 +253,8 @@ def notched_study(name, study_dir, doc):
                     "separation time is within 5%% of it is run %s (%s)."
                     % (finest[0]["run"], cheapest[0]["run"], label(cheapest[0], varied)))
     lines = ["# Study %s" % name, "",
-             "First broken bond and separation (the first output step with more than one "
-             "fragment) in us, broken bonds at 25 us. %s%s" % (COST_NOTE, note), ""]
+             "First broken bond and separation (the first output step with more fragments "
+             "than at the start) in us, broken bonds at 25 us. %s%s" % (COST_NOTE, note), ""]
     head = ["run"] + [v.split("/")[-1] for v in varied] + [
         "nodes", "steps", "wall time [s]", "first break [us]", "separation [us]", "broken bonds",
         "status"]

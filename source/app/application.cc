@@ -39,7 +39,6 @@
 #include <set>
 #include <sstream>
 #include <system_error>
-#include <tuple>
 
 namespace perideal
 {
@@ -139,11 +138,14 @@ namespace perideal
 
     namespace
     {
-      /** A line without its comment and surrounding blanks. */
+      /** A line without its comment and surrounding blanks, tabs read as
+       * blanks (as deal.II reads them: 'include<TAB>file' is an include). */
       std::string
       statement(const std::string &line)
       {
-        return dealii::Utilities::trim(line.substr(0, line.find('#')));
+        std::string s = line.substr(0, line.find('#'));
+        std::replace(s.begin(), s.end(), '\t', ' ');
+        return dealii::Utilities::trim(s);
       }
 
       /** Whether @p s (a statement()) is an include line; @p file gets
@@ -175,7 +177,9 @@ namespace perideal
         std::error_code ec;
         if (path.is_absolute() || directory.empty())
           return included;
-        const fs::path beside = (directory / path).lexically_normal();
+        // Not normalised: 'link/..' is the link's target's parent, which
+        // only the file system knows.
+        const fs::path beside = directory / path;
         return fs::is_regular_file(beside, ec) ? beside.string() : included;
       }
 
@@ -451,8 +455,13 @@ namespace perideal
       {
         std::istringstream in(text);
         std::string        line;
-        // (place, value, number of values) of the variants and arrays.
-        using Found = std::tuple<std::string, std::string, std::size_t>;
+        // The variants and arrays found, to match their lengths.
+        struct Found
+        {
+          unsigned int line;
+          std::string  value;
+          std::size_t  n_values;
+        };
         std::vector<Found> variants, arrays;
         for (unsigned int n = 1; std::getline(in, line); ++n)
           {
@@ -467,12 +476,22 @@ namespace perideal
             if (included)
               throw std::runtime_error(
                 where + "'" + value +
-                "': a variant {a|b} in an included file; a parameter study "
-                "takes its variants from the file it is given");
-            const bool        array = value.find("{{") != std::string::npos;
-            const std::size_t open = value.find('{'), close = value.find('}');
-            if (close == std::string::npos || close < open)
-              continue;
+                "': a variant {a|b} or array {{a|b}} in an included file; a "
+                "parameter study takes its variants from the file it is "
+                "given");
+            // deal.II's syntax: {a|b} a variant, {{a|b}} an array.
+            const std::size_t open  = value.find('{');
+            const bool        array = value.compare(open, 2, "{{") == 0;
+            const std::size_t close = value.find(array ? "}}" : "}", open);
+            if (close == std::string::npos)
+              {
+                if (value.find('|', open) != std::string::npos)
+                  throw std::runtime_error(
+                    where + "'" + value + "': " +
+                    (array ? "an array {{a|b}} without its closing '}}'" :
+                             "a variant {a|b} without its closing '}'"));
+                continue;
+              }
             const std::string inner = value.substr(open, close - open);
             const std::size_t n_values =
               std::count(inner.begin(), inner.end(), '|') + 1;
@@ -481,26 +500,26 @@ namespace perideal
                 where + "'" + value + "': " +
                 (array ? "an array needs two or more values, {{a|b}}" :
                          "a variant needs two or more values, {a|b}"));
-            (array ? arrays : variants).emplace_back(where, value, n_values);
+            (array ? arrays : variants).push_back({n, value, n_values});
           }
-        for (const auto &[where, value, n_values] : arrays)
+        const std::string place = " of '" + filename + "': ";
+        for (const Found &a : arrays)
           if (variants.size() != 1)
             throw std::runtime_error(
-              where + "'" + value +
+              "line " + std::to_string(a.line) + place + "'" + a.value +
               "': an array {{a|b}} gives the n-th run its n-th value and "
               "needs exactly one variant {a|b} in the file (it has " +
               std::to_string(variants.size()) +
               (variants.size() == 1 ? ")" :
                                       "; {a|b} alone runs every "
                                       "combination)"));
-          else if (n_values != std::get<2>(variants[0]))
+          else if (a.n_values != variants[0].n_values)
             throw std::runtime_error(
-              where + "'" + value + "': an array of " +
-              std::to_string(n_values) + " values, but the variant '" +
-              std::get<1>(variants[0]) + "' (" +
-              std::get<0>(variants[0])
-                .substr(0, std::get<0>(variants[0]).size() - 2) +
-              ") has " + std::to_string(std::get<2>(variants[0])) +
+              "line " + std::to_string(a.line) + place + "'" + a.value +
+              "': an array of " + std::to_string(a.n_values) +
+              " values, but the variant '" + variants[0].value + "' (line " +
+              std::to_string(variants[0].line) + " of '" + filename +
+              "') has " + std::to_string(variants[0].n_values) +
               ": the n-th run takes the n-th value of each");
       }
 
@@ -535,9 +554,13 @@ namespace perideal
             std::ifstream file(included);
             if (!file || std::filesystem::is_directory(included))
               throw std::runtime_error(
-                where + "cannot open the included file '" + named +
-                "' (a relative path is taken from the directory of '" +
-                filename + "', then from the directory perideal runs in)");
+                where + "cannot open the included file '" + named + "'" +
+                (std::filesystem::path(named).is_absolute() ?
+                   std::string() :
+                   " (a relative path is taken from the directory of '" +
+                     filename +
+                     "', then from the directory perideal runs "
+                     "in)"));
             std::error_code   ec;
             const std::string id =
               std::filesystem::weakly_canonical(included, ec).string();

@@ -24,13 +24,17 @@ namespace perideal
   {
     namespace
     {
-      /** Whether @p value holds a variant {a|b} or an array {{a|b}}. */
+      /** Whether @p value holds a variant {a|b} or an array {{a|b}}: a
+       * '|' between a '{' and the '}' after it (read_parameter_file()
+       * refuses braces that do not close). */
       bool
       has_variant(const std::string &value)
       {
         const std::size_t open = value.find('{');
-        return open != std::string::npos &&
-               value.find('|', open) < value.find('}', open);
+        if (open == std::string::npos)
+          return false;
+        const std::size_t close = value.find('}', open);
+        return close != std::string::npos && value.find('|', open) < close;
       }
 
       /**

@@ -147,7 +147,7 @@ namespace perideal
 #endif
       if (std::rename(complete.c_str(), filename.c_str()) != 0)
         throw std::runtime_error("cannot rename '" + complete + "' to '" +
-                                 filename + "'");
+                                 filename + "'" + Base::system_reason(errno));
     }
 
 

@@ -200,9 +200,11 @@ namespace perideal
             << "  </UnstructuredGrid>\n"
             << "  <AppendedData encoding=\"raw\">\n_";
 
+        errno = 0;
         std::ofstream out(filename, std::ios::binary | std::ios::trunc);
         if (!out)
-          throw std::runtime_error("cannot open '" + filename + "'");
+          throw std::runtime_error("cannot open '" + filename + "'" +
+                                   Base::system_reason(errno));
         const std::string header = xml.str();
         out.write(header.data(), header.size());
         auto block = [&](const void *data, const std::uint64_t bytes) {
@@ -251,7 +253,8 @@ namespace perideal
         out << "\n  </AppendedData>\n</VTKFile>\n";
         out.close();
         if (!out)
-          throw std::runtime_error("cannot write '" + filename + "'");
+          throw std::runtime_error("cannot write '" + filename + "'" +
+                                   Base::system_reason(errno));
       }
 
 
@@ -614,7 +617,6 @@ namespace perideal
         const std::string piece = directory + "/" + stem + "." +
                                   dealii::Utilities::int_to_string(rank, 4) +
                                   ".vtu";
-        errno = 0;
         try
           {
             write_piece(piece + ".tmp", geometry, arrays, values, buffers);
@@ -625,7 +627,7 @@ namespace perideal
           }
         catch (const std::exception &e)
           {
-            piece_error = e.what() + Base::system_reason(errno);
+            piece_error = e.what();
             std::remove((piece + ".tmp").c_str());
             return false;
           }
@@ -719,11 +721,12 @@ namespace perideal
     {
       // Both formats' files of the frame, known before they are written:
       // refused at once when they cannot fit, before HDF5 fails on them.
-      // The .pvtu, .pvd and .xdmf records' growth.
-      const double records = (vtu + hdf5) * (4096. + 300. * arrays.size());
-      const double pieces  = census.pieces;
+      // All processes' VTU pieces (the census), the HDF5 file, and the
+      // growth of the .pvtu, .pvd and .xdmf records.
+      const double pieces        = census.pieces;
       const double largest_piece = census.largest_piece;
-      double       h5            = 0;
+      const double records = (vtu + hdf5) * (4096. + 300. * arrays.size());
+      double       h5      = 0;
       if (hdf5)
         {
           const double n       = census.n_points;

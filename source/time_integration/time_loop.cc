@@ -294,9 +294,10 @@ namespace perideal
       if (resumed && state.time >= end_time * (1 - 1e-12))
         {
           std::ostringstream msg;
-          msg << "the checkpoint is at the end, t = " << state.time
-              << " s (Simulation/End time = " << end_time
-              << " s): nothing to do; a later End time continues the run";
+          msg << "the checkpoint is at t = " << state.time
+              << " s, at or after Simulation/End time = " << end_time
+              << " s: nothing to do; an End time beyond " << state.time
+              << " s continues the run";
           throw std::runtime_error(msg.str());
         }
 
@@ -308,9 +309,10 @@ namespace perideal
         pcout << "  warning: the time step exceeds the stable estimate; "
               << (energy_check.active() ?
                     "the run will stop if it becomes unstable\n" :
-                    "with the energy check off, only a speed above ten "
-                    "times the wave speed or a value that is not finite "
-                    "stops the run\n");
+                    "with the energy check off (Simulation/Energy tolerance "
+                    "= 0) an instability is caught only by a speed above "
+                    "ten times the wave speed or a value that is not "
+                    "finite\n");
       if (resumed)
         pcout << "  resumed                at step " << state.step
               << ", t = " << state.time << " s\n";
@@ -434,9 +436,11 @@ namespace perideal
                 {
                   pcout << "warning: at step " << step << ", t = " << time
                         << " s, " << msg.str()
-                        << "; the energy check watches the run (Time step = "
-                           "0 follows the estimate)"
-                        << std::endl;
+                        << (energy_check.active() ?
+                              "; the energy check watches the run" :
+                              "; the energy check is off (Simulation/Energy "
+                              "tolerance = 0)")
+                        << " (Time step = 0 follows the estimate)" << std::endl;
                   state.fixed_warned = 1;
                 }
             }

@@ -527,8 +527,7 @@ end
 ' >a/sub/extra.prm
     (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr); code=$?
     [[ $code -eq 1 ]] || fail "an undeclared entry in a nested include: exit code $code"
-    grep -q "line 2 of 'a/sub/extra.prm': no entry 'End tme' is declared" stderr ||
-      grep -q "line 2 of '../a/sub/extra.prm': no entry 'End tme' is declared" stderr ||
+    grep -q "line 2 of '../a/b/../sub/extra.prm': no entry 'End tme' is declared" stderr ||
       fail "the message does not name the included file and line: $(cat stderr)"
     printf 'subsection Simulation
   set End time = soon
@@ -536,11 +535,23 @@ end
 ' >a/sub/extra.prm
     (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr); code=$?
     [[ $code -eq 1 ]] || fail "a bad value in a nested include: exit code $code"
-    grep -q "Line <2> of file <../a/sub/extra.prm>" stderr || fail "deal.II's message does not name the included file: $(cat stderr)"
+    grep -q "Line <2> of file <../a/b/../sub/extra.prm>" stderr || fail "deal.II's message does not name the included file: $(cat stderr)"
     rm a/sub/extra.prm
     (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr); code=$?
-    [[ $code -eq 1 ]] && grep -q "cannot open the included file 'sub/extra.prm' (a relative path is taken from the directory of '../a/base.prm', then from the directory perideal runs in)" stderr ||
-      fail "a missing include: exit code $code, $(cat stderr)" ;;
+    [[ $code -eq 1 ]] && grep -q "cannot open the included file 'sub/extra.prm' (a relative path is taken from the directory of '../a/b/../base.prm', then from the directory perideal runs in)" stderr ||
+      fail "a missing include: exit code $code, $(cat stderr)"
+    # Through a symbolic link to a directory: 'link/..' is the parent of
+    # the link's target, as the file system reads it (a lexical '..' took
+    # the working directory's file).
+    printf 'subsection Simulation\n  set End time = 1e-7\nend\n' >a/sub/extra.prm
+    ln -s ../a/b c/link
+    printf 'subsection Material\n  set Density = 1111\nend\n' >c/base.prm
+    (cd c && "$exe" link/scene.prm >../stdout 2>../stderr) || fail "through a link: exit code $?"
+    grep -q "^  set Density *= 2600$" c/fields/parameters.prm || fail "through a link the wrong file was read: $(grep Density c/fields/parameters.prm)"
+    # A tab after 'include' is an include too (deal.II reads tabs as blanks).
+    printf 'include\t../a/b/scene.prm\n' >c/tab.prm
+    (cd c && "$exe" tab.prm >../stdout 2>../stderr) || fail "include with a tab: exit code $?"
+    grep -q "^# include" c/fields/input.prm || fail "input.prm keeps the include line with a tab unexpanded" ;;
   variant_in_include)
     # A variant in an included file: refused naming that file and line
     # (the study took no variant from it and the entry's conversion
@@ -549,7 +560,7 @@ end
     { echo "include inc.prm"; cat "$prm_dir/fields.prm"; } >main.prm
     "$exe" main.prm >stdout 2>stderr; code=$?
     [[ $code -eq 1 ]] || fail "exit code $code, expected 1"
-    grep -q "line 2 of 'inc.prm': '{2.015 | 3.015}': a variant {a|b} in an included file" stderr ||
+    grep -q "line 2 of 'inc.prm': '{2.015 | 3.015}': a variant {a|b} or array {{a|b}} in an included file" stderr ||
       fail "the message does not name the included file and line"
     [[ -e fields ]] && fail "an output directory was made" ;;
   restart_elsewhere)

@@ -20,17 +20,17 @@ endforeach()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-# Version and git revision for the screen header and parameters.prm,
-# written at every build (cmake/version.cmake) so that a binary names the
-# commit it was built from; target perideal_version.
-set(PERIDEAL_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/version.cc)
+# The git revision for the screen header and parameters.prm, written at
+# every build of the executable (cmake/version.cmake) so that a binary
+# names the commit it was built from. Only main.cc sees it: the library and
+# the tests do not depend on it.
+set(PERIDEAL_REVISION_HEADER ${CMAKE_BINARY_DIR}/generated/build_revision.h)
 add_custom_target(perideal_version
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-          -DINPUT=${CMAKE_SOURCE_DIR}/source/app/version.cc.in
-          -DOUTPUT=${PERIDEAL_VERSION_SOURCE}
-          -DPERIDEAL_VERSION=${PROJECT_VERSION}
+          -DINPUT=${CMAKE_SOURCE_DIR}/source/build_revision.h.in
+          -DOUTPUT=${PERIDEAL_REVISION_HEADER}
           -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
-  BYPRODUCTS ${PERIDEAL_VERSION_SOURCE}
+  BYPRODUCTS ${PERIDEAL_REVISION_HEADER}
   COMMENT "Taking the git revision"
   VERBATIM)
 
@@ -67,9 +67,6 @@ foreach(_module ${PERIDEAL_MODULES})
          ${_view}/perideal/${_visible} SYMBOLIC)
   endforeach()
   file(GLOB _sources ${CMAKE_SOURCE_DIR}/source/${_module}/*.cc)
-  if(_module STREQUAL "app")
-    list(APPEND _sources ${PERIDEAL_VERSION_SOURCE})
-  endif()
   add_library(perideal_${_module} STATIC ${_sources})
   target_include_directories(perideal_${_module} PUBLIC ${_view})
   foreach(_dependency ${PERIDEAL_DEPENDS_${_module}})
@@ -81,7 +78,8 @@ foreach(_module ${PERIDEAL_MODULES})
     target_compile_options(perideal_${_module} PRIVATE -O3 -march=native)
   endif()
 endforeach()
-add_dependencies(perideal_app perideal_version)
+target_compile_definitions(perideal_app PRIVATE
+  PERIDEAL_VERSION="${PROJECT_VERSION}")
 
 # Everything together, for the executable, tests and benchmarks.
 add_library(perideal_lib INTERFACE)
@@ -90,6 +88,8 @@ target_link_libraries(perideal_lib INTERFACE perideal_app)
 add_executable(perideal ${CMAKE_SOURCE_DIR}/source/main.cc)
 deal_ii_setup_target(perideal)
 target_link_libraries(perideal perideal_lib)
+add_dependencies(perideal perideal_version)
+target_include_directories(perideal PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 enable_testing()
 add_subdirectory(tests)

@@ -1,4 +1,4 @@
-# Writes OUTPUT from INPUT with PERIDEAL_VERSION and PERIDEAL_GIT_REVISION:
+# Writes OUTPUT from INPUT with PERIDEAL_GIT_REVISION:
 # the source tree's commit at build time, with "-dirty" when tracked files
 # differ from it, or "unknown" outside a git checkout. Run at every build
 # (cmake -P), so that the revision a run prints is the code it ran;

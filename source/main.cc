@@ -1,6 +1,7 @@
 #include <perideal/app/application.h>
 #include <perideal/time_integration/stop_request.h>
 
+#include "build_revision.h"
 #include <unistd.h>
 
 #include <csignal>
@@ -82,5 +83,5 @@ namespace
 int
 main(int argc, char **argv)
 {
-  return perideal::App::main(argc, argv);
+  return perideal::App::main(argc, argv, PERIDEAL_BUILD_REVISION);
 }

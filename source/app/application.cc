@@ -551,6 +551,21 @@ namespace perideal
                                        "'include' names no file to include");
             const std::string named = included;
             included                = resolve_include(named, filename);
+            {
+              // Before this rule deal.II took the working directory's file:
+              // an input that names two different files is refused, not
+              // read differently without a word.
+              namespace fs = std::filesystem;
+              std::error_code ec;
+              if (included != named && fs::is_regular_file(named, ec) &&
+                  !fs::equivalent(included, named, ec))
+                throw std::runtime_error(
+                  where + "the included file '" + named + "' is both '" +
+                  included + "' (beside '" + filename +
+                  "', which an include takes first) and '" + named +
+                  "' in the directory perideal runs in: give the path of "
+                  "the one meant from '/', or remove the other");
+            }
             std::ifstream file(included);
             if (!file || std::filesystem::is_directory(included))
               throw std::runtime_error(
@@ -1049,9 +1064,34 @@ namespace perideal
 
 
 
-    int
-    main(int argc, char **argv)
+    namespace
     {
+      /** The executable's revision, set once by main(). */
+      std::string executable_revision = "unknown";
+    } // namespace
+
+
+
+    const char *
+    version()
+    {
+      return PERIDEAL_VERSION;
+    }
+
+
+
+    const std::string &
+    git_revision()
+    {
+      return executable_revision;
+    }
+
+
+
+    int
+    main(int argc, char **argv, const char *git_revision)
+    {
+      executable_revision = git_revision;
       configure_single_process_start();
       try
         {

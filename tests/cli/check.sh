@@ -497,42 +497,33 @@ PY
     # An include line's relative path is taken from the including file's
     # directory (deal.II took it from the working directory, so a study
     # under prm/studies/ ran only from there), nested includes too; a file
-    # found only in the working directory still reads; the file beside the
-    # including one comes first. Messages name the file and line where the
-    # fault is, in the included files as well.
+    # found only in the working directory still reads; a name that is a
+    # file in both places is refused. Messages name the file and line where
+    # the fault is, in the included files as well.
     mkdir -p a/b a/sub c
     cp "$prm_dir/fields.prm" a/base.prm
     echo "include sub/extra.prm" >>a/base.prm
-    printf 'subsection Simulation
-  set End time = 1e-7
-end
-' >a/sub/extra.prm
+    printf 'subsection Simulation\n  set End time = 1e-7\nend\n' >a/sub/extra.prm
     { echo "include ../base.prm"; echo "include local.prm"; } >a/b/scene.prm
-    printf 'subsection Material
-  set Density = 2700
-end
-' >c/local.prm
+    printf 'subsection Material\n  set Density = 2700\nend\n' >c/local.prm
     (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr) || fail "nested relative includes from another directory: exit code $?"
     grep -q "^  set End time *= 1e-7$" c/fields/parameters.prm && grep -q "^  set Density *= 2700$" c/fields/parameters.prm ||
       fail "the included values were not taken"
-    printf 'subsection Material
-  set Density = 2600
-end
-' >a/b/local.prm
+    # A name that is a file both beside the including file and in the
+    # working directory (which deal.II took) is refused naming both.
+    printf 'subsection Material\n  set Density = 2600\nend\n' >a/b/local.prm
+    (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr); code=$?
+    [[ $code -eq 1 ]] && grep -q "line 2 of '../a/b/scene.prm': the included file 'local.prm' is both '../a/b/local.prm' (beside '../a/b/scene.prm', which an include takes first) and 'local.prm' in the directory perideal runs in" stderr ||
+      fail "an include of two files: exit code $code, $(cat stderr)"
+    rm c/local.prm
     (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr) || fail "exit code $?"
-    grep -q "^  set Density *= 2600$" c/fields/parameters.prm || fail "the file beside the including one does not come first"
-    printf 'subsection Simulation
-  set End tme = 1e-7
-end
-' >a/sub/extra.prm
+    grep -q "^  set Density *= 2600$" c/fields/parameters.prm || fail "the file beside the including one is not taken"
+    printf 'subsection Simulation\n  set End tme = 1e-7\nend\n' >a/sub/extra.prm
     (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr); code=$?
     [[ $code -eq 1 ]] || fail "an undeclared entry in a nested include: exit code $code"
     grep -q "line 2 of '../a/b/../sub/extra.prm': no entry 'End tme' is declared" stderr ||
       fail "the message does not name the included file and line: $(cat stderr)"
-    printf 'subsection Simulation
-  set End time = soon
-end
-' >a/sub/extra.prm
+    printf 'subsection Simulation\n  set End time = soon\nend\n' >a/sub/extra.prm
     (cd c && "$exe" ../a/b/scene.prm >../stdout 2>../stderr); code=$?
     [[ $code -eq 1 ]] || fail "a bad value in a nested include: exit code $code"
     grep -q "Line <2> of file <../a/b/../sub/extra.prm>" stderr || fail "deal.II's message does not name the included file: $(cat stderr)"

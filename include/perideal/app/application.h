@@ -111,9 +111,10 @@ namespace perideal
                           const std::string        &filename,
                           const RunOptions         &options = {});
 
-    /** The executable: command line, error reporting, exit codes. */
+    /** The executable: command line, error reporting, exit codes;
+     * @p git_revision is the executable's (git_revision()). */
     int
-    main(int argc, char **argv);
+    main(int argc, char **argv, const char *git_revision = "unknown");
   } // namespace App
 } // namespace perideal
 

@@ -1,6 +1,8 @@
 #ifndef perideal_app_version_h
 #define perideal_app_version_h
 
+#include <string>
+
 namespace perideal
 {
   namespace App
@@ -10,12 +12,14 @@ namespace perideal
     version();
 
     /**
-     * The commit of the source tree this binary was built from, taken at
-     * build time (not at configure time): seven hex digits, with "-dirty"
-     * when tracked files differed from the commit, or "unknown" outside a
-     * git checkout.
+     * The commit of the source tree the executable was built from, taken
+     * at each build (not at configure time): seven hex digits, with
+     * "-dirty" when tracked files differed from the commit, or "unknown"
+     * outside a git checkout. App::main() takes it from the executable;
+     * a program that calls run_scene() itself (a test) gets
+     * "unknown".
      */
-    const char *
+    const std::string &
     git_revision();
   } // namespace App
 } // namespace perideal

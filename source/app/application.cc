@@ -479,22 +479,20 @@ namespace perideal
                 "': a variant {a|b} or array {{a|b}} in an included file; a "
                 "parameter study takes its variants from the file it is "
                 "given");
-            // deal.II's syntax: {a|b} a variant, {{a|b}} an array.
-            const std::size_t open  = value.find('{');
-            const bool        array = value.compare(open, 2, "{{") == 0;
-            const std::size_t close = value.find(array ? "}}" : "}", open);
-            if (close == std::string::npos)
+            const std::optional<VariantBraces> braces = variant_braces(value);
+            if (!braces)
+              continue;
+            const bool        array    = braces->array;
+            const std::size_t n_values = braces->n_values;
+            if (!braces->closed)
               {
-                if (value.find('|', open) != std::string::npos)
+                if (n_values > 1)
                   throw std::runtime_error(
                     where + "'" + value + "': " +
                     (array ? "an array {{a|b}} without its closing '}}'" :
                              "a variant {a|b} without its closing '}'"));
                 continue;
               }
-            const std::string inner = value.substr(open, close - open);
-            const std::size_t n_values =
-              std::count(inner.begin(), inner.end(), '|') + 1;
             if (n_values < 2)
               throw std::runtime_error(
                 where + "'" + value + "': " +

@@ -24,17 +24,13 @@ namespace perideal
   {
     namespace
     {
-      /** Whether @p value holds a variant {a|b} or an array {{a|b}}: a
-       * '|' between a '{' and the '}' after it (read_parameter_file()
-       * refuses braces that do not close). */
+      /** Whether @p value holds a variant {a|b} or an array {{a|b}}
+       * (read_parameter_file() refuses braces that do not close). */
       bool
       has_variant(const std::string &value)
       {
-        const std::size_t open = value.find('{');
-        if (open == std::string::npos)
-          return false;
-        const std::size_t close = value.find('}', open);
-        return close != std::string::npos && value.find('|', open) < close;
+        const std::optional<VariantBraces> b = variant_braces(value);
+        return b && b->closed && b->n_values > 1;
       }
 
       /**
@@ -90,6 +86,25 @@ namespace perideal
         return out.str();
       }
     } // namespace
+
+
+
+    std::optional<VariantBraces>
+    variant_braces(const std::string &value)
+    {
+      const std::size_t open = value.find('{');
+      if (open == std::string::npos)
+        return std::nullopt;
+      VariantBraces b;
+      b.array                 = value.compare(open, 2, "{{") == 0;
+      const std::size_t close = value.find(b.array ? "}}" : "}", open);
+      b.closed                = close != std::string::npos;
+      b.n_values              = std::count(value.begin() + open,
+                              b.closed ? value.begin() + close : value.end(),
+                              '|') +
+                   1;
+      return b;
+    }
 
 
 

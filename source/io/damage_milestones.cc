@@ -45,8 +45,7 @@ namespace perideal
     {
       const std::string filename = directory + "/statistics.csv";
       std::string       error;
-      // time, broken bonds, fragments of each kept row, on rank 0.
-      std::vector<double> rows;
+      // Rank 0 reads the kept rows and gives the times it finds to all.
       if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
         {
           std::ifstream     in(filename, std::ios::binary);
@@ -74,22 +73,32 @@ namespace perideal
             {
               const std::vector<std::string> fields =
                 dealii::Utilities::split_string_list(line, ',');
-              for (const int c : column)
-                if (static_cast<std::size_t>(c) < fields.size())
-                  rows.push_back(std::strtod(fields[c].c_str(), nullptr));
+              double value[3];
+              for (unsigned int k = 0; k < 3 && error.empty(); ++k)
+                if (static_cast<std::size_t>(column[k]) < fields.size())
+                  value[k] = std::strtod(fields[column[k]].c_str(), nullptr);
                 else
                   error = "cannot resume '" + filename +
                           "': a row has fewer columns than its header";
+              if (error.empty())
+                observe(value[0],
+                        static_cast<unsigned long>(value[1]),
+                        static_cast<unsigned long>(value[2]));
             }
         }
       error = dealii::Utilities::MPI::broadcast(comm, error, 0);
       if (!error.empty())
         throw std::runtime_error(error);
-      rows = dealii::Utilities::MPI::broadcast(comm, rows, 0);
-      for (std::size_t r = 0; r + 2 < rows.size(); r += 3)
-        observe(rows[r],
-                static_cast<unsigned long>(rows[r + 1]),
-                static_cast<unsigned long>(rows[r + 2]));
+      double state[4] = {started ? 1. : 0.,
+                         static_cast<double>(initial_fragments),
+                         first_break,
+                         separation_time};
+      const int ierr = MPI_Bcast(state, 4, MPI_DOUBLE, 0, comm);
+      AssertThrowMPI(ierr);
+      started           = state[0] != 0;
+      initial_fragments = static_cast<unsigned long>(state[1]);
+      first_break       = state[2];
+      separation_time   = state[3];
     }
 
 

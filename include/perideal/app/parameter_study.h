@@ -1,6 +1,7 @@
 #ifndef perideal_app_parameter_study_h
 #define perideal_app_parameter_study_h
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,22 @@ namespace perideal
 {
   namespace App
   {
+    /** The braces of a parameter value in deal.II's MultipleParameterLoop
+     * syntax, from its first '{': a variant {a|b} or an array {{a|b}}. */
+    struct VariantBraces
+    {
+      bool array = false;
+      /** Whether the '}' (an array's '}}') follows. */
+      bool closed = false;
+      /** The values between the braces (or to the end if not closed). */
+      std::size_t n_values = 0;
+    };
+
+    /** The braces of @p value, or std::nullopt if it has no '{'. The one
+     * reading of the syntax for the checks and the study. */
+    std::optional<VariantBraces>
+    variant_braces(const std::string &value);
+
     /**
      * The entries of the parameter file @p filename whose value is a
      * variant list of deal.II's MultipleParameterLoop, `set Horizon factor
